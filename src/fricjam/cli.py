@@ -1,0 +1,87 @@
+"""The ``fricjam`` command line: one subcommand per stage of the study.
+
+Contract
+--------
+``python -m fricjam pack|classify|dynmat|dos|dataset|figure ...``. Every subcommand validates
+its arguments (naming the bad one) before any work, reads fricjam files with a clear error
+for a missing or truncated file, and writes its output atomically. Protocol defaults come
+from :data:`fricjam.params.PROTOCOL_DEFAULTS`, the same numbers as ``config.yaml``.
+Exit codes: 0 success, 2 bad input (argument or file), 3 refused (e.g. unconverged packing).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from fricjam.params import PROTOCOL_DEFAULTS
+
+PROTOCOL_HELP = {
+    "gamma_g": "viscous drag on translations and rotations [1/tau_c]",
+    "gamma_n": "normal contact dashpot [sqrt(m_min k_n(delta_p))]",
+    "gamma_t": "tangential contact dashpot [sqrt(m_min k_n(delta_p))]",
+    "barostat_rate": "largest box strain rate |dlnL/dt| [1/tau_c]",
+    "c_dt": "time step factor, dt = c_dt tau_c",
+    "phi_init": "initial packing fraction",
+    "tol_p": "pressure tolerance |p - p_target| / p_target",
+    "tol_f": "force and torque tolerance [<f_n>]",
+    "tol_k": "kinetic energy tolerance per non-rattler [<f_n><delta>]",
+    "max_steps": "largest number of MD steps",
+    "skin": "neighbour-list skin [mean diameters]",
+    "check_every": "steps between convergence checks",
+    "final_drag": "drag of the optional fast final stage [1/tau_c]; 0 = off (faithful default)",
+    "final_stage_tol": "force residual [<f_n>] at which the final stage starts",
+}
+
+
+class UsageError(ValueError):
+    """Bad command-line input."""
+
+
+def _add_pack(sub):
+    p = sub.add_parser("pack", help="prepare one static packing at fixed mu and p")
+    p.add_argument("--n", type=int, required=True, help="number of discs (>= 4)")
+    p.add_argument("--mu", type=float, required=True, help="friction coefficient (>= 0)")
+    p.add_argument("--p", type=float, required=True, help="target pressure (> 0)")
+    p.add_argument("--seed", type=int, required=True, help="seed (>= 0)")
+    p.add_argument("--poisson", type=float, default=0.5, help="Poisson ratio nu (kappa = 2(1-nu)/(2-nu))")
+    for key, default in PROTOCOL_DEFAULTS.items():
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=type(default), default=default,
+                       help=f"{PROTOCOL_HELP[key]} (default {default})")
+    p.add_argument("--out", required=True, help="output packing file (.nc)")
+    p.set_defaults(run=_run_pack)
+
+
+def _run_pack(a):
+    from fricjam.ncio import check_writable, write_atomic
+    from fricjam.pack import prepare, to_dataset, validate_request
+    from fricjam.params import ContactParams, ProtocolParams
+
+    validate_request(a.n, a.seed, a.p)
+    contact = ContactParams(mu=a.mu, poisson=a.poisson)
+    protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
+    check_writable(a.out)
+    pk = prepare(a.n, a.seed, contact, a.p, protocol)
+    write_atomic(to_dataset(pk), a.out, kind="packing")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="fricjam", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_pack(sub)
+    from fricjam import cli_spectrum, cli_study
+
+    cli_spectrum.add_commands(sub)
+    cli_study.add_commands(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    from fricjam.ncio import FileFormatError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except (UsageError, ValueError, FileFormatError) as exc:
+        print(f"fricjam {args.command}: error: {exc}", file=sys.stderr)
+        return 2

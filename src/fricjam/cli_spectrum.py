@@ -1,0 +1,187 @@
+"""Subcommands ``classify``, ``dynmat`` and ``dos``: from a packing file to its spectrum.
+
+Each reads its input with :func:`fricjam.ncio.open_checked` (clear error for a missing or
+truncated file), refuses an unconverged packing unless ``--allow-unconverged`` (exit 3; the
+output then carries ``packing_converged = 0``), and writes its output atomically.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+import xarray as xr
+
+from fricjam.classify import EPS_M_LIST, classify, eps_label
+from fricjam.contacts import build_contact_set
+from fricjam.dynmat import TREATMENTS, dynamical_matrix
+from fricjam.ncio import check_writable, open_checked, var, write_atomic
+from fricjam.pack import PACKING_VARS
+
+REFUSED = 3
+
+
+def load_packing(path: str, allow_unconverged: bool):
+    """The packing dataset, or None (after a message) if it is unconverged and not allowed."""
+    ds = open_checked(path, "packing", PACKING_VARS)
+    if not int(ds.attrs.get("converged", 0)) and not allow_unconverged:
+        print(f"{path}: packing is not converged ({ds.attrs.get('stop_reason')}); "
+              "refusing (use --allow-unconverged)", file=sys.stderr)
+        return None
+    return ds
+
+
+def contact_set_of(ds: xr.Dataset, eps_m: float):
+    """The ContactSet of a packing dataset (geometry recomputed from positions)."""
+    a = ds.attrs
+    return build_contact_set(ds["x"].values, ds["y"].values, ds["radius"].values,
+                             float(ds["box_length"]), ds["contact_i"].values,
+                             ds["contact_j"].values, ds["f_t"].values, float(a["mu"]),
+                             kn0=float(a.get("kn0", 1.0)), kappa=float(a.get("kappa", 2 / 3)),
+                             eps_m=eps_m)
+
+
+def _carry(ds: xr.Dataset) -> dict:
+    keys = ("n_particles", "mu", "p_target", "p_measured", "seed", "steps", "wall_time_s",
+            "stop_reason")
+    out = {k: ds.attrs[k] for k in keys if k in ds.attrs}
+    out["packing_converged"] = int(ds.attrs.get("converged", 0))
+    return out
+
+
+def _check_eps(eps):
+    if not 0 < eps < 1:
+        raise ValueError(f"parameter 'eps_m' = {eps!r} must be in (0, 1)")
+
+
+# ------------------------------------------------------------------------------ classify
+def run_classify(a):
+    _check_eps(a.eps_m)
+    check_writable(a.out)
+    ds = load_packing(a.packing, a.allow_unconverged)
+    if ds is None:
+        return REFUSED
+    cs = contact_set_of(ds, a.eps_m)
+    c = classify(cs, ds.sizes["particle"], float(ds.attrs["mu"]), a.eps_m)
+    attrs = dict(_carry(ds), z=c["z"], n_m=c["n_m"], dz=c["dz"],
+                 n_nonrattlers=c["n_nonrattlers"], n_contacts_backbone=c["n_contacts_backbone"],
+                 eps_m=a.eps_m, flag=c["flag"], source=a.packing,
+                 definitions="z = 2 N_c / N'; n_m = fully mobilized backbone contacts / N'; "
+                             "dz = z - 3 - n_m; m = |f_t| / (mu f_n)")
+    for e, v in c["n_m_eps"].items():
+        attrs[f"n_m_eps_{eps_label(e)}"] = v
+    out = xr.Dataset({
+        "rattler": var("particle", c["rattler"].astype(np.int8), "1", "rattler flag (iterative removal)"),
+        "mobilization": var("contact", c["mobilization"], "1", "mobilization |f_t| / (mu f_n)"),
+        "fully_mobilized": var("contact", c["fully_mobilized"].astype(np.int8), "1",
+                               "fully mobilized, m >= 1 - eps_m"),
+        "backbone": var("contact", c["backbone"].astype(np.int8), "1",
+                        "contact between two non-rattlers")}, attrs=attrs)
+    write_atomic(out, a.out, kind="classes")
+    print(f"z={c['z']:.4f} n_m={c['n_m']:.4f} dz={c['dz']:.4f} N'={c['n_nonrattlers']} {c['flag']}",
+          file=sys.stderr)
+    return 0
+
+
+# ------------------------------------------------------------------------------ dynmat
+def run_dynmat(a):
+    _check_eps(a.eps_m)
+    if not a.soft_scale > 0:
+        raise ValueError(f"parameter 'soft_scale' = {a.soft_scale!r} must be > 0")
+    check_writable(a.out)
+    ds = load_packing(a.packing, a.allow_unconverged)
+    if ds is None:
+        return REFUSED
+    t0 = time.perf_counter()
+    cs = contact_set_of(ds, a.eps_m)
+    mu = float(ds.attrs["mu"])
+    c = classify(cs, ds.sizes["particle"], mu, a.eps_m)
+    D, mass, dof_particle = dynamical_matrix(cs, ds["radius"].values, c["rattler"], a.treatment,
+                                             float(ds.attrs.get("kappa", 2 / 3)), a.soft_scale)
+    coo = D.tocoo()
+    t_asm = time.perf_counter() - t0
+    out = xr.Dataset({
+        "row": var("entry", coo.row.astype(np.int64), "1", "row dof index of a nonzero of D"),
+        "col": var("entry", coo.col.astype(np.int64), "1", "column dof index of a nonzero of D"),
+        "value": var("entry", coo.data, "1/time^2", "mass-weighted dynamical matrix entry"),
+        "dof_mass": var("dof", mass, "density (mean diameter)^2 [x,y]; times diameter^2 [theta]",
+                        "mass or moment of inertia of the dof"),
+        "dof_particle": var("dof", dof_particle.astype(np.int64), "1", "particle index of the dof"),
+        "dof_kind": var("dof", np.tile(np.arange(3, dtype=np.int8), mass.size // 3), "1",
+                        "0 = x, 1 = y, 2 = theta")},
+        attrs=dict(_carry(ds), treatment=a.treatment, soft_scale=a.soft_scale, eps_m=a.eps_m,
+                   n_nonrattlers=c["n_nonrattlers"], n_dof=int(mass.size), z=c["z"], n_m=c["n_m"],
+                   dz=c["dz"], assembly_time_s=t_asm, source=a.packing,
+                   model="paper eq. (2), non-potential O(f_t) term neglected"))
+    write_atomic(out, a.out, kind="dynmat")
+    return 0
+
+
+def load_matrix(path: str):
+    import scipy.sparse as sp
+
+    ds = open_checked(path, "dynmat", ("row", "col", "value", "dof_mass", "dof_particle"))
+    n = ds.sizes.get("dof", 0)
+    D = sp.csr_matrix((ds["value"].values, (ds["row"].values, ds["col"].values)), shape=(n, n))
+    return ds, D
+
+
+# ------------------------------------------------------------------------------ dos
+def run_dos(a):
+    from fricjam.dos import lowest_modes, spectrum
+
+    if a.vectors < 0:
+        raise ValueError(f"parameter 'vectors' = {a.vectors!r} must be >= 0")
+    if not 0 < a.zero_tol < 1e-3:
+        raise ValueError(f"parameter 'zero_tol' = {a.zero_tol!r} must be in (0, 1e-3)")
+    check_writable(a.out)
+    ds, D = load_matrix(a.matrix)
+    t0 = time.perf_counter()
+    s = spectrum(D, a.zero_tol)
+    t_eig = time.perf_counter() - t0
+    data = {"omega2": var("mode", s["omega2"], "1/time^2", "eigenvalue omega^2 of D, ascending")}
+    attrs = {k: ds.attrs[k] for k in ds.attrs if k not in ("fricjam_kind", "fricjam_version", "Conventions")}
+    attrs.update(n_zero=s["n_zero"], n_negative=s["n_negative"], zero_tol_abs=s["tol"],
+                 zero_tol_rel=a.zero_tol, eigen_time_s=t_eig, source=a.matrix)
+    if a.vectors:
+        n_triv = s["n_zero"] + s["n_negative"]
+        scale = float(np.mean(D.diagonal())) if D.shape[0] else 1.0
+        lam, vec = lowest_modes(D, a.vectors, n_triv, scale)
+        data["vector_omega2"] = var("vector", lam, "1/time^2", "eigenvalue of a stored eigenvector")
+        data["vectors"] = var(("dof", "vector"), vec, "1",
+                              "lowest non-trivial eigenvectors of D (unit norm, mass-weighted coordinates)")
+        data["dof_particle"] = var("dof", ds["dof_particle"].values, "1", "particle index of the dof")
+        data["dof_mass"] = var("dof", ds["dof_mass"].values, ds["dof_mass"].attrs["units"],
+                               "mass or moment of inertia of the dof")
+    write_atomic(xr.Dataset(data, attrs=attrs), a.out, kind="modes")
+    print(f"{a.matrix}: {s['omega2'].size} modes, {s['n_zero']} zero, {s['n_negative']} negative, "
+          f"eigvalsh {t_eig:.2f}s", file=sys.stderr)
+    return 0
+
+
+def add_commands(sub):
+    p = sub.add_parser("classify", help="rattlers, z, mobilization and n_m of a packing")
+    p.add_argument("packing")
+    p.add_argument("--eps-m", dest="eps_m", type=float, default=1e-6,
+                   help="mobilization threshold: fully mobilized if m >= 1 - eps_m")
+    p.add_argument("--allow-unconverged", action="store_true")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=run_classify)
+
+    p = sub.add_parser("dynmat", help="mass-weighted dynamical matrix of a packing (sparse)")
+    p.add_argument("packing")
+    p.add_argument("--treatment", choices=TREATMENTS, required=True)
+    p.add_argument("--soft-scale", dest="soft_scale", type=float, default=0.04,
+                   help="s of the soft treatment, k_t = s^2 k_n")
+    p.add_argument("--eps-m", dest="eps_m", type=float, default=1e-6)
+    p.add_argument("--allow-unconverged", action="store_true")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=run_dynmat)
+
+    p = sub.add_parser("dos", help="eigenvalues (and lowest eigenvectors) of a dynamical matrix")
+    p.add_argument("matrix")
+    p.add_argument("--vectors", type=int, default=0, help="store the K lowest non-trivial eigenvectors")
+    p.add_argument("--zero-tol", dest="zero_tol", type=float, default=1e-9,
+                   help="|lambda| <= zero_tol * max|lambda| counts as a zero mode")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=run_dos)

@@ -1,0 +1,101 @@
+"""Damped Newtonian dynamics of discs in a barostatted periodic box (SPEC 3).
+
+Contract
+--------
+:func:`run_chunk` advances the state by up to ``nsteps`` velocity-Verlet steps entirely in
+compiled code, rebuilding the neighbour list when the Verlet criterion asks for it and
+carrying the tangential history across rebuilds. Per step:
+
+1. half kick  v <- v + dt/2 (F/m - gamma_g v)       (x, y and the rotation w alike)
+2. drift      r <- r + v dt, then affine rescaling r <- r e^(edot dt), L <- L e^(edot dt)
+3. forces at the new positions, the Mindlin increment using the half-step velocities, so the
+   stored history is exactly the one of the stored positions (no step lag);
+4. half kick  v <- (v + dt/2 F/m) / (1 + gamma_g dt/2)   (semi-implicit drag)
+5. barostat   edot <- rate * clip((p - p_target) / p_target, -1, 1), p = sum f_n r / (2 L^2).
+
+Velocities are peculiar (relative to the affine flow edot * r); the drag acts on them, as
+SPEC 2 requires. For isotropic rescaling the affine flow has no tangential component, so it
+enters only the normal dashpot. The barostat is first order and rate-limited: the box strain
+rate never exceeds ``rate`` and falls to zero at the target, which keeps compression gentle.
+
+Units: as in :mod:`fricjam.contacts`; gamma_g and rate in 1/time (already divided by tau_c).
+"""
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from fricjam.contacts import pair_forces
+from fricjam.neighbors import build_pairs, needs_rebuild, transfer_history
+
+
+@numba.njit(cache=True)
+def _half_kick(v, f, inv_m, gamma, dt):
+    for k in range(v.shape[0]):
+        v[k] += 0.5 * dt * (f[k] * inv_m[k] - gamma * v[k])
+
+
+@numba.njit(cache=True)
+def _closing_kick(v, f, inv_m, gamma, dt):
+    c = 1.0 / (1.0 + 0.5 * gamma * dt)
+    for k in range(v.shape[0]):
+        v[k] = (v[k] + 0.5 * dt * f[k] * inv_m[k]) * c
+
+
+@numba.njit(cache=True)
+def _drift(x, v, dt, s, L):
+    for k in range(x.shape[0]):
+        xk = (x[k] + v[k] * dt) * s
+        x[k] = xk - L * np.floor(xk / L)
+
+
+@numba.njit(cache=True)
+def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pairs, ft, ref,
+              kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, skin):
+    """Advance up to nsteps steps in place. Returns (pi, pj, ft, ref_x, ref_y, stats).
+
+    Per-particle arrays (N,): x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I; fx, fy, tau
+    must hold the forces of the current state on entry.
+    box : float64 (3,) = [L, edot, L_ref] (L_ref: box side at the last neighbour build).
+    pairs : (pi, pj) neighbour list; ft : its tangential history; ref : (ref_x, ref_y).
+    rate = 0 switches the barostat off (fixed box). stats: float64 (4,) =
+    [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run].
+    """
+    pi, pj = pairs
+    ref_x, ref_y = ref
+    L, edot, L_ref = box[0], box[1], box[2]
+    R_max = R.max()
+    stats = np.zeros(4)
+    p = 0.0
+    for step in range(nsteps):
+        _half_kick(vx, fx, inv_m, gamma_g, dt)
+        _half_kick(vy, fy, inv_m, gamma_g, dt)
+        _half_kick(w, tau, inv_I, gamma_g, dt)
+        s = np.exp(edot * dt)
+        L_new = L * s
+        _drift(x, vx, dt, s, L_new)
+        _drift(y, vy, dt, s, L_new)
+        for k in range(th.shape[0]):
+            th[k] += w[k] * dt
+        L = L_new
+        if needs_rebuild(x, y, ref_x, ref_y, L, L_ref, R_max, skin):
+            npi, npj = build_pairs(x, y, R, L, skin)
+            ft = transfer_history(pi, pj, ft, npi, npj, x.shape[0])
+            pi, pj = npi, npj
+            ref_x, ref_y, L_ref = x.copy(), y.copy(), L
+            stats[2] += 1
+        virial, _ = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu,
+                                gamma_n, gamma_t, dt, fx, fy, tau)
+        _closing_kick(vx, fx, inv_m, gamma_g, dt)
+        _closing_kick(vy, fy, inv_m, gamma_g, dt)
+        _closing_kick(w, tau, inv_I, gamma_g, dt)
+        p = virial / (2.0 * L * L)
+        stats[0] = step + 1
+        if not np.isfinite(virial):
+            stats[3] = 1.0
+            break
+        if rate > 0.0:
+            edot = rate * min(1.0, max(-1.0, (p - p_target) / p_target))
+    box[0], box[1], box[2] = L, edot, L_ref
+    stats[1] = p
+    return pi, pj, ft, ref_x, ref_y, stats

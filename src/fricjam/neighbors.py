@@ -1,0 +1,140 @@
+"""Neighbour finding: a cell list, a Verlet pair list, and history transfer across rebuilds.
+
+Contract
+--------
+:func:`build_pairs` returns every pair (i < j) with |r_ij| < R_i + R_j + skin, sorted by
+(i, j). It uses a periodic cell list when the box holds at least 3 cells per side and an
+all-pairs minimum-image search otherwise (tiny test systems). :func:`transfer_history` maps
+the tangential history of the old list onto the new one by (i, j) lookup, so that a rebuild
+never changes a force. :func:`needs_rebuild` is the Verlet criterion including the affine
+change of all distances when the box is rescaled.
+
+Units: lengths in mean diameters. All functions are ``numba.njit``.
+"""
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from fricjam.contacts import minimum_image
+
+
+@numba.njit(cache=True)
+def _cell_index(x, y, L, nc):
+    ic = np.empty(x.shape[0], np.int64)
+    for k in range(x.shape[0]):
+        cx = int(np.floor(x[k] / L * nc)) % nc
+        cy = int(np.floor(y[k] / L * nc)) % nc
+        ic[k] = cx * nc + cy
+    return ic
+
+
+@numba.njit(cache=True)
+def _append(buf_i, buf_j, n, i, j):
+    if n == buf_i.shape[0]:
+        new_i = np.empty(2 * n, np.int64)
+        new_j = np.empty(2 * n, np.int64)
+        new_i[:n] = buf_i
+        new_j[:n] = buf_j
+        buf_i, buf_j = new_i, new_j
+    buf_i[n] = i
+    buf_j[n] = j
+    return buf_i, buf_j, n + 1
+
+
+@numba.njit(cache=True)
+def build_pairs(x, y, R, L, skin):
+    """Pairs (i < j) within R_i + R_j + skin, sorted by (i, j). x, y, R: (N,). Returns (pi, pj)."""
+    N = x.shape[0]
+    r_max = 2.0 * R.max() + skin
+    nc = int(L / r_max)
+    buf_i = np.empty(8 * N + 16, np.int64)
+    buf_j = np.empty(8 * N + 16, np.int64)
+    n = 0
+    if nc < 3:
+        for i in range(N):
+            for j in range(i + 1, N):
+                dx = minimum_image(x[j] - x[i], L)
+                dy = minimum_image(y[j] - y[i], L)
+                cut = R[i] + R[j] + skin
+                if dx * dx + dy * dy < cut * cut:
+                    buf_i, buf_j, n = _append(buf_i, buf_j, n, i, j)
+        return buf_i[:n].copy(), buf_j[:n].copy()
+    ic = _cell_index(x, y, L, nc)
+    order = np.argsort(ic, kind="mergesort")
+    start = np.full(nc * nc + 1, 0, np.int64)
+    for k in range(N):
+        start[ic[k] + 1] += 1
+    for c in range(nc * nc):
+        start[c + 1] += start[c]
+    row = np.empty(64, np.int64)
+    for i in range(N):
+        cx, cy = ic[i] // nc, ic[i] % nc
+        m = 0
+        for ox in range(-1, 2):
+            for oy in range(-1, 2):
+                c = ((cx + ox) % nc) * nc + (cy + oy) % nc
+                for s in range(start[c], start[c + 1]):
+                    j = order[s]
+                    if j <= i:
+                        continue
+                    dx = minimum_image(x[j] - x[i], L)
+                    dy = minimum_image(y[j] - y[i], L)
+                    cut = R[i] + R[j] + skin
+                    if dx * dx + dy * dy < cut * cut:
+                        if m == row.shape[0]:
+                            bigger = np.empty(2 * m, np.int64)
+                            bigger[:m] = row
+                            row = bigger
+                        row[m] = j
+                        m += 1
+        srt = np.sort(row[:m])
+        for k in range(m):
+            buf_i, buf_j, n = _append(buf_i, buf_j, n, i, srt[k])
+    return buf_i[:n].copy(), buf_j[:n].copy()
+
+
+@numba.njit(cache=True)
+def transfer_history(old_i, old_j, old_ft, new_i, new_j, N):
+    """Tangential history on the new pair list: f_t of (i, j) if it was in the old list, else 0.
+
+    Both lists sorted by (i, j). Returns new_ft (P_new,).
+    """
+    row = np.zeros(N + 1, np.int64)
+    for c in range(old_i.shape[0]):
+        row[old_i[c] + 1] += 1
+    for k in range(N):
+        row[k + 1] += row[k]
+    new_ft = np.zeros(new_i.shape[0])
+    for c in range(new_i.shape[0]):
+        i, j = new_i[c], new_j[c]
+        lo, hi = row[i], row[i + 1]
+        while lo < hi:  # binary search for j in the sorted row of i
+            mid = (lo + hi) // 2
+            if old_j[mid] < j:
+                lo = mid + 1
+            else:
+                hi = mid
+        if lo < row[i + 1] and old_j[lo] == j:
+            new_ft[c] = old_ft[lo]
+    return new_ft
+
+
+@numba.njit(cache=True)
+def needs_rebuild(x, y, x0, y0, L, L0, R_max, skin):
+    """Verlet criterion: True when two particles could have come closer than the skin allows.
+
+    x0, y0, L0: positions and box side at the last build. The non-affine displacement of each
+    particle is measured against the affinely rescaled reference position; the affine
+    contraction of a pair at the largest cutoff is added.
+    """
+    s = L / L0
+    dmax2 = 0.0
+    for k in range(x.shape[0]):
+        dx = minimum_image(x[k] - x0[k] * s, L)
+        dy = minimum_image(y[k] - y0[k] * s, L)
+        d2 = dx * dx + dy * dy
+        if d2 > dmax2:
+            dmax2 = d2
+    shrink = max(0.0, 1.0 - s) * (2.0 * R_max + skin)
+    return 2.0 * np.sqrt(dmax2) + shrink > skin

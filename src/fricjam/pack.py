@@ -1,0 +1,276 @@
+"""Preparation of static frictional packings at fixed mu, p and damping (SPEC 1-3).
+
+Contract
+--------
+:func:`prepare` takes (N, seed, ContactParams, p, ProtocolParams) and returns a
+:class:`Packing`: positions, radii, box side, every contact with delta > 0 (rattlers
+included) with its elastic f_n and f_t, and the run's diagnostics. :func:`to_dataset` turns it
+into the packing file (netCDF, names fixed by the packer issue).
+
+Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks/):
+1. radii ~ U[0.4, 0.6] and positions ~ U[0, L)^2 at packing fraction phi_init from
+   ``numpy.random.default_rng(seed)`` (the only randomness);
+2. overlaps removed by a deterministic projection (no dynamics, no history) until every
+   overlap is below delta_p / 10, so the first step is stable;
+3. damped Newtonian dynamics (:mod:`fricjam.integrate`) with viscous drag gamma_g on
+   translations and rotations, optional dashpots, and the rate-limited first-order barostat,
+   until the SPEC 3 criteria hold on the non-rattlers:
+   |p - p_t|/p_t <= tol_p; max|F_i| and max|tau_i|/R_i <= tol_f <f_n>;
+   kinetic energy per non-rattler <= tol_k <f_n><delta>.
+   Optionally (``final_drag`` > 0) the drag is lowered once the force residual falls below
+   ``final_stage_tol`` <f_n>: a faster final relaxation, an option, not the default.
+The residual is evaluated from the stored configuration alone (zero velocities, no history
+step), so the file passes the same test when re-read.
+
+Units: mean diameter 1, k_n0 = 1, density 1; tau_c = sqrt(m_min / k_n(delta_p)).
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+import xarray as xr
+
+from fricjam.classify import find_rattlers
+from fricjam.contacts import pair_forces
+from fricjam.integrate import run_chunk
+from fricjam.ncio import var
+from fricjam.neighbors import build_pairs
+from fricjam.params import R_MAX, R_MIN, ContactParams, ProtocolParams, contact_time, delta_scale
+
+PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial, static, no kinetic part)"
+
+
+@dataclass
+class Packing:
+    """A prepared packing and its diagnostics (lengths in mean diameters)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    radius: np.ndarray
+    box_length: float
+    contact_i: np.ndarray
+    contact_j: np.ndarray
+    delta: np.ndarray
+    f_n: np.ndarray
+    f_t: np.ndarray
+    attrs: dict = field(default_factory=dict)
+
+
+@numba.njit(cache=True)
+def remove_overlaps(x, y, R, L, target, max_sweeps):
+    """Push overlapping discs apart (Gauss-Seidel projection) until max overlap <= target.
+
+    Deterministic; returns the number of sweeps used (max_sweeps + 1 if it did not finish).
+    """
+    for sweep in range(max_sweeps):
+        pi, pj = build_pairs(x, y, R, L, 0.0)
+        worst = 0.0
+        for c in range(pi.shape[0]):
+            i, j = pi[c], pj[c]
+            dx = x[j] - x[i]
+            dx -= L * np.floor(dx / L + 0.5)
+            dy = y[j] - y[i]
+            dy -= L * np.floor(dy / L + 0.5)
+            r = np.sqrt(dx * dx + dy * dy)
+            d = R[i] + R[j] - r
+            if d > worst:
+                worst = d
+            if d > 0:
+                push = 0.5 * 1.05 * d / max(r, 1e-12)
+                x[i] = (x[i] - push * dx) % L
+                y[i] = (y[i] - push * dy) % L
+                x[j] = (x[j] + push * dx) % L
+                y[j] = (y[j] + push * dy) % L
+        if worst <= target:
+            return sweep
+    return max_sweeps + 1
+
+
+class Preparation:
+    """The mutable state of one preparation run (arrays in compiled-code layout)."""
+
+    def __init__(self, n: int, seed: int, contact: ContactParams, p: float,
+                 protocol: ProtocolParams):
+        self.n, self.seed, self.contact, self.p, self.protocol = n, seed, contact, p, protocol
+        rng = np.random.default_rng(seed)
+        self.R = rng.uniform(R_MIN, R_MAX, n)
+        L = math.sqrt(np.sum(math.pi * self.R**2) / protocol.phi_init)
+        self.x, self.y = rng.uniform(0.0, L, n), rng.uniform(0.0, L, n)
+        m = math.pi * self.R**2
+        self.inv_m, self.inv_I = 1.0 / m, 1.0 / (0.5 * m * self.R**2)
+        self.m, self.I = m, 0.5 * m * self.R**2
+        self.tau_c = contact_time(p, contact.kn0)
+        self.dt = protocol.c_dt * self.tau_c
+        self.delta_p = delta_scale(p, contact.kn0)
+        sweeps = remove_overlaps(self.x, self.y, self.R, L, 0.1 * self.delta_p, 100000)
+        if sweeps > 100000:
+            raise RuntimeError("initial overlaps could not be removed; lower phi_init")
+        z = np.zeros(n)
+        self.th, self.vx, self.vy, self.w = z.copy(), z.copy(), z.copy(), z.copy()
+        self.fx, self.fy, self.tau = z.copy(), z.copy(), z.copy()
+        self.box = np.array([L, 0.0, L])
+        self.pi, self.pj = build_pairs(self.x, self.y, self.R, L, protocol.skin)
+        self.ft = np.zeros(self.pi.shape[0])
+        self.ref = (self.x.copy(), self.y.copy())
+        self.gamma_g = protocol.gamma_g / self.tau_c
+        damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
+        self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
+        self.steps, self.rebuilds, self.final_stage_step = 0, 0, -1
+
+    @property
+    def L(self) -> float:
+        return float(self.box[0])
+
+    def advance(self, nsteps: int) -> bool:
+        """Run nsteps steps; False if a non-finite force appeared."""
+        c, pr = self.contact, self.protocol
+        self.pi, self.pj, self.ft, rx, ry, stats = run_chunk(
+            nsteps, self.x, self.y, self.th, self.vx, self.vy, self.w, self.fx, self.fy,
+            self.tau, self.R, self.inv_m, self.inv_I, self.box, (self.pi, self.pj), self.ft,
+            self.ref, c.kn0, c.kappa, c.mu, self.gamma_n, self.gamma_t, self.gamma_g, self.dt,
+            self.p, pr.barostat_rate / self.tau_c, pr.skin)
+        self.ref = (rx, ry)
+        self.steps += int(stats[0])
+        self.rebuilds += int(stats[2])
+        return stats[3] == 0
+
+    def static_state(self) -> dict:
+        """Contacts and residuals of the stored configuration (zero velocities, no history step)."""
+        z = np.zeros(self.n)
+        fx, fy, tau = z.copy(), z.copy(), z.copy()
+        ft = self.ft.copy()
+        c = self.contact
+        virial, _ = pair_forces(self.x, self.y, z, z, z, self.R, self.L, 0.0, self.pi, self.pj,
+                                ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, 0.0, fx, fy, tau)
+        dx = self.x[self.pj] - self.x[self.pi]
+        dy = self.y[self.pj] - self.y[self.pi]
+        dx -= self.L * np.floor(dx / self.L + 0.5)
+        dy -= self.L * np.floor(dy / self.L + 0.5)
+        r = np.hypot(dx, dy)
+        delta = self.R[self.pi] + self.R[self.pj] - r
+        on = delta > 0
+        ci, cj = self.pi[on], self.pj[on]
+        R_eff = self.R[ci] * self.R[cj] / (self.R[ci] + self.R[cj])
+        f_n = c.kn0 * np.sqrt(R_eff) * delta[on] ** 1.5
+        rat = find_rattlers(self.n, ci, cj, c.mu)
+        keep = ~rat
+        back = ~(rat[ci] | rat[cj])
+        mean_fn = float(f_n[back].mean()) if back.any() else 0.0
+        mean_delta = float(delta[on][back].mean()) if back.any() else 0.0
+        n_keep = int(keep.sum())
+        ke = 0.5 * (self.m * (self.vx**2 + self.vy**2) + self.I * self.w**2)
+        return dict(ci=ci, cj=cj, delta=delta[on], f_n=f_n, f_t=ft[on],
+                    p=virial / (2 * self.L**2), rattler=rat, n_keep=n_keep, mean_fn=mean_fn,
+                    mean_delta=mean_delta,
+                    f_res=float(np.max(np.hypot(fx, fy)[keep])) if n_keep else np.inf,
+                    t_res=float(np.max(np.abs(tau[keep]) / self.R[keep])) if n_keep else np.inf,
+                    ke=float(ke[keep].sum() / n_keep) if n_keep else np.inf)
+
+    def converged(self, s: dict) -> tuple[bool, dict]:
+        """SPEC 3 convergence test on a static_state(); returns (ok, scaled residuals)."""
+        pr = self.protocol
+        fn, dl = s["mean_fn"], s["mean_delta"]
+        scaled = dict(dp=abs(s["p"] - self.p) / self.p,
+                      f=s["f_res"] / fn if fn > 0 else np.inf,
+                      t=s["t_res"] / fn if fn > 0 else np.inf,
+                      k=s["ke"] / (fn * dl) if fn > 0 else np.inf)
+        ok = (scaled["dp"] <= pr.tol_p and scaled["f"] <= pr.tol_f and scaled["t"] <= pr.tol_f
+              and scaled["k"] <= pr.tol_k)
+        return ok, scaled
+
+
+def prepare(n: int, seed: int, contact: ContactParams, p: float,
+            protocol: ProtocolParams = ProtocolParams(), progress=sys.stderr,
+            progress_seconds: float = 5.0) -> Packing:
+    """Prepare one packing (see module docstring). Progress lines go to ``progress``."""
+    validate_request(n, seed, p)
+    t0 = time.perf_counter()
+    st = Preparation(n, seed, contact, p, protocol)
+    reason, last_print = "max_steps", t0
+    s, scaled = None, None
+    while st.steps < protocol.max_steps:
+        if not st.advance(min(protocol.check_every, protocol.max_steps - st.steps)):
+            reason = "non-finite force (unstable time step?)"
+            break
+        if st.L < 2.0 * (2.0 * R_MAX):
+            reason = "box smaller than twice the contact range: minimum image invalid, use larger N"
+            break
+        s = st.static_state()
+        ok, scaled = st.converged(s)
+        if ok:
+            reason = "converged"
+            break
+        if (protocol.final_drag > 0 and st.final_stage_step < 0 and scaled["dp"] < 10 * protocol.tol_p
+                and scaled["f"] < protocol.final_stage_tol):
+            st.gamma_g = protocol.final_drag / st.tau_c
+            st.final_stage_step = st.steps
+        now = time.perf_counter()
+        if progress is not None and now - last_print > progress_seconds:
+            last_print = now
+            print(f"step {st.steps:>10d}  p/p_t {s['p'] / p:10.6f}  max|F|/<f_n> {scaled['f']:9.2e}"
+                  f"  KE/(<f_n><delta>) {scaled['k']:9.2e}  contacts {s['ci'].size}", file=progress)
+    if s is None or reason != "converged":
+        s = st.static_state()
+        _, scaled = st.converged(s)
+    wall = time.perf_counter() - t0
+    attrs = dict(n_particles=n, mu=contact.mu, p_target=p, p_measured=float(s["p"]), seed=seed,
+                 converged=int(reason == "converged"), stop_reason=reason, steps=st.steps,
+                 wall_time_s=wall, max_force_residual=float(scaled["f"]),
+                 max_torque_residual=float(scaled["t"]), kinetic_energy=float(scaled["k"]),
+                 residual_units="force and torque residuals in <f_n>; kinetic energy per "
+                                "non-rattler in <f_n><delta>",
+                 neighbor_rebuilds=st.rebuilds, final_stage_step=st.final_stage_step,
+                 dt=st.dt, tau_c=st.tau_c, delta_p=st.delta_p, kn0=contact.kn0,
+                 poisson=contact.poisson, kappa=contact.kappa,
+                 pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs())
+    if progress is not None:
+        print(f"{reason}: N={n} mu={contact.mu:g} p={p:g} seed={seed} steps={st.steps} "
+              f"wall={wall:.1f}s p/p_t={s['p'] / p:.6f} max|F|/<f_n>={scaled['f']:.2e} "
+              f"contacts={s['ci'].size}", file=progress)
+    return Packing(x=st.x.copy(), y=st.y.copy(), radius=st.R.copy(), box_length=st.L,
+                   contact_i=s["ci"], contact_j=s["cj"], delta=s["delta"], f_n=s["f_n"],
+                   f_t=s["f_t"], attrs=attrs)
+
+
+def validate_request(n: int, seed: int, p: float) -> None:
+    """Reject bad (N, seed, p) with a message naming the parameter."""
+    if not (isinstance(n, (int, np.integer)) and n >= 4):
+        raise ValueError(f"parameter 'n' = {n!r} must be an integer >= 4")
+    if not (isinstance(seed, (int, np.integer)) and seed >= 0):
+        raise ValueError(f"parameter 'seed' = {seed!r} must be an integer >= 0")
+    if not (math.isfinite(p) and p > 0):
+        raise ValueError(f"parameter 'p' = {p!r} must be finite and > 0")
+
+
+def to_dataset(pk: Packing) -> xr.Dataset:
+    """The packing file's dataset (names fixed by the packer issue; CF units and long names)."""
+    L = "mean particle diameter"
+    F = "k_n0 (mean diameter)^2"
+    ds = xr.Dataset(
+        {"x": var("particle", pk.x, L, "x coordinate of disc centre"),
+         "y": var("particle", pk.y, L, "y coordinate of disc centre"),
+         "radius": var("particle", pk.radius, L, "disc radius"),
+         "contact_i": var("contact", pk.contact_i.astype(np.int64), "1", "first particle index"),
+         "contact_j": var("contact", pk.contact_j.astype(np.int64), "1", "second particle index"),
+         "delta": var("contact", pk.delta, L, "overlap R_i + R_j - |r_ij|"),
+         "f_n": var("contact", pk.f_n, F, "Hertz normal force"),
+         "f_t": var("contact", pk.f_t, F, "elastic Mindlin tangential force on j along t"),
+         "box_length": var((), pk.box_length, L, "side of the periodic square box")},
+        attrs=dict(pk.attrs, title="fricjam packing"))
+    return ds
+
+
+def from_dataset(ds: xr.Dataset) -> Packing:
+    """Inverse of :func:`to_dataset`."""
+    return Packing(x=ds["x"].values, y=ds["y"].values, radius=ds["radius"].values,
+                   box_length=float(ds["box_length"]), contact_i=ds["contact_i"].values,
+                   contact_j=ds["contact_j"].values, delta=ds["delta"].values,
+                   f_n=ds["f_n"].values, f_t=ds["f_t"].values, attrs=dict(ds.attrs))
+
+
+PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")

@@ -1,0 +1,126 @@
+"""Model and protocol parameters: frozen, validated dataclasses, the one place defaults live.
+
+Contract
+--------
+* :class:`ContactParams` holds the constants of the Hertz–Mindlin–Coulomb law (SPEC 2).
+* :class:`ProtocolParams` holds the preparation protocol (SPEC 3): drag, dashpots, barostat,
+  time-step factor, tolerances, limits.
+* ``PROTOCOL_DEFAULTS`` is the single source of default values; the command line and
+  ``config.yaml`` use the same numbers (a test checks ``config.yaml`` against it).
+
+Units: mean diameter 1, k_n0 = 1, areal density 1. Rates and damping constants are given in
+units of the contact time tau_c = sqrt(m_min / k_n(delta_p)) at the target pressure, so one
+set of numbers means the same protocol at every pressure.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+R_MIN, R_MAX = 0.4, 0.6  # radii drawn uniformly from [R_MIN, R_MAX] (SPEC 1)
+R_EFF_TYPICAL = 0.25  # R_eff of two mean discs, used for the overlap scale delta_p
+
+
+@dataclass(frozen=True)
+class ContactParams:
+    """Constants of the contact law (SPEC 2).
+
+    mu : Coulomb friction coefficient (>= 0).
+    kn0 : Hertz prefactor, f_n = kn0 sqrt(R_eff) delta^(3/2) (1 in our units).
+    poisson : Poisson ratio nu; sets the Mindlin ratio kappa = k_t / k_n = 2(1-nu)/(2-nu).
+    """
+
+    mu: float
+    kn0: float = 1.0
+    poisson: float = 0.5
+
+    def __post_init__(self):
+        _check(self.mu >= 0 and math.isfinite(self.mu), "mu", self.mu, "must be finite and >= 0")
+        _check(self.kn0 > 0, "kn0", self.kn0, "must be > 0")
+        _check(0 <= self.poisson < 0.5 + 1e-12, "poisson", self.poisson, "must be in [0, 0.5]")
+
+    @property
+    def kappa(self) -> float:
+        """Mindlin stiffness ratio k_t / k_n = 2 (1 - nu) / (2 - nu)."""
+        return 2.0 * (1.0 - self.poisson) / (2.0 - self.poisson)
+
+
+PROTOCOL_DEFAULTS = dict(
+    gamma_g=0.3,  # viscous drag on translations and rotations [1/tau_c]
+    gamma_n=0.0,  # normal contact dashpot [sqrt(m_min k_n(delta_p))]
+    gamma_t=0.0,  # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
+    barostat_rate=1e-3,  # largest box strain rate |dlnL/dt| [1/tau_c]
+    c_dt=0.15,  # time step dt = c_dt * tau_c
+    phi_init=0.5,  # initial packing fraction
+    tol_p=1e-3,  # |p_measured - p| / p
+    tol_f=1e-6,  # max |F_i|, max |tau_i|/R_i, in units of <f_n>
+    tol_k=1e-10,  # kinetic energy per non-rattler in units of <f_n><delta>
+    max_steps=20_000_000,
+    skin=0.3,  # neighbour-list skin [mean diameters]
+    check_every=500,  # steps between convergence checks
+    final_drag=0.0,  # drag in the final relaxation stage [1/tau_c]; 0 keeps gamma_g
+    final_stage_tol=1e-3,  # force residual [<f_n>] at which the final stage starts
+)
+
+
+@dataclass(frozen=True)
+class ProtocolParams:
+    """Preparation protocol (SPEC 3). See ``PROTOCOL_DEFAULTS`` for meanings and units."""
+
+    gamma_g: float = PROTOCOL_DEFAULTS["gamma_g"]
+    gamma_n: float = PROTOCOL_DEFAULTS["gamma_n"]
+    gamma_t: float = PROTOCOL_DEFAULTS["gamma_t"]
+    barostat_rate: float = PROTOCOL_DEFAULTS["barostat_rate"]
+    c_dt: float = PROTOCOL_DEFAULTS["c_dt"]
+    phi_init: float = PROTOCOL_DEFAULTS["phi_init"]
+    tol_p: float = PROTOCOL_DEFAULTS["tol_p"]
+    tol_f: float = PROTOCOL_DEFAULTS["tol_f"]
+    tol_k: float = PROTOCOL_DEFAULTS["tol_k"]
+    max_steps: int = PROTOCOL_DEFAULTS["max_steps"]
+    skin: float = PROTOCOL_DEFAULTS["skin"]
+    check_every: int = PROTOCOL_DEFAULTS["check_every"]
+    final_drag: float = PROTOCOL_DEFAULTS["final_drag"]
+    final_stage_tol: float = PROTOCOL_DEFAULTS["final_stage_tol"]
+
+    def __post_init__(self):
+        for name in ("gamma_g", "gamma_n", "gamma_t", "final_drag"):
+            v = getattr(self, name)
+            _check(math.isfinite(v) and v >= 0, name, v, "must be finite and >= 0")
+        _check(0 < self.barostat_rate <= 0.1, "barostat_rate", self.barostat_rate, "must be in (0, 0.1]")
+        _check(0 < self.c_dt <= 0.5, "c_dt", self.c_dt, "must be in (0, 0.5]")
+        _check(0.05 <= self.phi_init <= 0.8, "phi_init", self.phi_init, "must be in [0.05, 0.8]")
+        for name in ("tol_p", "tol_f", "tol_k", "final_stage_tol"):
+            v = getattr(self, name)
+            _check(0 < v < 1, name, v, "must be in (0, 1)")
+        _check(self.max_steps >= 1, "max_steps", self.max_steps, "must be >= 1")
+        _check(0.05 <= self.skin <= 1.0, "skin", self.skin, "must be in [0.05, 1]")
+        _check(self.check_every >= 1, "check_every", self.check_every, "must be >= 1")
+
+    def as_attrs(self) -> dict:
+        """The protocol as flat netCDF attributes (prefix-free names)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def delta_scale(p: float, kn0: float = 1.0) -> float:
+    """Typical overlap delta_p at pressure p, from f_n = kn0 sqrt(R_eff) delta^(3/2) with f_n ~ p.
+
+    In 2D with z ~ 4 contacts of length ~ 1 and area ~ 0.95 per disc, the virial gives
+    f_n ~ p per contact; with R_eff = 0.25 this is delta_p = (p / (kn0 * 0.5))^(2/3).
+    """
+    return (p / (kn0 * math.sqrt(R_EFF_TYPICAL))) ** (2.0 / 3.0)
+
+
+def contact_time(p: float, kn0: float = 1.0) -> float:
+    """tau_c = sqrt(m_min / k_n(delta_p)), k_n = 1.5 kn0 sqrt(R_eff delta_p) (SPEC 3)."""
+    m_min = math.pi * R_MIN**2
+    k_n = 1.5 * kn0 * math.sqrt(R_EFF_TYPICAL * delta_scale(p, kn0))
+    return math.sqrt(m_min / k_n)
+
+
+def _check(ok: bool, name: str, value, why: str) -> None:
+    if not ok:
+        raise ValueError(f"parameter {name!r} = {value!r} {why}")
+
+
+__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "delta_scale", "contact_time",
+           "R_MIN", "R_MAX", "asdict"]
