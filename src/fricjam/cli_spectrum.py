@@ -38,7 +38,7 @@ def contact_set_of(ds: xr.Dataset, eps_m: float):
                              float(ds["box_length"]), ds["contact_i"].values,
                              ds["contact_j"].values, ds["f_t"].values, float(a["mu"]),
                              kn0=float(a.get("kn0", 1.0)), kappa=float(a.get("kappa", 2 / 3)),
-                             eps_m=eps_m)
+                             eps_m=eps_m, f_n=ds["f_n"].values)
 
 
 def _carry(ds: xr.Dataset) -> dict:

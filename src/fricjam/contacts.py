@@ -81,14 +81,16 @@ def coulomb_limit(f_t, mu, f_n):
 
 @numba.njit(cache=True)
 def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n, gamma_t, dt,
-                fx, fy, tau):
+                fx, fy, tau, fn_pair):
     """Forces and torques of all pairs; updates the tangential history ft in place.
 
     x, y, vx, vy, w, R : (N,) positions, peculiar velocities, angular velocities, radii.
     L : box side; edot : box strain rate dlnL/dt (affine velocity edot * r enters v_n).
     pi, pj : (P,) candidate pairs (neighbour list); ft : (P,) elastic tangential force history.
     dt : time step of the Mindlin increment (0 evaluates forces without advancing history).
-    fx, fy, tau : (N,) outputs, overwritten.
+    fx, fy, tau : (N,) outputs, overwritten; fn_pair : (P,) output, the elastic f_n of each
+    pair (0 if not in contact): the very value the Coulomb cap used, so f_t and f_n of a
+    stored contact are consistent to the last bit.
     Returns (virial sum_c f_n r, number of contacts). A pair with delta <= 0 loses its history.
     """
     fx[:] = 0.0
@@ -105,6 +107,7 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
         s = R[i] + R[j]
         if r2 >= s * s:
             ft[c] = 0.0
+            fn_pair[c] = 0.0
             continue
         r, nx, ny, delta = geometry(dx, dy, R[i], R[j])
         tx = -ny
@@ -116,6 +119,7 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
         v_t = dvx * tx + dvy * ty - (R[i] * w[i] + R[j] * w[j])
         f_el, _ = coulomb_limit(mindlin_increment(ft[c], kappa * k_n, v_t, dt), mu, f_n)
         ft[c] = f_el
+        fn_pair[c] = f_n
         fn_tot = f_n + dashpot(gamma_n, v_n)
         ft_tot = f_el + dashpot(gamma_t, v_t)
         gx = fn_tot * nx + ft_tot * tx
@@ -217,11 +221,14 @@ def mobilization(f_t, f_n, mu):
     return np.where(f_n > 0, m, 0.0)
 
 
-def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps_m=1e-6):
-    """The :class:`ContactSet` of contacts (ci, cj) with stored elastic f_t.
+def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps_m=1e-6,
+                      f_n=None):
+    """The :class:`ContactSet` of contacts (ci, cj) with stored elastic f_t (and f_n).
 
-    Geometry, f_n and k_n are recomputed from positions so that they are consistent with the
-    stored configuration (SPEC 3's trap: never mix positions and forces of different steps).
+    Geometry and k_n are recomputed from the stored positions. Pass the stored f_n (the value
+    the packer's Coulomb cap used at these positions) so that the mobilization of a contact
+    at the cap is exactly 1; recomputing f_n would differ by rounding, by up to 1e-9 relative
+    for a barely touching contact, and move m off 1 (SPEC 3's consistency trap).
     """
     ci = np.asarray(ci, np.int64)
     cj = np.asarray(cj, np.int64)
@@ -233,7 +240,9 @@ def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps
     s = R[ci] + R[cj]
     delta = s - r
     R_eff = R[ci] * R[cj] / s
-    f_n = kn0 * np.sqrt(R_eff) * np.clip(delta, 0, None) ** 1.5
+    if f_n is None:
+        f_n = kn0 * np.sqrt(R_eff) * np.clip(delta, 0, None) ** 1.5
+    f_n = np.asarray(f_n, float)
     k_n = 1.5 * kn0 * np.sqrt(R_eff * np.clip(delta, 0, None))
     m = mobilization(f_t, f_n, mu)
     n = np.column_stack([dx / r, dy / r]) if r.size else np.zeros((0, 2))

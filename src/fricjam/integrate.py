@@ -66,6 +66,7 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
     L, edot, L_ref = box[0], box[1], box[2]
     R_max = R.max()
     stats = np.zeros(4)
+    fn_pair = np.empty(pi.shape[0])
     p = 0.0
     for step in range(nsteps):
         _half_kick(vx, fx, inv_m, gamma_g, dt)
@@ -82,10 +83,11 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
             npi, npj = build_pairs(x, y, R, L, skin)
             ft = transfer_history(pi, pj, ft, npi, npj, x.shape[0])
             pi, pj = npi, npj
+            fn_pair = np.empty(pi.shape[0])
             ref_x, ref_y, L_ref = x.copy(), y.copy(), L
             stats[2] += 1
         virial, _ = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu,
-                                gamma_n, gamma_t, dt, fx, fy, tau)
+                                gamma_n, gamma_t, dt, fx, fy, tau, fn_pair)
         _closing_kick(vx, fx, inv_m, gamma_g, dt)
         _closing_kick(vy, fy, inv_m, gamma_g, dt)
         _closing_kick(w, tau, inv_I, gamma_g, dt)

@@ -144,19 +144,19 @@ class Preparation:
         z = np.zeros(self.n)
         fx, fy, tau = z.copy(), z.copy(), z.copy()
         ft = self.ft.copy()
+        fn_pair = np.empty(ft.shape[0])
         c = self.contact
         virial, _ = pair_forces(self.x, self.y, z, z, z, self.R, self.L, 0.0, self.pi, self.pj,
-                                ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, 0.0, fx, fy, tau)
+                                ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, 0.0, fx, fy, tau, fn_pair)
         dx = self.x[self.pj] - self.x[self.pi]
         dy = self.y[self.pj] - self.y[self.pi]
         dx -= self.L * np.floor(dx / self.L + 0.5)
         dy -= self.L * np.floor(dy / self.L + 0.5)
         r = np.hypot(dx, dy)
         delta = self.R[self.pi] + self.R[self.pj] - r
-        on = delta > 0
+        on = fn_pair > 0  # the kernel's own contact test (r^2 < (R_i + R_j)^2)
         ci, cj = self.pi[on], self.pj[on]
-        R_eff = self.R[ci] * self.R[cj] / (self.R[ci] + self.R[cj])
-        f_n = c.kn0 * np.sqrt(R_eff) * delta[on] ** 1.5
+        f_n = fn_pair[on]
         rat = find_rattlers(self.n, ci, cj, c.mu)
         keep = ~rat
         back = ~(rat[ci] | rat[cj])

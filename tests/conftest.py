@@ -1,0 +1,25 @@
+"""Shared, seeded fixtures: small finished packings made by the packer itself."""
+import numpy as np
+import pytest
+
+from fricjam.pack import prepare
+from fricjam.params import ContactParams, ProtocolParams
+
+
+@pytest.fixture(scope="session")
+def packings():
+    """Finished packings keyed by (n, mu, p, seed) (cached for the session)."""
+    cache = {}
+
+    def get(n=48, mu=0.3, p=1e-4, seed=1, **kw):
+        key = (n, mu, p, seed, tuple(sorted(kw.items())))
+        if key not in cache:
+            cache[key] = prepare(n, seed, ContactParams(mu=mu), p, ProtocolParams(**kw), progress=None)
+        return cache[key]
+
+    return get
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)

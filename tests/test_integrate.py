@@ -1,0 +1,83 @@
+"""Integrator: momentum conservation (undamped, with friction), energy conservation to the
+integrator's accuracy (undamped, frictionless), second-order convergence in dt."""
+import numpy as np
+
+from fricjam.contacts import hertz_energy
+from fricjam.integrate import run_chunk
+from fricjam.neighbors import build_pairs
+
+KAPPA = 2.0 / 3.0
+
+
+def system(rng, n=40, phi=0.8):
+    """A dense fluid: random discs with overlaps projected away, then random velocities."""
+    from fricjam.pack import remove_overlaps
+
+    R = rng.uniform(0.4, 0.6, n)
+    L = np.sqrt(np.sum(np.pi * R**2) / phi)
+    x, y = rng.uniform(0, L, (2, n))
+    assert remove_overlaps(x, y, R, L, 1e-3, 100000) <= 100000
+    m = np.pi * R**2
+    I = 0.5 * m * R**2
+    return dict(x=x, y=y, R=R, L=L, m=m, I=I, vx=rng.normal(0, 0.02, n),
+                vy=rng.normal(0, 0.02, n), w=rng.normal(0, 0.05, n))
+
+
+def run(s, mu, dt, steps, gamma_g=0.0):
+    x, y, vx, vy, w = (s[k].copy() for k in ("x", "y", "vx", "vy", "w"))
+    n = x.size
+    th, fx, fy, tau = (np.zeros(n) for _ in range(4))
+    pi, pj = build_pairs(x, y, s["R"], s["L"], 0.3)
+    ft = np.zeros(pi.size)
+    box = np.array([s["L"], 0.0, s["L"]])
+    args = (x, y, th, vx, vy, w, fx, fy, tau, s["R"], 1 / s["m"], 1 / s["I"], box)
+    # first call with 0 steps is not allowed to move anything: compute initial forces
+    from fricjam.contacts import pair_forces
+    pair_forces(x, y, vx, vy, w, s["R"], s["L"], 0.0, pi, pj, ft, 1.0, KAPPA, mu, 0.0, 0.0, 0.0,
+                fx, fy, tau, np.zeros(pi.size))
+    pi, pj, ft, rx, ry, stats = run_chunk(steps, *args, (pi, pj), ft, (x.copy(), y.copy()), 1.0,
+                                          KAPPA, mu, 0.0, 0.0, gamma_g, dt, 1e-4, 0.0, 0.3)
+    return x, y, vx, vy, w, box[0], stats
+
+
+def energy(s, x, y, vx, vy, w, L):
+    R = s["R"]
+    i, j = np.triu_indices(x.size, 1)
+    dx = x[j] - x[i]
+    dy = y[j] - y[i]
+    dx -= L * np.floor(dx / L + 0.5)
+    dy -= L * np.floor(dy / L + 0.5)
+    delta = R[i] + R[j] - np.hypot(dx, dy)
+    pot = hertz_energy(delta, R[i] * R[j] / (R[i] + R[j])).sum()
+    return 0.5 * np.sum(s["m"] * (vx**2 + vy**2) + s["I"] * w**2) + pot
+
+
+def test_momentum_conserved_undamped_with_friction(rng):
+    s = system(rng)
+    p0 = np.array([np.sum(s["m"] * s["vx"]), np.sum(s["m"] * s["vy"])])
+    x, y, vx, vy, w, L, stats = run(s, mu=0.5, dt=0.05, steps=4000)
+    p1 = np.array([np.sum(s["m"] * vx), np.sum(s["m"] * vy)])
+    assert stats[2] >= 1  # neighbour list was rebuilt along the way
+    np.testing.assert_allclose(p1, p0, atol=1e-13)
+
+
+def test_energy_conserved_frictionless_second_order(rng):
+    s = system(rng)
+    e0 = energy(s, s["x"], s["y"], s["vx"], s["vy"], s["w"], s["L"])
+    drifts = []
+    for dt in (0.08, 0.04):
+        steps = int(round(160 / dt))
+        out = run(s, mu=0.0, dt=dt, steps=steps)
+        e = energy(s, *out[:6])
+        drifts.append(abs(e - e0) / e0)
+    assert drifts[1] < 1e-4
+    # halving dt reduces the error by about 4 (velocity Verlet is second order)
+    assert 2.0 < drifts[0] / drifts[1] < 8.0
+
+
+def test_drag_dissipates(rng):
+    s = system(rng)
+    kin = lambda vx, vy, w: 0.5 * np.sum(s["m"] * (vx**2 + vy**2) + s["I"] * w**2)
+    k0 = kin(s["vx"], s["vy"], s["w"])
+    out = run(s, mu=0.3, dt=0.05, steps=2000, gamma_g=0.5)
+    assert kin(*out[2:5]) < 1e-4 * k0

@@ -1,0 +1,44 @@
+"""Neighbour list against brute force; history transfer; the Verlet criterion."""
+import numpy as np
+
+from fricjam.neighbors import build_pairs, needs_rebuild, transfer_history
+
+
+def brute(x, y, R, L, skin):
+    out = set()
+    for i in range(x.size):
+        for j in range(i + 1, x.size):
+            dx = x[j] - x[i]
+            dy = y[j] - y[i]
+            dx -= L * np.round(dx / L)
+            dy -= L * np.round(dy / L)
+            if np.hypot(dx, dy) < R[i] + R[j] + skin:
+                out.add((i, j))
+    return out
+
+
+def test_cell_list_equals_brute_force(rng):
+    for n, L in [(300, 16.0), (20, 4.0)]:  # cell list, and the all-pairs fallback
+        x, y = rng.uniform(0, L, (2, n))
+        R = rng.uniform(0.4, 0.6, n)
+        pi, pj = build_pairs(x, y, R, L, 0.3)
+        assert set(zip(pi.tolist(), pj.tolist())) == brute(x, y, R, L, 0.3)
+        key = pi * n + pj
+        assert np.all(np.diff(key) > 0)  # sorted by (i, j), no duplicates
+
+
+def test_history_transfer_by_pair():
+    old_i, old_j = np.array([0, 0, 1, 3]), np.array([1, 4, 2, 5])
+    old_ft = np.array([1.0, 2.0, 3.0, 4.0])
+    new_i, new_j = np.array([0, 1, 2, 3]), np.array([4, 2, 3, 5])
+    ft = transfer_history(old_i, old_j, old_ft, new_i, new_j, 6)
+    np.testing.assert_array_equal(ft, [2.0, 3.0, 0.0, 4.0])
+
+
+def test_verlet_criterion_counts_affine_shrink():
+    x = np.array([1.0, 2.0])
+    y = np.array([1.0, 1.0])
+    assert not needs_rebuild(x, y, x, y, 10.0, 10.0, 0.6, 0.3)
+    assert needs_rebuild(x + 0.16, y, x, y, 10.0, 10.0, 0.6, 0.3)
+    # pure affine compression by 25 %: no non-affine motion but pairs came closer
+    assert needs_rebuild(0.75 * x, 0.75 * y, x, y, 7.5, 10.0, 0.6, 0.3)

@@ -1,0 +1,116 @@
+"""Finished packings, checked from the file alone: pressure, force and torque balance,
+determinism, the file contract, bad input."""
+import os
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fricjam.cli import main
+from fricjam.classify import find_rattlers
+from fricjam.ncio import FileFormatError, open_checked, write_atomic
+from fricjam.pack import PACKING_VARS, prepare, to_dataset
+from fricjam.params import ContactParams, ProtocolParams
+
+
+def balance_from_file(ds):
+    """Pressure and per-particle residuals recomputed from the file's arrays alone."""
+    x, y, R = ds["x"].values, ds["y"].values, ds["radius"].values
+    L = float(ds["box_length"])
+    i, j = ds["contact_i"].values, ds["contact_j"].values
+    dx = x[j] - x[i]
+    dy = y[j] - y[i]
+    dx -= L * np.round(dx / L)
+    dy -= L * np.round(dy / L)
+    r = np.hypot(dx, dy)
+    delta = R[i] + R[j] - r
+    R_eff = R[i] * R[j] / (R[i] + R[j])
+    f_n = np.sqrt(R_eff) * delta**1.5
+    f_t = ds["f_t"].values
+    nx, ny = dx / r, dy / r
+    gx, gy = f_n * nx - f_t * ny, f_n * ny + f_t * nx
+    N = x.size
+    Fx = np.bincount(j, gx, N) - np.bincount(i, gx, N)
+    Fy = np.bincount(j, gy, N) - np.bincount(i, gy, N)
+    T = -np.bincount(i, R[i] * f_t, N) - np.bincount(j, R[j] * f_t, N)
+    p = np.sum(f_n * r) / (2 * L**2)
+    return p, f_n, np.hypot(Fx, Fy), np.abs(T) / R, delta
+
+
+@pytest.mark.parametrize("mu", [0.001, 0.3, 1000.0])
+def test_finished_packing_balanced_from_file(packings, mu, tmp_path):
+    pk = packings(n=48, mu=mu, p=1e-4, seed=2)
+    path = tmp_path / "pk.nc"
+    write_atomic(to_dataset(pk), str(path), kind="packing")
+    ds = open_checked(str(path), "packing", PACKING_VARS)
+    a = ds.attrs
+    assert a["converged"] == 1, a["stop_reason"]
+    p, f_n, F, T, delta = balance_from_file(ds)
+    assert np.all(delta > 0)
+    # recomputed f_n agrees with the stored (kernel) f_n up to the rounding of small overlaps
+    np.testing.assert_allclose(f_n, ds["f_n"].values, rtol=0, atol=1e-9 * f_n.mean())
+    assert abs(p - a["p_target"]) / a["p_target"] <= a["tol_p"]
+    np.testing.assert_allclose(p, a["p_measured"], rtol=1e-10)
+    rat = find_rattlers(ds.sizes["particle"], ds["contact_i"].values, ds["contact_j"].values, mu)
+    back = ~(rat[ds["contact_i"].values] | rat[ds["contact_j"].values])
+    mean_fn = f_n[back].mean()
+    assert F[~rat].max() <= a["tol_f"] * mean_fn * (1 + 1e-6)
+    assert T[~rat].max() <= a["tol_f"] * mean_fn * (1 + 1e-6)
+    # the Coulomb cap holds exactly against the stored f_n (mobilization consistent with positions)
+    assert np.all(np.abs(ds["f_t"].values) <= mu * ds["f_n"].values)
+    for name in ds.variables:
+        assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
+
+
+def test_same_seed_bit_identical():
+    a = prepare(24, 7, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None)
+    b = prepare(24, 7, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None)
+    for k in ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t"):
+        assert np.array_equal(getattr(a, k), getattr(b, k)), k
+    assert a.attrs["steps"] == b.attrs["steps"]
+    c = prepare(24, 8, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None)
+    assert not np.array_equal(a.radius, c.radius)
+
+
+def test_max_steps_flags_unconverged():
+    pk = prepare(24, 1, ContactParams(mu=0.3), 1e-4, ProtocolParams(max_steps=300), progress=None)
+    assert pk.attrs["converged"] == 0 and pk.attrs["stop_reason"] == "max_steps"
+    assert pk.attrs["steps"] == 300
+
+
+def test_cli_pack_writes_contract_file(tmp_path):
+    out = tmp_path / "sub" / "pk.nc"
+    assert main(["pack", "--n", "20", "--mu", "0.5", "--p", "1e-3", "--seed", "3",
+                 "--out", str(out)]) == 0
+    ds = xr.open_dataset(out)
+    for k in ("n_particles", "mu", "p_target", "p_measured", "seed", "converged", "stop_reason",
+              "steps", "wall_time_s", "max_force_residual", "max_torque_residual",
+              "kinetic_energy", "gamma_g", "gamma_n", "gamma_t", "barostat_rate", "c_dt",
+              "tol_p", "tol_f", "tol_k", "max_steps", "phi_init", "poisson",
+              "pressure_convention", "fricjam_version"):
+        assert k in ds.attrs, k
+    assert set(ds.sizes) == {"particle", "contact"}
+    assert [f for f in os.listdir(out.parent) if f.startswith(".tmp")] == []
+
+
+@pytest.mark.parametrize("args,name", [
+    (["--mu", "-1"], "mu"), (["--p", "0"], "'p'"), (["--n", "3"], "'n'"),
+    (["--seed", "-2"], "seed"), (["--tol-f", "2"], "tol_f"), (["--tol-p", "0"], "tol_p"),
+    (["--c-dt", "5"], "c_dt"), (["--out", "/proc/nope/pk.nc"], "output path")])
+def test_cli_bad_input_named(tmp_path, capsys, args, name):
+    base = {"--n": "20", "--mu": "0.5", "--p": "1e-3", "--seed": "1", "--out": str(tmp_path / "x.nc")}
+    for k, v in zip(args[::2], args[1::2]):
+        base[k] = v
+    argv = ["pack"] + [t for kv in base.items() for t in kv]
+    assert main(argv) == 2
+    assert name in capsys.readouterr().err
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_truncated_file_named(tmp_path, packings):
+    path = tmp_path / "pk.nc"
+    write_atomic(to_dataset(packings(n=24, p=1e-3)), str(path), kind="packing")
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.raises(FileFormatError, match="pk.nc"):
+        open_checked(str(path), "packing")
