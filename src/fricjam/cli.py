@@ -20,6 +20,7 @@ PROTOCOL_HELP = {
     "gamma_n": "normal contact dashpot [sqrt(m_min k_n(delta_p))]",
     "gamma_t": "tangential contact dashpot [sqrt(m_min k_n(delta_p))]",
     "barostat_rate": "largest box strain rate |dlnL/dt| [1/tau_c]",
+    "barostat_time": "relaxation time of the pressure near the target [tau_c]",
     "c_dt": "time step factor, dt = c_dt tau_c",
     "phi_init": "initial packing fraction",
     "tol_p": "pressure tolerance |p - p_target| / p_target",

@@ -73,7 +73,8 @@ def hessian(cs: ContactSet, radius, dof_of_particle, k_t) -> sp.csr_matrix:
     local = np.column_stack([3 * ki, 3 * ki + 1, 3 * ki + 2, 3 * kj, 3 * kj + 1, 3 * kj + 2])
     rows = np.repeat(local[:, :, None], 6, axis=2).ravel()
     cols = np.repeat(local[:, None, :], 6, axis=1).ravel()
-    return sp.coo_matrix((block.ravel(), (rows, cols)), shape=(n_dof, n_dof)).tocsr()
+    H = sp.coo_matrix((block.ravel(), (rows, cols)), shape=(n_dof, n_dof)).tocsr()
+    return (0.5 * (H + H.T)).tocsr()  # bitwise symmetric: IEEE addition commutes
 
 
 def dof_masses(radius, keep):

@@ -11,12 +11,18 @@ carrying the tangential history across rebuilds. Per step:
 3. forces at the new positions, the Mindlin increment using the half-step velocities, so the
    stored history is exactly the one of the stored positions (no step lag);
 4. half kick  v <- (v + dt/2 F/m) / (1 + gamma_g dt/2)   (semi-implicit drag)
-5. barostat   edot <- rate * clip((p - p_target) / p_target, -1, 1), p = sum f_n r / (2 L^2).
+5. barostat   edot <- clip(gain * ln(p / p_target), -rate, rate), p = sum f_n r / (2 L^2),
+   with gain = (2/3) delta_p / tau_p: near the target a relative pressure error eps needs a
+   strain of about (2/3) delta_p eps (Hertz, p ~ delta^(3/2)), so the error relaxes on the
+   time tau_p whatever the pressure. The logarithm saturates at the rate cap when p -> 0
+   (the fluid is compressed at the largest rate) and grows only slowly above the target.
 
 Velocities are peculiar (relative to the affine flow edot * r); the drag acts on them, as
 SPEC 2 requires. For isotropic rescaling the affine flow has no tangential component, so it
 enters only the normal dashpot. The barostat is first order and rate-limited: the box strain
-rate never exceeds ``rate`` and falls to zero at the target, which keeps compression gentle.
+rate never exceeds ``rate`` and falls to zero at the target, and its gain is scaled with the
+overlap so that one step never strains the box by more than a small fraction of delta_p
+(a gain fixed in strain rate makes the box oscillate every step at low p).
 
 Units: as in :mod:`fricjam.contacts`; gamma_g and rate in 1/time (already divided by tau_c).
 """
@@ -51,14 +57,14 @@ def _drift(x, v, dt, s, L):
 
 @numba.njit(cache=True)
 def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pairs, ft, ref,
-              kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, skin):
+              kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, gain, skin):
     """Advance up to nsteps steps in place. Returns (pi, pj, ft, ref_x, ref_y, stats).
 
     Per-particle arrays (N,): x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I; fx, fy, tau
     must hold the forces of the current state on entry.
     box : float64 (3,) = [L, edot, L_ref] (L_ref: box side at the last neighbour build).
     pairs : (pi, pj) neighbour list; ft : its tangential history; ref : (ref_x, ref_y).
-    rate = 0 switches the barostat off (fixed box). stats: float64 (4,) =
+    rate = 0 switches the barostat off (fixed box); gain = (2/3) delta_p / tau_p. stats: float64 (4,) =
     [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run].
     """
     pi, pj = pairs
@@ -97,7 +103,8 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
             stats[3] = 1.0
             break
         if rate > 0.0:
-            edot = rate * min(1.0, max(-1.0, (p - p_target) / p_target))
+            err = np.log(p / p_target) if p > 0.0 else -np.inf
+            edot = min(rate, max(-rate, gain * err))
     box[0], box[1], box[2] = L, edot, L_ref
     stats[1] = p
     return pi, pj, ft, ref_x, ref_y, stats

@@ -133,7 +133,8 @@ class Preparation:
             nsteps, self.x, self.y, self.th, self.vx, self.vy, self.w, self.fx, self.fy,
             self.tau, self.R, self.inv_m, self.inv_I, self.box, (self.pi, self.pj), self.ft,
             self.ref, c.kn0, c.kappa, c.mu, self.gamma_n, self.gamma_t, self.gamma_g, self.dt,
-            self.p, pr.barostat_rate / self.tau_c, pr.skin)
+            self.p, pr.barostat_rate / self.tau_c,
+            (2.0 / 3.0) * self.delta_p / (pr.barostat_time * self.tau_c), pr.skin)
         self.ref = (rx, ry)
         self.steps += int(stats[0])
         self.rebuilds += int(stats[2])

@@ -49,7 +49,8 @@ PROTOCOL_DEFAULTS = dict(
     gamma_g=0.3,  # viscous drag on translations and rotations [1/tau_c]
     gamma_n=0.0,  # normal contact dashpot [sqrt(m_min k_n(delta_p))]
     gamma_t=0.0,  # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
-    barostat_rate=1e-3,  # largest box strain rate |dlnL/dt| [1/tau_c]
+    barostat_rate=1e-3,  # largest box strain rate |dlnL/dt| [1/tau_c] (fluid compression)
+    barostat_time=10.0,  # relaxation time tau_p of the pressure near the target [tau_c]
     c_dt=0.15,  # time step dt = c_dt * tau_c
     phi_init=0.5,  # initial packing fraction
     tol_p=1e-3,  # |p_measured - p| / p
@@ -71,6 +72,7 @@ class ProtocolParams:
     gamma_n: float = PROTOCOL_DEFAULTS["gamma_n"]
     gamma_t: float = PROTOCOL_DEFAULTS["gamma_t"]
     barostat_rate: float = PROTOCOL_DEFAULTS["barostat_rate"]
+    barostat_time: float = PROTOCOL_DEFAULTS["barostat_time"]
     c_dt: float = PROTOCOL_DEFAULTS["c_dt"]
     phi_init: float = PROTOCOL_DEFAULTS["phi_init"]
     tol_p: float = PROTOCOL_DEFAULTS["tol_p"]
@@ -87,6 +89,8 @@ class ProtocolParams:
             v = getattr(self, name)
             _check(math.isfinite(v) and v >= 0, name, v, "must be finite and >= 0")
         _check(0 < self.barostat_rate <= 0.1, "barostat_rate", self.barostat_rate, "must be in (0, 0.1]")
+        _check(1.0 <= self.barostat_time <= 1e6, "barostat_time", self.barostat_time,
+               "must be in [1, 1e6]")
         _check(0 < self.c_dt <= 0.5, "c_dt", self.c_dt, "must be in (0, 0.5]")
         _check(0.05 <= self.phi_init <= 0.8, "phi_init", self.phi_init, "must be in [0.05, 0.8]")
         for name in ("tol_p", "tol_f", "tol_k", "final_stage_tol"):

@@ -1,0 +1,101 @@
+"""omega* on synthetic spectra with a known answer, the fit, and hard cases end to end."""
+import numpy as np
+import pytest
+import xarray as xr
+
+from fricjam.cli import main
+from fricjam.dos import histogram_dos, linear_fit, omega_star, omega_star_with_errors, spectrum
+from fricjam.ncio import write_atomic
+from fricjam.pack import to_dataset
+
+
+def debye_then_flat(rng, w0, w_max, n):
+    """Samples of D(w) ~ w / w0 for w < w0, 1 for w0 <= w <= w_max (inverse CDF)."""
+    a = w0 / 2  # area of the Debye part
+    total = a + (w_max - w0)
+    u = rng.uniform(0, total, n)
+    return np.where(u < a, np.sqrt(2 * u * w0), w0 + (u - a))
+
+
+@pytest.mark.parametrize("w0", [0.25, 0.5])
+def test_omega_star_recovers_debye_crossover(rng, w0):
+    w = debye_then_flat(rng, w0, 3.0, 200_000)
+    expected = 0.2 * w0  # D(w*)/D(1) = w*/w0 = 0.2
+    got = omega_star(w, h=0.01)
+    assert abs(got - expected) <= 0.05 * expected
+
+
+def test_omega_star_errors_and_smoothing(rng):
+    seeds = [debye_then_flat(rng, 0.5, 3.0, 20_000) for _ in range(5)]
+    r = omega_star_with_errors(seeds, h=0.01, n_boot=50)
+    assert r["omega_star_low"] <= r["omega_star"] <= r["omega_star_high"]
+    for k in ("omega_star_h_half", "omega_star_h_double"):
+        assert abs(r[k] - 0.1) < 0.02
+
+
+def test_histogram_normalised(rng):
+    edges = np.linspace(0, 3, 61)
+    d = histogram_dos(rng.uniform(0, 3, 1000), edges)
+    assert np.sum(d * np.diff(edges)) == pytest.approx(1.0)
+    assert np.all(histogram_dos(np.zeros(0), edges) == 0)
+
+
+def test_fit_recovers_slope(rng):
+    x = rng.uniform(0, 0.4, 40)
+    y = 1.7 * x + 0.02 + rng.normal(0, 0.01, x.size)
+    f = linear_fit(x, y, n_boot=500)
+    assert f["slope_low"] < 1.7 < f["slope_high"] and abs(f["slope"] - 1.7) < 0.1
+    assert f["r2"] > 0.95
+    assert np.isnan(linear_fit([1.0, 2.0], [1.0, 2.0])["slope"])  # too few points: NaN, no crash
+
+
+def test_negative_eigenvalues_counted_not_rooted():
+    A = np.diag([-1e-3, 0.0, 1e-12, 2.0, 5.0])
+    s = spectrum(A)
+    assert s["n_negative"] == 1 and s["n_zero"] == 2
+    from fricjam.dos import rescaled_frequencies
+    w = rescaled_frequencies(s["omega2"], s["tol"], 1e-6)
+    assert np.all(np.isfinite(w)) and w.size == 2
+
+
+def _run(tmp_path, pk, *extra, treatment="slip"):
+    write_atomic(to_dataset(pk), str(tmp_path / "pk.nc"), kind="packing")
+    rc = main(["dynmat", str(tmp_path / "pk.nc"), "--treatment", treatment,
+               "--out", str(tmp_path / "dm.nc"), *extra])
+    if rc:
+        return rc, None
+    rc = main(["dos", str(tmp_path / "dm.nc"), "--out", str(tmp_path / "md.nc")])
+    return rc, xr.open_dataset(tmp_path / "md.nc")
+
+
+def test_unconverged_refused_unless_allowed(tmp_path, packings):
+    pk = packings(n=24, p=1e-4, max_steps=200)
+    assert pk.attrs["converged"] == 0
+    rc, _ = _run(tmp_path, pk)
+    assert rc == 3 and not (tmp_path / "dm.nc").exists()
+    rc, md = _run(tmp_path, pk, "--allow-unconverged")
+    assert rc == 0 and md.attrs["packing_converged"] == 0
+
+
+def test_tiny_pressure_spectrum(tmp_path, packings):
+    pk = packings(n=24, mu=0.3, p=1e-7, seed=3)
+    assert pk.attrs["converged"] == 1
+    rc, md = _run(tmp_path, pk)
+    assert rc == 0 and md.attrs["n_zero"] >= 2
+    lam = md["omega2"].values
+    assert np.all(np.isfinite(lam)) and lam[-1] > 0
+
+
+def test_all_rattlers_and_single_contact(tmp_path, packings):
+    pk = packings(n=24, p=1e-3)
+    for keep in (0, 1):  # no contact at all, then a single contact: every particle a rattler
+        sub = type(pk)(**{**pk.__dict__})
+        for k in ("contact_i", "contact_j", "delta", "f_n", "f_t"):
+            setattr(sub, k, getattr(pk, k)[:keep])
+        sub.attrs = dict(pk.attrs)
+        write_atomic(to_dataset(sub), str(tmp_path / "pk.nc"), kind="packing")
+        assert main(["classify", str(tmp_path / "pk.nc"), "--out", str(tmp_path / "cl.nc")]) == 0
+        cl = xr.open_dataset(tmp_path / "cl.nc")
+        assert cl.attrs["flag"] == "all_rattlers" and np.isnan(cl.attrs["z"])
+        rc, md = _run(tmp_path, sub)
+        assert rc == 0 and md.sizes.get("mode", 0) == 0
