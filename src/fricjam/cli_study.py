@@ -1,5 +1,76 @@
-"""Subcommands ``dataset`` and ``figure`` (filled in by the workflow issue)."""
+"""Subcommands ``dataset`` (collect the grid into results/dataset.nc) and ``figure``."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from fricjam.ncio import check_writable, open_checked, write_atomic
+
+FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4")
+
+
+def run_dataset(a):
+    from fricjam.dataset import build_dataset
+
+    s = json.loads(a.settings)
+    for key in ("mu", "p", "seeds", "dos_bins", "omega_star_bandwidth"):
+        if key not in s:
+            raise ValueError(f"--settings lacks key {key!r}")
+    b = s["dos_bins"]
+    edges = np.linspace(b["w_min"], b["w_max"], int(b["n"]) + 1)
+    check_writable(a.out)
+    ds = build_dataset(a.classes, a.modes, s["mu"], s["p"], int(s["seeds"]), edges,
+                       float(s["omega_star_bandwidth"]), n_boot=int(s.get("bootstrap", 200)),
+                       config=s)
+    write_atomic(ds, a.out, kind="dataset")
+    return 0
+
+
+def run_figure(a):
+    from fricjam import figures
+
+    outs = a.out
+    for o in outs:
+        check_writable(o)
+    if a.name == "fig2b":
+        figures.fig2b(outs)
+        return 0
+    if a.name == "fig4":
+        if not (a.packing and a.classes and a.modes):
+            raise ValueError("fig4 needs --packing, --classes and --modes")
+        figures.fig4(open_checked(a.packing, "packing"), open_checked(a.classes, "classes"),
+                     open_checked(a.modes, "modes", ("vectors",)), outs)
+        return 0
+    if not a.dataset:
+        raise ValueError(f"{a.name} needs --dataset")
+    ds = open_checked(a.dataset, "dataset")
+    fn = getattr(figures, a.name)
+    if a.name == "fig3c":
+        fn(ds, outs, a.mu)
+    elif a.name == "fig3d":
+        fn(ds, outs, a.mu, a.soft_scale)
+    else:
+        fn(ds, outs)
+    return 0
 
 
 def add_commands(sub):
-    return None
+    p = sub.add_parser("dataset", help="collect classes and modes files into one dataset")
+    p.add_argument("--classes", nargs="*", default=[], help="classes files (all packings)")
+    p.add_argument("--modes", nargs="*", default=[], help="modes files (eigenvalues)")
+    p.add_argument("--settings", required=True,
+                   help="JSON: mu, p, seeds, dos_bins {w_min, w_max, n}, omega_star_bandwidth, bootstrap")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=run_dataset)
+
+    p = sub.add_parser("figure", help="draw one of the paper's figures")
+    p.add_argument("name", choices=FIGURES)
+    p.add_argument("--dataset")
+    p.add_argument("--packing")
+    p.add_argument("--classes")
+    p.add_argument("--modes")
+    p.add_argument("--mu", type=float, default=None, help="mu of fig3c / fig3d")
+    p.add_argument("--soft-scale", dest="soft_scale", type=float, default=0.04)
+    p.add_argument("--out", nargs="+", required=True, help="output files (.pdf, .png)")
+    p.set_defaults(run=run_figure)

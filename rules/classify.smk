@@ -1,0 +1,22 @@
+# Stage 2: rattlers, z, mobilization, n_m, dz of each packing.
+rule classify:
+    input:
+        "results/packings/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+    output:
+        "results/classes/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+    log:
+        "logs/classify/N{N}/mu{mu}/p{p}/seed{seed}.log",
+    benchmark:
+        "benchmarks/snakemake/classify/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+    params:
+        eps_m=config["classify"]["eps_m"],
+        code=code_hash("contacts", "classify", "cli_spectrum"),
+    threads: 1
+    resources:
+        mem_mb=300,
+        runtime=5,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam classify {input} --eps-m {params.eps_m} --allow-unconverged "
+        "--out {output} 2> {log}"

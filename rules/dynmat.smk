@@ -1,0 +1,24 @@
+# Stage 3: the mass-weighted dynamical matrix of a packing for one k_t treatment.
+rule dynmat:
+    input:
+        "results/packings/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+    output:
+        "results/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+    log:
+        "logs/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.log",
+    benchmark:
+        "benchmarks/snakemake/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+    params:
+        eps_m=config["classify"]["eps_m"],
+        soft=config["figures"]["soft_scale"],
+        code=code_hash("contacts", "classify", "dynmat", "cli_spectrum"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=10,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam dynmat {input} --treatment {wildcards.treatment} "
+        "--soft-scale {params.soft} --eps-m {params.eps_m} --allow-unconverged "
+        "--out {output} 2> {log}"

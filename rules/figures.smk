@@ -1,0 +1,81 @@
+# Stage 6: the paper's figures, each from only what it shows (SPEC 7).
+FIG_ARGS = {
+    "fig1": "",
+    "fig2a": "",
+    "fig3a": "",
+    "fig3b": "",
+    "fig3c": f"--mu {config['figures']['fig3c_mu']}",
+    "fig3d": f"--mu {config['figures']['fig3d_mu']} --soft-scale {config['figures']['soft_scale']}",
+}
+FIG4 = config["figures"]["fig4"]
+
+
+rule figure_from_dataset:
+    input:
+        "results/dataset.nc",
+    output:
+        pdf=report("results/figures/{fig}.pdf", caption="../report/{fig}.rst", category="Figures"),
+        png="results/figures/{fig}.png",
+    wildcard_constraints:
+        fig="fig1|fig2a|fig3a|fig3b|fig3c|fig3d",
+    log:
+        "logs/figures/{fig}.log",
+    benchmark:
+        "benchmarks/snakemake/figures/{fig}.tsv"
+    params:
+        extra=lambda wc: FIG_ARGS[wc.fig],
+        code=code_hash("figures", "cli_study"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam figure {wildcards.fig} --dataset {input} {params.extra} "
+        "--out {output.pdf} {output.png} 2> {log}"
+
+
+rule figure_sketch:
+    output:
+        pdf=report("results/figures/fig2b.pdf", caption="../report/fig2b.rst", category="Figures"),
+        png="results/figures/fig2b.png",
+    log:
+        "logs/figures/fig2b.log",
+    benchmark:
+        "benchmarks/snakemake/figures/fig2b.tsv"
+    params:
+        code=code_hash("figures", "cli_study"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam figure fig2b --out {output.pdf} {output.png} 2> {log}"
+
+
+rule figure_mode:
+    input:
+        packing=point("packings", fnum(FIG4["mu"]), P_MIN, FIG4["seed"]),
+        classes=point("classes", fnum(FIG4["mu"]), P_MIN, FIG4["seed"]),
+        modes=point("vectors", fnum(FIG4["mu"]), P_MIN, FIG4["seed"], "slip"),
+    output:
+        pdf=report("results/figures/fig4.pdf", caption="../report/fig4.rst", category="Figures"),
+        png="results/figures/fig4.png",
+    log:
+        "logs/figures/fig4.log",
+    benchmark:
+        "benchmarks/snakemake/figures/fig4.tsv"
+    params:
+        code=code_hash("figures", "cli_study"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam figure fig4 --packing {input.packing} --classes {input.classes} "
+        "--modes {input.modes} --out {output.pdf} {output.png} 2> {log}"

@@ -1,0 +1,20 @@
+# Stage 1: one static packing per (mu, p, seed).
+rule pack:
+    output:
+        "results/packings/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+    log:
+        "logs/pack/N{N}/mu{mu}/p{p}/seed{seed}.log",
+    benchmark:
+        "benchmarks/snakemake/pack/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+    params:
+        protocol=protocol_args(),
+        code=code_hash("params", "contacts", "neighbors", "integrate", "pack", "classify"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=240,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam pack --n {wildcards.N} --mu {wildcards.mu} --p {wildcards.p} "
+        "--seed {wildcards.seed} {params.protocol} --out {output} 2> {log}"

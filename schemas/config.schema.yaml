@@ -1,0 +1,79 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: fricjam study configuration
+type: object
+additionalProperties: false
+required: [N, mu, p, seeds, contact, protocol, classify, dos, figures]
+properties:
+  N: {type: integer, minimum: 4, description: discs per packing}
+  mu:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, minimum: 0}
+  p:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0}
+  seeds: {type: integer, minimum: 1}
+  contact:
+    type: object
+    additionalProperties: false
+    properties:
+      poisson: {type: number, minimum: 0, maximum: 0.5}
+  protocol:
+    type: object
+    additionalProperties: false
+    properties:
+      gamma_g: {type: number, minimum: 0}
+      gamma_n: {type: number, minimum: 0}
+      gamma_t: {type: number, minimum: 0}
+      barostat_rate: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+      barostat_time: {type: number, minimum: 1}
+      c_dt: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+      phi_init: {type: number, minimum: 0.05, maximum: 0.8}
+      tol_p: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      tol_f: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      tol_k: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      max_steps: {type: integer, minimum: 1}
+      skin: {type: number, minimum: 0.05, maximum: 1}
+      check_every: {type: integer, minimum: 1}
+      final_drag: {type: number, minimum: 0}
+      final_stage_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  classify:
+    type: object
+    additionalProperties: false
+    properties:
+      eps_m: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+  dos:
+    type: object
+    additionalProperties: false
+    required: [zero_tol, bins, omega_star_bandwidth, bootstrap]
+    properties:
+      zero_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.001}
+      bins:
+        type: object
+        additionalProperties: false
+        required: [w_min, w_max, n]
+        properties:
+          w_min: {type: number, minimum: 0}
+          w_max: {type: number, exclusiveMinimum: 0}
+          n: {type: integer, minimum: 2}
+      omega_star_bandwidth: {type: number, exclusiveMinimum: 0}
+      bootstrap: {type: integer, minimum: 0}
+  figures:
+    type: object
+    additionalProperties: false
+    required: [fig3c_mu, fig3d_mu, soft_scale, fig4]
+    properties:
+      fig3c_mu: {type: number, minimum: 0}
+      fig3d_mu: {type: number, minimum: 0}
+      soft_scale: {type: number, exclusiveMinimum: 0}
+      fig4:
+        type: object
+        additionalProperties: false
+        required: [mu, seed, vectors]
+        properties:
+          mu: {type: number, minimum: 0}
+          seed: {type: integer, minimum: 0}
+          vectors: {type: integer, minimum: 1}

@@ -1,0 +1,225 @@
+"""The paper's figures ("scenes"), each drawn from exactly the data it needs (SPEC 7).
+
+Contract
+--------
+Every ``figN(...)`` draws one figure with matplotlib (Agg), saves it to each path in
+``outs`` (PDF and PNG), and returns the data it plotted as a dict, so that tests check the
+data behind the figure rather than pixels. Unconverged packings are never plotted; their
+number is printed in the figure's note. Inputs are the study dataset (``results/dataset.nc``)
+or, for fig4, one packing with its classes and its lowest eigenvectors.
+"""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
+
+MARKERS = "osD^v<>ph*"
+
+
+def _save(fig, outs):
+    for o in outs:
+        fig.savefig(o, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
+def _note(ax, ds):
+    n = int(ds.attrs.get("n_unconverged", 0))
+    ax.text(0.99, 0.01, f"{n} unconverged packing(s) left out", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=7, color="0.4")
+
+
+def _p_colours(ds):
+    cmap = plt.get_cmap("viridis")
+    n = ds.sizes["p"]
+    return [cmap(k / max(1, n - 1)) for k in range(n)]
+
+
+def fig1(ds, outs):
+    """z against n_m for every converged packing; marker = mu, colour = p; line n_m = z - 3."""
+    fig, ax = plt.subplots(figsize=(4.2, 3.6))
+    cols = _p_colours(ds)
+    pts = []
+    for i, mu in enumerate(ds["mu"].values):
+        for j, p in enumerate(ds["p"].values):
+            ok = ds["converged"].values[i, j] == 1
+            z, nm = ds["z"].values[i, j][ok], ds["n_m"].values[i, j][ok]
+            ax.scatter(z, nm, marker=MARKERS[i % len(MARKERS)], color=cols[j], s=14,
+                       label=f"$\\mu={mu:g}$" if j == 0 else None, edgecolor="k", linewidth=0.2)
+            pts += list(zip(z, nm))
+    ax.plot([3, 4], [0, 1], "k-", lw=1.2, label="$n_m = z - 3$")
+    for j, p in enumerate(ds["p"].values):
+        ax.plot([], [], "s", color=cols[j], label=f"$p={p:.3g}$")
+    ax.set_xlabel("contact number $z$")
+    ax.set_ylabel("fully mobilized contacts $n_m$")
+    ax.legend(fontsize=6, ncol=2, loc="upper left")
+    _note(ax, ds)
+    _save(fig, outs)
+    pts = np.array(pts).reshape(-1, 2)
+    return dict(z=pts[:, 0], n_m=pts[:, 1], line=np.array([[3, 0], [4, 1]]))
+
+
+def fig2a(ds, outs):
+    """w* (slip) against mean dz per (mu, p), with the linear fit and its 95 % band."""
+    t = list(ds["treatment"].values).index("slip")
+    x = ds["dz_mean"].values.ravel()
+    xe = ds["dz_std"].values.ravel()
+    y = ds["omega_star"].values[t].ravel()
+    lo, hi = ds["omega_star_low"].values[t].ravel(), ds["omega_star_high"].values[t].ravel()
+    ok = np.isfinite(x) & np.isfinite(y)
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    yerr = np.vstack([np.clip(y - lo, 0, None), np.clip(hi - y, 0, None)])
+    yerr = np.where(np.isfinite(yerr), yerr, 0)
+    ax.errorbar(x[ok], y[ok], xerr=xe[ok], yerr=yerr[:, ok], fmt="o", ms=4, capsize=2,
+                label="packings (mean over seeds)")
+    a, b = float(ds["fit_slope"]), float(ds["fit_intercept"])
+    xx = np.linspace(0, np.nanmax(x[ok]) * 1.05 if ok.any() else 1, 50)
+    if np.isfinite(a):
+        ax.plot(xx, a * xx + b, "k-", label=f"fit $a={a:.2f}$, $b={b:.3f}$, $R^2={float(ds['fit_r2']):.2f}$")
+        lines = [float(ds[f"fit_slope_{s}"]) * xx + float(ds[f"fit_intercept_{s}"]) for s in ("low", "high")]
+        ax.fill_between(xx, np.minimum(*lines), np.maximum(*lines), color="0.8", alpha=0.6,
+                        label="95 % bootstrap band")
+    ax.set_xlabel("$z - 3 - n_m$")
+    ax.set_ylabel(r"$\tilde\omega^* = \omega^*/p^{1/6}$")
+    ax.legend(fontsize=6)
+    _note(ax, ds)
+    _save(fig, outs)
+    return dict(dz=x[ok], omega_star=y[ok], slope=a, intercept=b)
+
+
+def fig2b(outs):
+    """Contact geometry: displacements, rotations and the tangential displacement dt."""
+    fig, ax = plt.subplots(figsize=(3.4, 3.0))
+    Ri, Rj = 1.0, 0.8
+    ci, cj = np.array([0.0, 0.0]), np.array([Ri + Rj, 0.0])
+    ax.add_patch(Circle(ci, Ri, fill=False, lw=1.2))
+    ax.add_patch(Circle(cj, Rj, fill=False, lw=1.2))
+    du = np.array([0.15, 0.45])
+    ax.add_patch(Circle(cj + du, Rj, fill=False, lw=1, ls="--", color="C0"))
+    arrow = dict(arrowstyle="->", mutation_scale=10)
+    ax.add_patch(FancyArrowPatch(cj, cj + du, color="C0", **arrow))
+    ax.text(*(cj + du / 2 + [0.05, 0]), r"$\delta\vec r$", color="C0")
+    ax.add_patch(FancyArrowPatch(ci, ci + [0.9, 0], color="k", **arrow))
+    ax.text(0.35, -0.18, r"$\hat n$")
+    ax.add_patch(FancyArrowPatch([Ri, 0], [Ri, 0.6], color="k", **arrow))
+    ax.text(Ri + 0.05, 0.45, r"$\hat t$")
+    ax.annotate("", xy=(cj[0] + 0.35, cj[1] + 0.3), xytext=(cj[0] + 0.45, cj[1] - 0.1),
+                arrowprops=dict(arrowstyle="->", connectionstyle="arc3,rad=0.5", color="C3"))
+    ax.text(cj[0] + 0.5, cj[1] + 0.05, r"$\delta\alpha_j$", color="C3")
+    ax.text(Ri - 0.1, -0.75, r"$\delta t = \delta\vec r\cdot\hat t - (R_i\delta\alpha_i + R_j\delta\alpha_j)$",
+            fontsize=7, ha="center")
+    ax.text(0, 0, "$i$ (fixed)", ha="center", fontsize=8)
+    ax.set_xlim(-1.2, 3.0)
+    ax.set_ylim(-1.2, 1.6)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    _save(fig, outs)
+    return dict()
+
+
+def _dos_panel(ds, outs, treatment, sel_mu=None, sel_p=None, title=""):
+    t = list(ds["treatment"].values).index(treatment)
+    w = ds["w"].values
+    edges = ds["w_edges"].values
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    curves = {}
+    mus = ds["mu"].values if sel_mu is None else [sel_mu]
+    ps = ds["p"].values if sel_p is None else [sel_p]
+    cmap = plt.get_cmap("plasma")
+    k = 0
+    for mu in mus:
+        for p in ps:
+            i = int(np.argmin(np.abs(ds["mu"].values - mu)))
+            j = int(np.argmin(np.abs(ds["p"].values - p)))
+            d = ds["dos"].values[t, i, j]
+            if not np.isfinite(d).all():
+                continue
+            lab = f"$\\mu={mu:g}$" if sel_mu is None else f"$p={p:.3g}$"
+            n = len(mus) * len(ps)
+            ax.plot(w, d, "-", color=cmap(k / max(1, n - 1) * 0.9), lw=1, label=lab)
+            curves[(float(mu), float(p))] = (d, float(np.sum(d * np.diff(edges))))
+            k += 1
+    ax.set_xlabel(r"$\tilde\omega = \omega / p^{1/6}$")
+    ax.set_ylabel(r"$D(\tilde\omega)$")
+    ax.set_title(title, fontsize=8)
+    ax.legend(fontsize=6)
+    _note(ax, ds)
+    _save(fig, outs)
+    return dict(curves=curves, w=w, treatment=treatment)
+
+
+def fig3a(ds, outs):
+    p0 = float(ds["p"].min())
+    return _dos_panel(ds, outs, "slip", sel_p=p0, title=f"slip, $p={p0:.3g}$")
+
+
+def fig3b(ds, outs):
+    p0 = float(ds["p"].min())
+    return _dos_panel(ds, outs, "elastic", sel_p=p0, title=f"elastic (all $k_t$), $p={p0:.3g}$")
+
+
+def fig3c(ds, outs, mu):
+    return _dos_panel(ds, outs, "slip", sel_mu=mu, title=f"slip, $\\mu={mu:g}$")
+
+
+def fig3d(ds, outs, mu, s):
+    return _dos_panel(ds, outs, "soft", sel_mu=mu,
+                      title=f"soft $k_t^{{1/2}} = {s:g}\\,k_n^{{1/2}}$, $\\mu={mu:g}$")
+
+
+def fig4(packing, classes, modes, outs, amplitude=None, mode=0):
+    """(a) contact network, mobilized contacts red; (b) discs displaced along a low mode,
+    lines from centres to the former contact points carried along by the rotations."""
+    x, y, R = packing["x"].values, packing["y"].values, packing["radius"].values
+    L = float(packing["box_length"])
+    ci, cj = packing["contact_i"].values, packing["contact_j"].values
+    mob = classes["fully_mobilized"].values.astype(bool)
+    back = classes["backbone"].values.astype(bool)
+    vec = modes["vectors"].values[:, mode] / np.sqrt(modes["dof_mass"].values)
+    dofp = modes["dof_particle"].values
+    u = np.zeros((x.size, 3))
+    u[dofp[0::3], 0], u[dofp[1::3], 1], u[dofp[2::3], 2] = vec[0::3], vec[1::3], vec[2::3]
+    if amplitude is None:
+        amplitude = 0.3 / max(np.abs(u[:, :2]).max(), 1e-300)
+    u *= amplitude
+    dx = x[cj] - x[ci]
+    dy = y[cj] - y[ci]
+    dx -= L * np.round(dx / L)
+    dy -= L * np.round(dy / L)
+    r = np.hypot(dx, dy)
+    nx, ny = dx / r, dy / r
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4))
+    segs_a, segs_b, col = [], [], []
+    for k in np.flatnonzero(back):
+        i, j = ci[k], cj[k]
+        pc = np.array([x[i] + R[i] * nx[k], y[i] + R[i] * ny[k]])
+        segs_a.append([[x[i], y[i]], [x[i] + dx[k], y[i] + dy[k]]])
+        col.append("r" if mob[k] else "k")
+        for a, sgn in ((i, 1.0), (j, -1.0)):
+            ca = np.array([x[i], y[i]]) if a == i else np.array([x[i] + dx[k], y[i] + dy[k]])
+            rel = pc - ca
+            th = u[a, 2]
+            rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]]) @ rel
+            segs_b.append([ca + u[a, :2], ca + u[a, :2] + rot])
+    axes[0].add_collection(LineCollection(segs_a, colors=col, linewidths=0.8))
+    axes[1].add_collection(LineCollection(segs_b, colors="k", linewidths=0.6))
+    for ax, shift in ((axes[0], np.zeros((x.size, 2))), (axes[1], u[:, :2])):
+        for k in range(x.size):
+            ax.add_patch(Circle((x[k] + shift[k, 0], y[k] + shift[k, 1]), R[k], fill=False,
+                                lw=0.4, color="0.5"))
+        ax.set_xlim(-0.7, L + 0.7)
+        ax.set_ylim(-0.7, L + 0.7)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    a = packing.attrs
+    axes[0].set_title(f"(a) contacts, mobilized in red; $\\mu={a['mu']:g}$, $p={a['p_target']:.3g}$", fontsize=8)
+    w = np.sqrt(max(float(modes["vector_omega2"].values[mode]), 0)) / a["p_target"] ** (1 / 6)
+    axes[1].set_title(f"(b) displaced along mode {mode} ($\\tilde\\omega={w:.3f}$)", fontsize=8)
+    _save(fig, outs)
+    return dict(n_contacts=int(back.sum()), n_mobilized=int((mob & back).sum()), w=w,
+                amplitude=amplitude)

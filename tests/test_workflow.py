@@ -1,0 +1,140 @@
+"""End-to-end runs of the Snakefile on tests/config.tiny.yaml, in a copy of the repository:
+the full DAG, the dataset's contents and the data behind the figures, partial reruns,
+code-change invalidation, config validation."""
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.workflow
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def smk(cwd, *args, check=True):
+    r = subprocess.run(SNAKEMAKE + ["--configfile", "tests/config.tiny.yaml", *args], cwd=cwd,
+                       capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise AssertionError(r.stdout[-3000:] + r.stderr[-3000:])
+    return r
+
+
+def planned(cwd, *args):
+    """{rule: count} of a dry run."""
+    out = smk(cwd, "-n", *args).stdout
+    if "Nothing to be done" in out:
+        return {}
+    block = out.split("Job stats:")[1].split("\n\n")[0]
+    rows = [l.split() for l in block.splitlines()[3:] if l.strip()]
+    return {r[0]: int(r[1]) for r in rows if r[0] != "total"}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    d = tmp_path_factory.mktemp("study")
+    for name in ("Snakefile", "config.yaml", "rules", "schemas", "envs", "profiles", "report",
+                 "src", "tests"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, d / name)
+    smk(d, "-j2")
+    return d
+
+
+def test_dataset_and_figures(study):
+    ds = xr.open_dataset(study / "results" / "dataset.nc")
+    assert set(ds["z"].dims) == {"mu", "p", "seed"}
+    assert ds.sizes["mu"] == 2 and ds.sizes["p"] == 2 and ds.sizes["seed"] == 2
+    for v in ds.data_vars:
+        assert "units" in ds[v].attrs and "long_name" in ds[v].attrs, v
+    assert "fricjam_version" in ds.attrs and "config" in ds.attrs
+    ok = ds["converged"].values == 1
+    assert ok.sum() + ds.attrs["n_unconverged"] == ok.size
+    # fig1's points lie on or right of the line n_m = z - 3 (dz >= 0 up to tolerance)
+    assert np.all(ds["dz"].values[ok] >= -1e-9)
+    # DOS curves normalised; computed only where a figure needs them
+    edges = ds["w_edges"].values
+    t = {k: i for i, k in enumerate(ds["treatment"].values)}
+    slip = ds["dos"].values[t["slip"]]
+    np.testing.assert_allclose(np.sum(slip * np.diff(edges), axis=-1), 1.0, rtol=1e-12)
+    assert np.isnan(ds["dos"].values[t["frictionless"]]).all()
+    el = ds["dos"].values[t["elastic"]]
+    pmin = int(np.argmin(ds["p"].values))
+    assert np.isfinite(el[:, pmin]).all() and np.isnan(np.delete(el, pmin, axis=1)).all()
+    for f in ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4"):
+        for ext in ("pdf", "png"):
+            assert (study / "results" / "figures" / f"{f}.{ext}").stat().st_size > 1000
+    with open(study / "results" / "dataset.nc", "rb"):
+        import netCDF4
+
+        netCDF4.Dataset(study / "results" / "dataset.nc").close()
+
+
+def test_fig2a_fit_through_its_points(study, tmp_path):
+    from fricjam import figures
+    from fricjam.dos import linear_fit
+
+    ds = xr.open_dataset(study / "results" / "dataset.nc")
+    d = figures.fig2a(ds, [str(tmp_path / "f.png")])
+    f = linear_fit(d["dz"], d["omega_star"])
+    assert f["slope"] == pytest.approx(d["slope"]) and f["intercept"] == pytest.approx(d["intercept"])
+
+
+def test_nothing_to_do_after_full_run(study):
+    assert planned(study) == {}
+
+
+def test_forcerun_one_packing_reruns_only_its_chain(study):
+    jobs = planned(study, "--forcerun", "results/packings/N24/mu0.3/p0.001/seed1.nc")
+    assert jobs == {"pack": 1, "classify": 1, "dynmat": 1, "dos": 1, "dataset": 1,
+                    "figure_from_dataset": 6, "all": 1}
+
+
+def test_added_seed_runs_only_new_points(study):
+    jobs = planned(study, "--config", "seeds=3")
+    assert jobs["pack"] == 4 and jobs["classify"] == 4  # 2 mu x 2 p, one new seed
+
+
+def test_contact_law_edit_reruns_packings_figure_edit_only_figures(study):
+    src = study / "src" / "fricjam"
+    for module, expect_pack in (("contacts.py", True), ("figures.py", False)):
+        original = (src / module).read_text()
+        try:
+            (src / module).write_text(original + "\n# edited\n")
+            jobs = planned(study)
+            assert ("pack" in jobs) == expect_pack, (module, jobs)
+            if not expect_pack:
+                assert set(jobs) == {"figure_from_dataset", "figure_sketch", "figure_mode", "all"}
+        finally:
+            (src / module).write_text(original)
+
+
+@pytest.mark.parametrize("override,key", [
+    ("p: [-1.0e-4]", "p"), ("mu: []", "mu"), ("N: many", "N"), ("bogus: 1", "bogus"),
+    ("figures: {fig3c_mu: 0.5, fig3d_mu: 0.001, soft_scale: 0.04, fig4: {mu: 0.001, seed: 0, vectors: 2}}",
+     "fig3c_mu")])
+def test_bad_config_stops_before_any_job(study, override, key):
+    (study / "bad.yaml").write_text(override + "\n")
+    r = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "tests/config.tiny.yaml", "bad.yaml"],
+                       cwd=study, capture_output=True, text=True)
+    assert r.returncode != 0
+    assert re.search(rf"\b{key}\b", r.stdout + r.stderr), r.stdout[-1500:] + r.stderr[-1500:]
+
+
+def test_truncated_packing_named(study, tmp_path):
+    bad = tmp_path / "seed0.nc"
+    data = (study / "results/packings/N24/mu0.3/p0.001/seed0.nc").read_bytes()
+    bad.write_bytes(data[: len(data) // 3])
+    r = subprocess.run([sys.executable, "-m", "fricjam", "classify", str(bad), "--out",
+                        str(tmp_path / "c.nc")], capture_output=True, text=True)
+    assert r.returncode == 2 and "seed0.nc" in r.stderr and not (tmp_path / "c.nc").exists()
+
+
+def test_lint_clean(study):
+    r = subprocess.run(SNAKEMAKE + ["--lint"], cwd=study, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
