@@ -135,17 +135,22 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
     return virial, n_contacts
 
 
+def separations(x, y, i, j, L):
+    """Minimum-image separations r_ij = r_j - r_i of index pairs (NumPy): (dx, dy, |r_ij|)."""
+    dx = x[j] - x[i]
+    dy = y[j] - y[i]
+    dx -= L * np.floor(dx / L + 0.5)
+    dy -= L * np.floor(dy / L + 0.5)
+    return dx, dy, np.hypot(dx, dy)
+
+
 def pair_forces_numpy(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n, gamma_t,
                       dt):
     """Plain NumPy evaluation of :func:`pair_forces` (reference for tests).
 
     Returns (fx, fy, tau, ft_new, virial, n_contacts); inputs are not modified.
     """
-    dx = x[pj] - x[pi]
-    dy = y[pj] - y[pi]
-    dx -= L * np.floor(dx / L + 0.5)
-    dy -= L * np.floor(dy / L + 0.5)
-    r = np.hypot(dx, dy)
+    dx, dy, r = separations(x, y, pi, pj, L)
     s = R[pi] + R[pj]
     on = r < s
     delta = np.where(on, s - r, 0.0)
@@ -232,11 +237,7 @@ def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps
     """
     ci = np.asarray(ci, np.int64)
     cj = np.asarray(cj, np.int64)
-    dx = x[cj] - x[ci]
-    dy = y[cj] - y[ci]
-    dx -= L * np.floor(dx / L + 0.5)
-    dy -= L * np.floor(dy / L + 0.5)
-    r = np.hypot(dx, dy)
+    dx, dy, r = separations(x, y, ci, cj, L)
     s = R[ci] + R[cj]
     delta = s - r
     R_eff = R[ci] * R[cj] / s

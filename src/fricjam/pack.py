@@ -36,7 +36,7 @@ import numpy as np
 import xarray as xr
 
 from fricjam.classify import find_rattlers
-from fricjam.contacts import pair_forces
+from fricjam.contacts import pair_forces, separations
 from fricjam.integrate import run_chunk
 from fricjam.ncio import var
 from fricjam.neighbors import build_pairs
@@ -149,11 +149,7 @@ class Preparation:
         c = self.contact
         virial, _ = pair_forces(self.x, self.y, z, z, z, self.R, self.L, 0.0, self.pi, self.pj,
                                 ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, 0.0, fx, fy, tau, fn_pair)
-        dx = self.x[self.pj] - self.x[self.pi]
-        dy = self.y[self.pj] - self.y[self.pi]
-        dx -= self.L * np.floor(dx / self.L + 0.5)
-        dy -= self.L * np.floor(dy / self.L + 0.5)
-        r = np.hypot(dx, dy)
+        _, _, r = separations(self.x, self.y, self.pi, self.pj, self.L)
         delta = self.R[self.pi] + self.R[self.pj] - r
         on = fn_pair > 0  # the kernel's own contact test (r^2 < (R_i + R_j)^2)
         ci, cj = self.pi[on], self.pj[on]
