@@ -33,6 +33,17 @@ def test_omega_star_errors_and_smoothing(rng):
         assert abs(r[k] - 0.1) < 0.02
 
 
+def test_binned_smoothing_matches_direct_kde(rng):
+    from fricjam.dos import _grid, smoothed_dos
+
+    w = rng.uniform(0, 2.5, 2000)
+    grid = _grid()
+    h = 0.05
+    direct = (np.exp(-0.5 * ((grid[:, None] - w) / h) ** 2)
+              + np.exp(-0.5 * ((grid[:, None] + w) / h) ** 2)).sum(1) / (w.size * h * np.sqrt(2 * np.pi))
+    np.testing.assert_allclose(smoothed_dos(w, grid, h), direct, rtol=0, atol=1e-3 * direct.max())
+
+
 def test_histogram_normalised(rng):
     edges = np.linspace(0, 3, 61)
     d = histogram_dos(rng.uniform(0, 3, 1000), edges)
@@ -99,3 +110,18 @@ def test_all_rattlers_and_single_contact(tmp_path, packings):
         assert cl.attrs["flag"] == "all_rattlers" and np.isnan(cl.attrs["z"])
         rc, md = _run(tmp_path, sub)
         assert rc == 0 and md.sizes.get("mode", 0) == 0
+
+
+def test_bootstrap_shortcut_equals_recomputation(rng):
+    """The count-weighted per-seed curves give exactly the w* of the pooled resample."""
+    from fricjam.dos import _grid, crossing, smoothed_dos
+
+    seeds = [debye_then_flat(rng, 0.4, 3.0, n) for n in (3000, 5000, 4000)]
+    grid = _grid()
+    counts = np.array([2, 0, 1])
+    pooled = np.concatenate([seeds[0], seeds[0], seeds[2]])
+    direct = crossing(grid, smoothed_dos(pooled, grid, 0.02))
+    n = np.array([s.size for s in seeds], float)
+    curves = np.array([smoothed_dos(s, grid, 0.02) * k for s, k in zip(seeds, n)])
+    via = crossing(grid, (counts / (counts @ n)) @ curves)
+    assert via == pytest.approx(direct, rel=1e-10)

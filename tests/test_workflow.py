@@ -138,3 +138,52 @@ def test_truncated_packing_named(study, tmp_path):
 def test_lint_clean(study):
     r = subprocess.run(SNAKEMAKE + ["--lint"], cwd=study, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+
+
+def test_sigkill_midway_then_resume(tmp_path):
+    """Kill the whole run (SIGKILL to its process group) once some packings exist; a restart
+    completes the study, keeps every finished packing untouched, leaves no partial file."""
+    import signal
+    import time
+
+    d = tmp_path / "killed"
+    d.mkdir()
+    for name in ("Snakefile", "config.yaml", "rules", "schemas", "envs", "profiles", "report",
+                 "src", "tests"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, d / name)
+    proc = subprocess.Popen(SNAKEMAKE + ["-j2", "--configfile", "tests/config.tiny.yaml"], cwd=d,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    packs = d / "results" / "packings"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(packs.rglob("seed*.nc"))) < 3:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    before = {p: p.stat().st_mtime_ns for p in packs.rglob("seed*.nc")}
+    assert 3 <= len(before) < 8, "the kill should land in the middle of the packing stage"
+    # Snakemake marks a job's outputs incomplete until it records the job as finished; a file
+    # renamed into place by a job killed before that record is (correctly) recomputed
+    from base64 import urlsafe_b64decode
+
+    marks = d / ".snakemake" / "incomplete"
+    in_flight = {d / urlsafe_b64decode(m.name).decode() for m in marks.iterdir() if m.is_file()
+                 and m.name != "migration_underway"} if marks.exists() else set()
+    arrays = {p: xr.open_dataset(p)["x"].values.copy() for p in before}
+    # a killed Snakemake leaves its lock: the user's recovery is --unlock, then the same command
+    subprocess.run(SNAKEMAKE + ["--unlock", "--configfile", "tests/config.tiny.yaml"], cwd=d,
+                   check=True, capture_output=True)
+    r = subprocess.run(SNAKEMAKE + ["-j2", "--configfile", "tests/config.tiny.yaml"], cwd=d,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    finished = [p for p in before if p not in in_flight]
+    assert finished, "no packing was recorded finished before the kill"
+    for p in finished:
+        assert p.stat().st_mtime_ns == before[p], f"{p} was finished but redone"
+    for p in before:  # redone or not, the content is the same (the packer is deterministic)
+        np.testing.assert_array_equal(xr.open_dataset(p)["x"].values, arrays[p])
+    assert (d / "results" / "dataset.nc").exists()
+    assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"
+    for p in (d / "results").rglob("*.nc"):
+        xr.open_dataset(p).close()  # every file complete and readable

@@ -12,8 +12,9 @@ Contract
 * :func:`histogram_dos`: pooled w on a shared bin grid, normalised to unit area.
 * :func:`smoothed_dos` / :func:`omega_star`: the integrated DOS C(w) is smoothed by a
   Gaussian of width h (bandwidth, config), whose derivative is the interpolated D_s(w)
-  (a kernel density estimate, reflected at w = 0 where the DOS ends); w* is the smallest w
-  with D_s(w) / D_s(1) >= 0.2 (linear interpolation on a fine grid).
+  (a kernel density estimate, reflected at w = 0 where the DOS ends, evaluated by binning on
+  a grid of spacing 0.001 and convolving); w* is the smallest w with D_s(w) / D_s(1) >= 0.2
+  (linear interpolation on that grid).
 * :func:`omega_star_with_errors`: w* with a bootstrap over seeds (95 % percentile interval)
   and w* at h/2 and 2h.
 * :func:`linear_fit`: w* = a dz + b by least squares, R^2, bootstrap 95 % intervals.
@@ -73,22 +74,33 @@ def histogram_dos(w, edges):
 
 
 def smoothed_dos(w, grid, h: float):
-    """D_s on grid: derivative of the Gaussian-smoothed integrated DOS, reflected at w = 0."""
+    """D_s on a uniform grid starting at 0: derivative of the Gaussian-smoothed integrated DOS.
+
+    The samples w are binned on the grid (spacing dw, far below h: 0.001 against h >= 0.005
+    in practice), mirrored at w = 0 (the DOS ends there) and convolved with the Gaussian of
+    width h sampled at dw; this is the kernel density estimate up to O(dw^2 / h^2), costs
+    O(n + G), and is linear in the samples (so seed resamples are weighted sums).
+    """
     w = np.asarray(w, float)
+    grid = np.asarray(grid, float)
     if w.size == 0:
         return np.zeros_like(grid)
-    out = np.zeros_like(grid, dtype=float)
-    for chunk in np.array_split(w, max(1, w.size // 4096)):
-        u = (grid[:, None] - chunk[None, :]) / h
-        v = (grid[:, None] + chunk[None, :]) / h
-        out += np.exp(-0.5 * u * u).sum(1) + np.exp(-0.5 * v * v).sum(1)
-    return out / (w.size * h * np.sqrt(2 * np.pi))
+    dw = grid[1] - grid[0]
+    if grid[0] != 0 or not np.allclose(np.diff(grid), dw, rtol=1e-9, atol=0):
+        raise ValueError("smoothed_dos needs a uniform grid starting at w = 0")
+    m = int(np.ceil(6 * h / dw))
+    n_ext = grid.size + m
+    idx = np.rint(w / dw).astype(np.int64)
+    idx = idx[idx < n_ext]
+    centre = n_ext - 1
+    counts = np.bincount(np.concatenate([centre + idx, centre - idx]), minlength=2 * n_ext - 1)
+    kernel = np.exp(-0.5 * (np.arange(-m, m + 1) * dw / h) ** 2)
+    conv = np.convolve(counts.astype(float), kernel, mode="same")
+    return conv[centre:centre + grid.size] / (w.size * h * np.sqrt(2 * np.pi))
 
 
-def omega_star(w, h: float, w_max: float = 3.0, n_grid: int = 3001) -> float:
-    """Smallest w with D_s(w) / D_s(1) >= 0.2 (NaN if D_s(1) = 0 or never reached)."""
-    grid = np.linspace(0.0, w_max, n_grid)
-    Ds = smoothed_dos(w, grid, h)
+def crossing(grid, Ds) -> float:
+    """Smallest w on grid with Ds(w) / Ds(1) >= 0.2, linearly interpolated (NaN if none)."""
     ref = np.interp(W_REF, grid, Ds)
     if not ref > 0:
         return float("nan")
@@ -102,26 +114,39 @@ def omega_star(w, h: float, w_max: float = 3.0, n_grid: int = 3001) -> float:
     return float(grid[k - 1] + (grid[k] - grid[k - 1]) * (-r[k - 1]) / (r[k] - r[k - 1]))
 
 
+def _grid(w_max=3.0, n_grid=3001):
+    return np.linspace(0.0, w_max, n_grid)
+
+
+def omega_star(w, h: float, w_max: float = 3.0, n_grid: int = 3001) -> float:
+    """Smallest w with D_s(w) / D_s(1) >= 0.2 (NaN if D_s(1) = 0 or never reached)."""
+    grid = _grid(w_max, n_grid)
+    return crossing(grid, smoothed_dos(w, grid, h))
+
+
 def omega_star_with_errors(w_per_seed, h: float, n_boot: int = 200, seed: int = 0) -> dict:
     """w* of the pooled spectra with bootstrap over seeds and its smoothing sensitivity.
 
     w_per_seed: list of arrays of w, one per packing. Returns omega_star, omega_star_low /
     omega_star_high (95 % bootstrap percentile interval over seeds), omega_star_h_half,
-    omega_star_h_double.
+    omega_star_h_double. The smoothed DOS of a resample of seeds is exactly the
+    count-weighted mean of the per-seed curves, so each seed's curve is computed once.
     """
+    grid = _grid()
+    n = np.array([len(w) for w in w_per_seed], float)
     pooled = np.concatenate(w_per_seed) if len(w_per_seed) else np.zeros(0)
     out = dict(omega_star=omega_star(pooled, h), omega_star_h_half=omega_star(pooled, h / 2),
                omega_star_h_double=omega_star(pooled, 2 * h), n_seeds=len(w_per_seed))
+    lo = hi = float("nan")
     if len(w_per_seed) >= 2:
+        curves = np.array([smoothed_dos(w, grid, h) * k for w, k in zip(w_per_seed, n)])
         rng = np.random.default_rng(seed)
-        boots = [omega_star(np.concatenate([w_per_seed[k] for k in
-                                            rng.integers(0, len(w_per_seed), len(w_per_seed))]), h)
-                 for _ in range(n_boot)]
-        boots = np.asarray(boots)
+        counts = rng.multinomial(len(w_per_seed), np.full(len(w_per_seed), 1 / len(w_per_seed)), n_boot)
+        weights = counts / np.maximum(counts @ n, 1)[:, None]
+        boots = np.array([crossing(grid, wk @ curves) for wk in weights])
         boots = boots[np.isfinite(boots)]
-        lo, hi = np.percentile(boots, [2.5, 97.5]) if boots.size else (np.nan, np.nan)
-    else:
-        lo = hi = float("nan")
+        if boots.size:
+            lo, hi = np.percentile(boots, [2.5, 97.5])
     out.update(omega_star_low=float(lo), omega_star_high=float(hi))
     return out
 

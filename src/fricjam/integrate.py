@@ -31,28 +31,43 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from fricjam.contacts import pair_forces
-from fricjam.neighbors import build_pairs, needs_rebuild, transfer_history
+from fricjam.contacts import minimum_image, pair_forces
+from fricjam.neighbors import build_pairs, transfer_history, verlet_exceeded
 
 
 @numba.njit(cache=True)
-def _half_kick(v, f, inv_m, gamma, dt):
-    for k in range(v.shape[0]):
-        v[k] += 0.5 * dt * (f[k] * inv_m[k] - gamma * v[k])
-
-
-@numba.njit(cache=True)
-def _closing_kick(v, f, inv_m, gamma, dt):
-    c = 1.0 / (1.0 + 0.5 * gamma * dt)
-    for k in range(v.shape[0]):
-        v[k] = (v[k] + 0.5 * dt * f[k] * inv_m[k]) * c
-
-
-@numba.njit(cache=True)
-def _drift(x, v, dt, s, L):
+def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x, ref_y,
+                s_ref):
+    """Steps 1-2 for every particle in one pass; returns the largest squared non-affine
+    displacement since the last neighbour build (reference rescaled by s_ref = L / L_ref)."""
+    h = 0.5 * dt
+    dmax2 = 0.0
     for k in range(x.shape[0]):
-        xk = (x[k] + v[k] * dt) * s
+        vx[k] += h * (fx[k] * inv_m[k] - gamma * vx[k])
+        vy[k] += h * (fy[k] * inv_m[k] - gamma * vy[k])
+        w[k] += h * (tau[k] * inv_I[k] - gamma * w[k])
+        xk = (x[k] + vx[k] * dt) * s
+        yk = (y[k] + vy[k] * dt) * s
         x[k] = xk - L * np.floor(xk / L)
+        y[k] = yk - L * np.floor(yk / L)
+        th[k] += w[k] * dt
+        ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
+        ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
+        d2 = ddx * ddx + ddy * ddy
+        if d2 > dmax2:
+            dmax2 = d2
+    return dmax2
+
+
+@numba.njit(cache=True)
+def _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt):
+    """Step 4 (semi-implicit drag) for every particle in one pass."""
+    h = 0.5 * dt
+    c = 1.0 / (1.0 + h * gamma)
+    for k in range(vx.shape[0]):
+        vx[k] = (vx[k] + h * fx[k] * inv_m[k]) * c
+        vy[k] = (vy[k] + h * fy[k] * inv_m[k]) * c
+        w[k] = (w[k] + h * tau[k] * inv_I[k]) * c
 
 
 @numba.njit(cache=True)
@@ -75,17 +90,11 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
     fn_pair = np.empty(pi.shape[0])
     p = 0.0
     for step in range(nsteps):
-        _half_kick(vx, fx, inv_m, gamma_g, dt)
-        _half_kick(vy, fy, inv_m, gamma_g, dt)
-        _half_kick(w, tau, inv_I, gamma_g, dt)
         s = np.exp(edot * dt)
-        L_new = L * s
-        _drift(x, vx, dt, s, L_new)
-        _drift(y, vy, dt, s, L_new)
-        for k in range(th.shape[0]):
-            th[k] += w[k] * dt
-        L = L_new
-        if needs_rebuild(x, y, ref_x, ref_y, L, L_ref, R_max, skin):
+        L = L * s
+        dmax2 = _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt, s, L,
+                            ref_x, ref_y, L / L_ref)
+        if verlet_exceeded(dmax2, L, L_ref, R_max, skin):
             npi, npj = build_pairs(x, y, R, L, skin)
             ft = transfer_history(pi, pj, ft, npi, npj, x.shape[0])
             pi, pj = npi, npj
@@ -94,9 +103,7 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
             stats[2] += 1
         virial, _ = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu,
                                 gamma_n, gamma_t, dt, fx, fy, tau, fn_pair)
-        _closing_kick(vx, fx, inv_m, gamma_g, dt)
-        _closing_kick(vy, fy, inv_m, gamma_g, dt)
-        _closing_kick(w, tau, inv_I, gamma_g, dt)
+        _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
         p = virial / (2.0 * L * L)
         stats[0] = step + 1
         if not np.isfinite(virial):

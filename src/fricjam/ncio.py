@@ -2,9 +2,10 @@
 
 Contract
 --------
-* :func:`write_atomic` writes a dataset under a temporary name in the target folder and
-  renames it into place, so a killed run never leaves a partial file under the final name
-  and an existing file is only replaced by a complete one.
+* :func:`write_atomic` writes a dataset under a temporary name (``.NAME.tmp-*``) in the
+  target folder and renames it into place, so a killed run never leaves a partial file under
+  the final name and an existing file is only replaced by a complete one; the next writer of
+  the same output removes temporaries a killed writer left.
 * :func:`open_checked` opens a file produced by fricjam, loads it into memory and checks its
   ``fricjam_kind`` attribute and required variables; a missing, truncated or foreign file
   raises :class:`FileFormatError` naming the file.
@@ -12,6 +13,7 @@ Contract
 """
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
 
@@ -52,7 +54,10 @@ def write_atomic(ds: xr.Dataset, path: str, kind: str) -> None:
             ds.attrs[k] = int(v)
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".nc", dir=folder)
+    prefix = f".{os.path.basename(path)}.tmp-"
+    for stale in glob.glob(os.path.join(glob.escape(folder), prefix + "*")):
+        os.remove(stale)  # left by a killed writer of this same output
+    fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=".nc", dir=folder)
     os.close(fd)
     try:
         ds.to_netcdf(tmp, engine="netcdf4")

@@ -120,6 +120,14 @@ def transfer_history(old_i, old_j, old_ft, new_i, new_j, N):
     return new_ft
 
 
+@numba.njit(cache=True, inline="always")
+def verlet_exceeded(dmax2, L, L0, R_max, skin):
+    """True when a largest squared non-affine displacement dmax2 plus the affine contraction
+    of a pair at the largest cutoff could bring an unlisted pair into contact."""
+    shrink = max(0.0, 1.0 - L / L0) * (2.0 * R_max + skin)
+    return 2.0 * np.sqrt(dmax2) + shrink > skin
+
+
 @numba.njit(cache=True)
 def needs_rebuild(x, y, x0, y0, L, L0, R_max, skin):
     """Verlet criterion: True when two particles could have come closer than the skin allows.
@@ -136,5 +144,4 @@ def needs_rebuild(x, y, x0, y0, L, L0, R_max, skin):
         d2 = dx * dx + dy * dy
         if d2 > dmax2:
             dmax2 = d2
-    shrink = max(0.0, 1.0 - s) * (2.0 * R_max + skin)
-    return 2.0 * np.sqrt(dmax2) + shrink > skin
+    return verlet_exceeded(dmax2, L, L0, R_max, skin)
