@@ -33,15 +33,22 @@ import numpy as np
 
 @numba.njit(cache=True, inline="always")
 def minimum_image(d, L):
-    """Minimum-image component of a separation d in a periodic box of side L."""
-    return d - L * np.floor(d / L + 0.5)
+    """Minimum-image component of a separation d in a periodic box of side L.
+
+    Equal to d - L floor(d/L + 1/2) for every d; the division is done only for the few pairs
+    that cross the boundary (|d| > L/2), which is where the pair loop spent its time.
+    """
+    if d > 0.5 * L or d < -0.5 * L:
+        return d - L * np.floor(d / L + 0.5)
+    return d
 
 
 @numba.njit(cache=True, inline="always")
 def geometry(dx, dy, Ri, Rj):
     """Centre distance r, unit normal n = r_ij/r (i -> j) and overlap delta = Ri + Rj - r."""
     r = np.sqrt(dx * dx + dy * dy)
-    return r, dx / r, dy / r, Ri + Rj - r
+    inv_r = 1.0 / r
+    return r, dx * inv_r, dy * inv_r, Ri + Rj - r
 
 
 @numba.njit(cache=True, inline="always")

@@ -35,6 +35,20 @@ from fricjam.contacts import minimum_image, pair_forces
 from fricjam.neighbors import build_pairs, transfer_history, verlet_exceeded
 
 
+@numba.njit(cache=True, inline="always")
+def wrap(xk, L):
+    """xk - L floor(xk / L), with the division only when xk is more than one box away."""
+    if xk >= L:
+        xk -= L
+        if xk >= L:
+            return xk - L * np.floor(xk / L)
+    elif xk < 0.0:
+        xk += L
+        if xk < 0.0:
+            return xk - L * np.floor(xk / L)
+    return xk
+
+
 @numba.njit(cache=True)
 def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x, ref_y,
                 s_ref):
@@ -48,8 +62,8 @@ def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L,
         w[k] += h * (tau[k] * inv_I[k] - gamma * w[k])
         xk = (x[k] + vx[k] * dt) * s
         yk = (y[k] + vy[k] * dt) * s
-        x[k] = xk - L * np.floor(xk / L)
-        y[k] = yk - L * np.floor(yk / L)
+        x[k] = wrap(xk, L)
+        y[k] = wrap(yk, L)
         th[k] += w[k] * dt
         ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
         ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
