@@ -2,7 +2,7 @@
 # Validated against schemas/config.schema.yaml before any job runs.
 
 # --- the grid ---------------------------------------------------------------------------
-N: 64                      # discs per packing (paper: 1000; see configs/paper.yaml)
+N: 128                     # discs per packing (paper: 1000; see configs/paper.yaml)
 mu: [0.001, 0.01, 0.1, 0.3, 1, 10, 1000]   # friction coefficients (paper's range)
 p: [1.41e-6, 1.0e-5, 1.0e-4, 1.0e-3]       # target pressures (units of k_n0)
 seeds: 3                   # packings per (mu, p): seeds 0 .. seeds-1

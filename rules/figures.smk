@@ -14,7 +14,7 @@ rule figure_from_dataset:
     input:
         "results/dataset.nc",
     output:
-        pdf=report("results/figures/{fig}.pdf", caption="../report/{fig}.rst", category="Figures"),
+        pdf=report("results/figures/{fig}.pdf", caption="../report/figure_from_dataset.rst", category="Figures"),
         png="results/figures/{fig}.png",
     wildcard_constraints:
         fig="fig1|fig2a|fig3a|fig3b|fig3c|fig3d",

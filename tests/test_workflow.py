@@ -187,3 +187,10 @@ def test_sigkill_midway_then_resume(tmp_path):
     assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"
     for p in (d / "results").rglob("*.nc"):
         xr.open_dataset(p).close()  # every file complete and readable
+
+
+def test_report_builds(study):
+    r = subprocess.run(SNAKEMAKE + ["--configfile", "tests/config.tiny.yaml", "--report",
+                                    "results/report.html"], cwd=study, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert (study / "results" / "report.html").stat().st_size > 10_000

@@ -29,8 +29,8 @@ def _save(fig, outs):
 
 def _note(ax, ds):
     n = int(ds.attrs.get("n_unconverged", 0))
-    ax.text(0.99, 0.01, f"{n} unconverged packing(s) left out", transform=ax.transAxes,
-            ha="right", va="bottom", fontsize=7, color="0.4")
+    ax.text(1.0, 1.01, f"{n} unconverged packing(s) left out", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=6, color="0.4")
 
 
 def _p_colours(ds):
@@ -145,7 +145,7 @@ def _dos_panel(ds, outs, treatment, sel_mu=None, sel_p=None, title=""):
             k += 1
     ax.set_xlabel(r"$\tilde\omega = \omega / p^{1/6}$")
     ax.set_ylabel(r"$D(\tilde\omega)$")
-    ax.set_title(title, fontsize=8)
+    ax.set_title(title, fontsize=8, loc="left")
     ax.legend(fontsize=6)
     _note(ax, ds)
     _save(fig, outs)
