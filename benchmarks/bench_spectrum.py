@@ -20,14 +20,15 @@ import scipy.linalg
 from fricjam.cli import main as cli
 from fricjam.classify import classify
 from fricjam.cli_spectrum import contact_set_of, load_packing
-from fricjam.dos import rescaled_frequencies, smoothed_dos, spectrum
+from fricjam.dos import _grid, rescaled_frequencies, smoothed_dos, spectrum
 from fricjam.dynmat import dynamical_matrix
 
 
 def ratio_low(w, h):
-    grid = np.array([0.1, 1.0])
+    """D_s(0.1) / D_s(1) of the smoothed DOS (the standard grid of fricjam.dos)."""
+    grid = _grid()
     d = smoothed_dos(w, grid, h)
-    return float(d[0] / d[1])
+    return float(np.interp(0.1, grid, d) / np.interp(1.0, grid, d))
 
 
 def main():
