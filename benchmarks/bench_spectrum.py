@@ -50,7 +50,7 @@ def main():
                     t = time.perf_counter()
                     cs = contact_set_of(ds, 1e-6)
                     c = classify(cs, ds.sizes["particle"], mu)
-                    D, mass, _ = dynamical_matrix(cs, ds["radius"].values, c["rattler"], treatment, 2 / 3)
+                    D, mass, _, _ = dynamical_matrix(cs, ds["radius"].values, c["rattler"], treatment, 2 / 3)
                     t_asm.append(time.perf_counter() - t)
                     A = D.toarray()
                     t = time.perf_counter()

@@ -17,7 +17,7 @@ def test_rattler_removal_is_iterative():
     assert rat0.all()
 
 
-def hand_network(f_t_over_cap):
+def hand_network(f_t_over_cap, mu=0.1):
     """Square lattice 3x3 in a periodic box of side 3 (every disc has 4 contacts)."""
     n = 3
     L = 3.0
@@ -32,7 +32,6 @@ def hand_network(f_t_over_cap):
             cj += [((a + 1) % n) * n + b, a * n + (b + 1) % n]
     ci, cj = np.array(ci), np.array(cj)
     f_n = np.full(ci.size, np.sqrt(0.25) * (2e-4) ** 1.5)
-    mu = 0.1
     f_t = f_t_over_cap * mu * f_n
     return x, y, R, L, ci, cj, f_t, f_n, mu
 
@@ -53,12 +52,14 @@ def test_z_and_nm_on_hand_network():
 
 
 def test_mu_near_cap_sensitivity():
+    """mu = 1e-3 with every m within 1e-9 of 1: the thresholds separate them as they should."""
     frac = np.full(18, 1 - 1e-9)
-    x, y, R, L, ci, cj, f_t, f_n, mu = hand_network(frac)
+    x, y, R, L, ci, cj, f_t, f_n, mu = hand_network(frac, mu=1e-3)
     cs = build_contact_set(x, y, R, L, ci, cj, f_t, mu, f_n=f_n)
+    assert np.all(np.abs(cs.mobilization - (1 - 1e-9)) < 1e-15)
     c = classify(cs, 9, mu, eps_m=1e-10)
     assert c["n_m"] == 0.0  # 1 - m = 1e-9 > eps_m = 1e-10
-    assert c["n_m_eps"][1e-8] == 2.0
+    assert c["n_m_eps"][1e-8] == 2.0 and c["n_m_eps"][1e-2] == 2.0
 
 
 def test_all_rattlers_flagged_not_crashing():

@@ -74,7 +74,7 @@ def test_hessian_equals_finite_difference_of_V(packings_module, treatment):
 def masses_and_D(pk, mu, treatment, s=0.04):
     cs = contact_set(pk, mu)
     c = classify(cs, pk.x.size, mu)
-    D, mass, dofp = dynamical_matrix(cs, pk.radius, c["rattler"], treatment, KAPPA, s)
+    D, mass, dofp, _ = dynamical_matrix(cs, pk.radius, c["rattler"], treatment, KAPPA, s)
     return D, mass, c
 
 
@@ -186,3 +186,24 @@ def test_soft_tends_to_frictionless(packings_module):
         ls = np.sort(spectrum(masses_and_D(pk, mu, "soft", s)[0])["omega2"])
         errs.append(np.abs(ls - lf).max() / lf.max())
     assert errs[2] < 1e-5 and errs[0] > errs[1] > errs[2]
+
+
+def test_disc_sliding_at_all_contacts_is_one_extra_zero_mode(packings_module):
+    """Make every contact of one well-connected disc fully mobilized: in the slip treatment it
+    spins freely, exactly one more zero mode, and free_rotations counts it."""
+    from fricjam.dynmat import free_rotations
+
+    mu = 0.3
+    pk = packings_module[mu]
+    cs = contact_set(pk, mu)
+    c = classify(cs, pk.x.size, mu)
+    back = c["backbone"]
+    deg = np.bincount(cs.i[back], minlength=pk.x.size) + np.bincount(cs.j[back], minlength=pk.x.size)
+    k = int(np.argmax(deg))
+    touch = (cs.i == k) | (cs.j == k)
+    m = np.where(touch, 1.0, cs.mobilization)
+    cs2 = type(cs)(**{**cs.__dict__, "mobilization": m, "mobilized": m >= 1 - 1e-6})
+    D0, *_ = dynamical_matrix(cs, pk.radius, c["rattler"], "slip", KAPPA)
+    D1, _, _, n_free = dynamical_matrix(cs2, pk.radius, c["rattler"], "slip", KAPPA)
+    assert n_free == 1
+    assert spectrum(D1)["n_zero"] == spectrum(D0)["n_zero"] + 1

@@ -96,7 +96,7 @@ def run_dynmat(a):
     cs = contact_set_of(ds, a.eps_m)
     mu = float(ds.attrs["mu"])
     c = classify(cs, ds.sizes["particle"], mu, a.eps_m)
-    D, mass, dof_particle = dynamical_matrix(cs, ds["radius"].values, c["rattler"], a.treatment,
+    D, mass, dof_particle, n_free = dynamical_matrix(cs, ds["radius"].values, c["rattler"], a.treatment,
                                              float(ds.attrs.get("kappa", 2 / 3)), a.soft_scale)
     coo = D.tocoo()
     t_asm = time.perf_counter() - t0
@@ -111,7 +111,9 @@ def run_dynmat(a):
                         "0 = x, 1 = y, 2 = theta")},
         attrs=dict(_carry(ds), treatment=a.treatment, soft_scale=a.soft_scale, eps_m=a.eps_m,
                    n_nonrattlers=c["n_nonrattlers"], n_dof=int(mass.size), z=c["z"], n_m=c["n_m"],
-                   dz=c["dz"], assembly_time_s=t_asm, source=a.packing,
+                   dz=c["dz"], assembly_time_s=t_asm, source=a.packing, n_free_rotations=n_free,
+                   n_free_rotations_note="non-rattlers with no contact keeping k_t > 0: each "
+                                         "adds an exact zero mode (a free spin)",
                    model="paper eq. (2), non-potential O(f_t) term neglected"))
     write_atomic(out, a.out, kind="dynmat")
     return 0

@@ -6,7 +6,8 @@ Contract
 one xarray Dataset with
 
 * dims (mu, p, seed): z, n_m, dz, converged, p_measured, steps, wall_time_s, n_nonrattlers;
-  (mu, p, seed, eps_m): n_m_eps; (treatment, mu, p, seed): n_zero, n_negative;
+  (mu, p, seed, eps_m): n_m_eps; (treatment, mu, p, seed): n_zero, n_negative,
+  n_free_rotations;
 * (mu, p): z_mean, n_m_mean, dz_mean, dz_std, n_converged (converged packings only);
 * (treatment, mu, p, w): dos, the pooled histogram of w = omega / p^(1/6) over converged
   seeds, unit area; NaN where the study did not compute that treatment;
@@ -56,7 +57,7 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         n_m_eps[k] = [a[f"n_m_eps_{eps_label(e)}"] for e in EPS_M_LIST]
     ok = per["converged"] == 1
     tshape = (len(TREATMENTS),) + shape
-    n_zero, n_neg = np.full(tshape, np.nan), np.full(tshape, np.nan)
+    n_zero, n_neg, n_free = (np.full(tshape, np.nan) for _ in range(3))
     w_lists = {}
     for path in modes_files:
         ds = open_checked(path, "modes", ("omega2",))
@@ -64,6 +65,7 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         t = TREATMENTS.index(a["treatment"])
         k = (_index(mus, a["mu"], f"{path}: mu"), _index(ps, a["p_target"], f"{path}: p"), int(a["seed"]))
         n_zero[(t,) + k], n_neg[(t,) + k] = a["n_zero"], a["n_negative"]
+        n_free[(t,) + k] = a.get("n_free_rotations", np.nan)
         if int(a.get("packing_converged", 0)):
             w = rescaled_frequencies(ds["omega2"].values, a["zero_tol_abs"], a["p_target"])
             w_lists.setdefault((t, k[0], k[1]), []).append(w)
@@ -97,6 +99,9 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         "n_nonrattlers": var(pdims, per["n_nonrattlers"], "1", "number of non-rattlers N'"),
         "n_zero": var(("treatment",) + pdims, n_zero, "1", "number of zero modes of D"),
         "n_negative": var(("treatment",) + pdims, n_neg, "1", "number of negative modes of D"),
+        "n_free_rotations": var(("treatment",) + pdims, n_free, "1",
+                                "non-rattlers free to spin (no contact with k_t > 0): zero modes "
+                                "beyond the 2 translations"),
         "z_mean": var(("mu", "p"), mean["z"], "1", "mean z over converged seeds"),
         "n_m_mean": var(("mu", "p"), mean["n_m"], "1", "mean n_m over converged seeds"),
         "dz_mean": var(("mu", "p"), mean["dz"], "1", "mean z - 3 - n_m over converged seeds"),

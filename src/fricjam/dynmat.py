@@ -77,6 +77,17 @@ def hessian(cs: ContactSet, radius, dof_of_particle, k_t) -> sp.csr_matrix:
     return (0.5 * (H + H.T)).tocsr()  # bitwise symmetric: IEEE addition commutes
 
 
+def free_rotations(cs: ContactSet, rattler, k_t) -> int:
+    """Non-rattlers none of whose backbone contacts keeps a tangential stiffness (k_t > 0).
+
+    Each one can spin freely: an exact zero mode of D beyond the 2 translations (in the
+    slip treatment, a disc all of whose contacts are fully mobilized). cs, k_t: backbone.
+    """
+    n = rattler.shape[0]
+    held = np.bincount(cs.i[k_t > 0], minlength=n) + np.bincount(cs.j[k_t > 0], minlength=n)
+    return int(np.sum(~rattler & (held == 0)))
+
+
 def dof_masses(radius, keep):
     """Mass of every dof (3N',): m_i, m_i, I_i with m = pi R^2, I = m R^2 / 2."""
     R = radius[keep]
@@ -94,9 +105,10 @@ def dynamical_matrix(cs: ContactSet, radius, rattler, treatment: str, kappa: flo
     back = cs.subset(~(rattler[cs.i] | rattler[cs.j]))
     dof_of_particle = np.full(radius.shape[0], -1, np.int64)
     dof_of_particle[keep] = np.arange(int(keep.sum()))
-    H = hessian(back, radius, dof_of_particle, tangential_stiffness(back, treatment, kappa, soft_scale))
+    k_t = tangential_stiffness(back, treatment, kappa, soft_scale)
+    H = hessian(back, radius, dof_of_particle, k_t)
     mass = dof_masses(radius, keep)
     w = sp.diags(1.0 / np.sqrt(mass))
     D = (w @ H @ w).tocsr()
     D = 0.5 * (D + D.T)  # exact symmetry against rounding in the products
-    return D.tocsr(), mass, np.repeat(np.flatnonzero(keep), 3)
+    return D.tocsr(), mass, np.repeat(np.flatnonzero(keep), 3), free_rotations(back, rattler, k_t)
