@@ -93,14 +93,15 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
     must hold the forces of the current state on entry.
     box : float64 (3,) = [L, edot, L_ref] (L_ref: box side at the last neighbour build).
     pairs : (pi, pj) neighbour list; ft : its tangential history; ref : (ref_x, ref_y).
-    rate = 0 switches the barostat off (fixed box); gain = (2/3) delta_p / tau_p. stats: float64 (4,) =
-    [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run].
+    rate = 0 switches the barostat off (fixed box); gain = (2/3) delta_p / tau_p. stats: float64 (5,) =
+    [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run,
+    largest pressure of any step].
     """
     pi, pj = pairs
     ref_x, ref_y = ref
     L, edot, L_ref = box[0], box[1], box[2]
     R_max = R.max()
-    stats = np.zeros(4)
+    stats = np.zeros(5)
     fn_pair = np.empty(pi.shape[0])
     p = 0.0
     for step in range(nsteps):
@@ -120,6 +121,8 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
         _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
         p = virial / (2.0 * L * L)
         stats[0] = step + 1
+        if p > stats[4]:
+            stats[4] = p
         if not np.isfinite(virial):
             stats[3] = 1.0
             break

@@ -121,6 +121,7 @@ class Preparation:
         damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
         self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
         self.steps, self.rebuilds, self.final_stage_step = 0, 0, -1
+        self.p_max = 0.0
 
     @property
     def L(self) -> float:
@@ -138,6 +139,7 @@ class Preparation:
         self.ref = (rx, ry)
         self.steps += int(stats[0])
         self.rebuilds += int(stats[2])
+        self.p_max = max(self.p_max, float(stats[4]))
         return stats[3] == 0
 
     def static_state(self) -> dict:
@@ -222,6 +224,7 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                  residual_units="force and torque residuals in <f_n>; kinetic energy per "
                                 "non-rattler in <f_n><delta>",
                  neighbor_rebuilds=st.rebuilds, final_stage_step=st.final_stage_step,
+                 p_max_over_target=st.p_max / p,
                  dt=st.dt, tau_c=st.tau_c, delta_p=st.delta_p, kn0=contact.kn0,
                  poisson=contact.poisson, kappa=contact.kappa,
                  pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs())
