@@ -13,6 +13,7 @@ contact:
 
 # --- preparation protocol (SPEC 3); same defaults as fricjam.params.PROTOCOL_DEFAULTS ---
 protocol:
+  integrator: damped       # damped (MD with drag, the faithful default) or fire (FIRE, no drag)
   gamma_g: 0.3             # viscous drag on translations and rotations [1/tau_c]
   gamma_n: 0.0             # normal contact dashpot [sqrt(m_min k_n(delta_p))]
   gamma_t: 0.0             # tangential contact dashpot [sqrt(m_min k_n(delta_p))]

@@ -26,7 +26,8 @@ def parse_variant(text):
     out = {}
     for item in text.split(","):
         k, v = item.split("=")
-        out[k] = type(PROTOCOL_DEFAULTS[k])(float(v))
+        kind = type(PROTOCOL_DEFAULTS[k])
+        out[k] = v if kind is str else kind(float(v))
     return out
 
 

@@ -25,6 +25,7 @@ properties:
     type: object
     additionalProperties: false
     properties:
+      integrator: {enum: [damped, fire]}
       gamma_g: {type: number, minimum: 0}
       gamma_n: {type: number, minimum: 0}
       gamma_t: {type: number, minimum: 0}

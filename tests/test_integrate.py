@@ -36,7 +36,7 @@ def run(s, mu, dt, steps, gamma_g=0.0):
     pair_forces(x, y, vx, vy, w, s["R"], s["L"], 0.0, pi, pj, ft, 1.0, KAPPA, mu, 0.0, 0.0, 0.0,
                 fx, fy, tau, np.zeros(pi.size))
     pi, pj, ft, rx, ry, stats = run_chunk(steps, *args, (pi, pj), ft, (x.copy(), y.copy()), 1.0,
-                                          KAPPA, mu, 0.0, 0.0, gamma_g, dt, 1e-4, 0.0, 0.0, 0.3)
+                                          KAPPA, mu, 0.0, 0.0, gamma_g, dt, 1e-4, 0.0, 0.0, 0.3, np.zeros(0))
     return x, y, vx, vy, w, box[0], stats
 
 

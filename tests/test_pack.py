@@ -37,9 +37,10 @@ def balance_from_file(ds):
     return p, f_n, np.hypot(Fx, Fy), np.abs(T) / R, delta
 
 
-@pytest.mark.parametrize("mu", [0.001, 0.3, 1000.0])
-def test_finished_packing_balanced_from_file(packings, mu, tmp_path):
-    pk = packings(n=48, mu=mu, p=1e-4, seed=2)
+@pytest.mark.parametrize("mu,integrator", [(0.001, "damped"), (0.3, "damped"), (1000.0, "damped"),
+                                           (0.3, "fire")])
+def test_finished_packing_balanced_from_file(packings, mu, integrator, tmp_path):
+    pk = packings(n=48, mu=mu, p=1e-4, seed=2, integrator=integrator)
     path = tmp_path / "pk.nc"
     write_atomic(to_dataset(pk), str(path), kind="packing")
     ds = open_checked(str(path), "packing", PACKING_VARS)

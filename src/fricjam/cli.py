@@ -16,6 +16,7 @@ import sys
 from fricjam.params import PROTOCOL_DEFAULTS
 
 PROTOCOL_HELP = {
+    "integrator": "damped (MD with drag, faithful default) or fire (FIRE relaxation, no drag)",
     "gamma_g": "viscous drag on translations and rotations [1/tau_c]",
     "gamma_n": "normal contact dashpot [sqrt(m_min k_n(delta_p))]",
     "gamma_t": "tangential contact dashpot [sqrt(m_min k_n(delta_p))]",

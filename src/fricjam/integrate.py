@@ -84,9 +84,48 @@ def _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt):
         w[k] = (w[k] + h * tau[k] * inv_I[k]) * c
 
 
+FIRE_N_MIN, FIRE_F_INC, FIRE_F_DEC, FIRE_ALPHA0, FIRE_F_ALPHA = 5, 1.1, 0.5, 0.1, 0.99
+
+
+@numba.njit(cache=True)
+def fire_mix(vx, vy, w, fx, fy, tau, m, I, state, dt0, dt_max_factor):
+    """One FIRE update (Bitzek et al. 2006) in mass-weighted coordinates, after a full step.
+
+    P = sum F.v + tau w. If P > 0, mix v <- (1 - alpha) v + alpha |v|_M M^-1 F / |F|_M^-1 and,
+    after FIRE_N_MIN such steps, grow dt (<= dt_max_factor dt0) and shrink alpha; else stop
+    every particle, halve dt and reset alpha. state: float64 (3,) = [dt, alpha, n_pos].
+    """
+    P = 0.0
+    v2 = 0.0
+    f2 = 0.0
+    for k in range(vx.shape[0]):
+        P += fx[k] * vx[k] + fy[k] * vy[k] + tau[k] * w[k]
+        v2 += m[k] * (vx[k] * vx[k] + vy[k] * vy[k]) + I[k] * w[k] * w[k]
+        f2 += (fx[k] * fx[k] + fy[k] * fy[k]) / m[k] + tau[k] * tau[k] / I[k]
+    if P > 0.0:
+        a = state[1]
+        c = a * np.sqrt(v2 / f2) if f2 > 0.0 else 0.0
+        for k in range(vx.shape[0]):
+            vx[k] = (1.0 - a) * vx[k] + c * fx[k] / m[k]
+            vy[k] = (1.0 - a) * vy[k] + c * fy[k] / m[k]
+            w[k] = (1.0 - a) * w[k] + c * tau[k] / I[k]
+        state[2] += 1.0
+        if state[2] > FIRE_N_MIN:
+            state[0] = min(state[0] * FIRE_F_INC, dt_max_factor * dt0)
+            state[1] = a * FIRE_F_ALPHA
+    else:
+        vx[:] = 0.0
+        vy[:] = 0.0
+        w[:] = 0.0
+        state[0] = state[0] * FIRE_F_DEC
+        state[1] = FIRE_ALPHA0
+        state[2] = 0.0
+
+
 @numba.njit(cache=True)
 def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pairs, ft, ref,
-              kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, gain, skin):
+              kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, gain, skin,
+              fire_state):
     """Advance up to nsteps steps in place. Returns (pi, pj, ft, ref_x, ref_y, stats).
 
     Per-particle arrays (N,): x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I; fx, fy, tau
@@ -96,6 +135,8 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
     rate = 0 switches the barostat off (fixed box); gain = (2/3) delta_p / tau_p. stats: float64 (5,) =
     [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run,
     largest pressure of any step].
+    fire_state : float64 (3,) [dt, alpha, n_pos] switches on FIRE (gamma_g should be 0; dt is
+    then adaptive, at most 3 dt) or an empty array for plain damped dynamics.
     """
     pi, pj = pairs
     ref_x, ref_y = ref
@@ -104,7 +145,13 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
     stats = np.zeros(5)
     fn_pair = np.empty(pi.shape[0])
     p = 0.0
+    fire = fire_state.shape[0] == 3
+    dt0 = dt
+    m = 1.0 / inv_m
+    I = 1.0 / inv_I
     for step in range(nsteps):
+        if fire:
+            dt = fire_state[0]
         s = np.exp(edot * dt)
         L = L * s
         dmax2 = _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt, s, L,
@@ -119,6 +166,8 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
         virial, _ = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu,
                                 gamma_n, gamma_t, dt, fx, fy, tau, fn_pair)
         _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
+        if fire:
+            fire_mix(vx, vy, w, fx, fy, tau, m, I, fire_state, dt0, 3.0)
         p = virial / (2.0 * L * L)
         stats[0] = step + 1
         if p > stats[4]:

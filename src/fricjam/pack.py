@@ -17,6 +17,9 @@ Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks
    until the SPEC 3 criteria hold on the non-rattlers:
    |p - p_t|/p_t <= tol_p; max|F_i| and max|tau_i|/R_i <= tol_f <f_n>;
    kinetic energy per non-rattler <= tol_k <f_n><delta>.
+   ``integrator = "fire"`` replaces the drag by FIRE relaxation (Bitzek et al. 2006) in
+   mass-weighted coordinates with adaptive dt <= 3 dt, under the same barostat (an option,
+   measured against the default in benchmarks/RESULTS.md).
    Optionally (``final_drag`` > 0) the drag is lowered once the force residual falls below
    ``final_stage_tol`` <f_n>: a faster final relaxation, an option, not the default.
 The residual is evaluated from the stored configuration alone (zero velocities, no history
@@ -117,7 +120,9 @@ class Preparation:
         self.pi, self.pj = build_pairs(self.x, self.y, self.R, L, protocol.skin)
         self.ft = np.zeros(self.pi.shape[0])
         self.ref = (self.x.copy(), self.y.copy())
-        self.gamma_g = protocol.gamma_g / self.tau_c
+        fire = protocol.integrator == "fire"
+        self.gamma_g = 0.0 if fire else protocol.gamma_g / self.tau_c
+        self.fire_state = np.array([self.dt, 0.1, 0.0]) if fire else np.zeros(0)
         damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
         self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
         self.steps, self.rebuilds, self.final_stage_step = 0, 0, -1
@@ -135,7 +140,8 @@ class Preparation:
             self.tau, self.R, self.inv_m, self.inv_I, self.box, (self.pi, self.pj), self.ft,
             self.ref, c.kn0, c.kappa, c.mu, self.gamma_n, self.gamma_t, self.gamma_g, self.dt,
             self.p, pr.barostat_rate / self.tau_c,
-            (2.0 / 3.0) * self.delta_p / (pr.barostat_time * self.tau_c), pr.skin)
+            (2.0 / 3.0) * self.delta_p / (pr.barostat_time * self.tau_c), pr.skin,
+            self.fire_state)
         self.ref = (rx, ry)
         self.steps += int(stats[0])
         self.rebuilds += int(stats[2])

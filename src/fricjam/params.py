@@ -45,7 +45,10 @@ class ContactParams:
         return 2.0 * (1.0 - self.poisson) / (2.0 - self.poisson)
 
 
+INTEGRATORS = ("damped", "fire")
+
 PROTOCOL_DEFAULTS = dict(
+    integrator="damped",  # "damped": MD with drag gamma_g; "fire": FIRE relaxation (no drag)
     gamma_g=0.3,  # viscous drag on translations and rotations [1/tau_c]
     gamma_n=0.0,  # normal contact dashpot [sqrt(m_min k_n(delta_p))]
     gamma_t=0.0,  # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
@@ -68,6 +71,7 @@ PROTOCOL_DEFAULTS = dict(
 class ProtocolParams:
     """Preparation protocol (SPEC 3). See ``PROTOCOL_DEFAULTS`` for meanings and units."""
 
+    integrator: str = PROTOCOL_DEFAULTS["integrator"]
     gamma_g: float = PROTOCOL_DEFAULTS["gamma_g"]
     gamma_n: float = PROTOCOL_DEFAULTS["gamma_n"]
     gamma_t: float = PROTOCOL_DEFAULTS["gamma_t"]
@@ -85,6 +89,7 @@ class ProtocolParams:
     final_stage_tol: float = PROTOCOL_DEFAULTS["final_stage_tol"]
 
     def __post_init__(self):
+        _check(self.integrator in INTEGRATORS, "integrator", self.integrator, f"must be one of {INTEGRATORS}")
         for name in ("gamma_g", "gamma_n", "gamma_t", "final_drag"):
             v = getattr(self, name)
             _check(math.isfinite(v) and v >= 0, name, v, "must be finite and >= 0")
