@@ -81,8 +81,16 @@ def test_fig2a_fit_through_its_points(study, tmp_path):
 
     ds = xr.open_dataset(study / "results" / "dataset.nc")
     d = figures.fig2a(ds, [str(tmp_path / "f.png")])
-    f = linear_fit(d["dz"], d["omega_star"])
-    assert f["slope"] == pytest.approx(d["slope"]) and f["intercept"] == pytest.approx(d["intercept"])
+    f = linear_fit(d["dz"], d["omega_star"])  # the drawn line is the fit of the drawn filled points
+    if d["dz"].size >= 3:
+        assert f["slope"] == pytest.approx(d["slope"]) and f["intercept"] == pytest.approx(d["intercept"])
+    else:  # fewer than 3 resolved points: no line is drawn and the fit is NaN, not invented
+        assert np.isnan(d["slope"]) and np.isnan(f["slope"])
+    res = ds["omega_star_resolved"].sel(treatment="slip").values == 1
+    w = ds["omega_star"].sel(treatment="slip").values
+    r = ds["omega_star_resolution"].sel(treatment="slip").values
+    assert np.all(w[res] > r[res]) and np.all(~(w[~res] > r[~res]))
+    assert d["dz"].size == int(res.sum()) and int(ds["fit_n_points"]) == int(res.sum())
 
 
 def test_nothing_to_do_after_full_run(study):

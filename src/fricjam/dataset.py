@@ -13,7 +13,11 @@ one xarray Dataset with
   seeds, unit area; NaN where the study did not compute that treatment;
 * (treatment, mu, p): omega_star with omega_star_low / omega_star_high (95 % bootstrap over
   seeds) and omega_star_h_half / omega_star_h_double (smoothing sensitivity);
-* scalars fit_slope, fit_intercept, fit_r2 (+ _low/_high): w* = a dz + b over the slip points.
+* (treatment, mu, p): omega_star_resolution = max(bandwidth, median lowest mode) and
+  omega_star_resolved; an unresolved w* is an upper limit (the plateau reaches the lowest
+  resolvable frequency) and is left out of the fit;
+* scalars fit_slope, fit_intercept, fit_r2 (+ _low/_high), fit_n_points: w* = a dz + b over
+  the resolved slip points.
 
 Unconverged packings are kept with converged = 0 and left out of every mean, DOS and fit;
 their number is the attribute ``n_unconverged``.
@@ -37,6 +41,13 @@ def _index(values, x, what):
         if np.isclose(v, x, rtol=1e-9, atol=0):
             return k
     raise ValueError(f"{what} = {x!r} is not in the grid {list(values)}")
+
+
+def resolution(w_per_seed, bandwidth: float) -> float:
+    """Smallest w* the data can resolve: the smoothing width, or the lowest mode frequency
+    (median over seeds) when that is larger (a small box has no modes below ~ 1/L)."""
+    lowest = [np.min(w) for w in w_per_seed if len(w)]
+    return float(max(bandwidth, np.median(lowest))) if lowest else float("nan")
 
 
 def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth,
@@ -73,19 +84,22 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
     dos = np.full((len(TREATMENTS), len(mus), len(ps), centres.size), np.nan)
     ws = {n: np.full((len(TREATMENTS), len(mus), len(ps)), np.nan) for n in
           ("omega_star", "omega_star_low", "omega_star_high", "omega_star_h_half",
-           "omega_star_h_double", "n_seeds_dos")}
+           "omega_star_h_double", "n_seeds_dos", "omega_star_resolution")}
     for (t, i, j), lists in w_lists.items():
         dos[t, i, j] = histogram_dos(np.concatenate(lists), edges)
         r = omega_star_with_errors(lists, bandwidth, n_boot=n_boot)
+        r["n_seeds_dos"] = r["n_seeds"]
+        r["omega_star_resolution"] = resolution(lists, bandwidth)
         for n in ws:
-            ws[n][t, i, j] = r["n_seeds"] if n == "n_seeds_dos" else r[n]
+            ws[n][t, i, j] = r[n]
+    resolved = ws["omega_star"] > ws["omega_star_resolution"]
     masked = {k: np.where(ok, v, np.nan) for k, v in per.items()}
     with np.errstate(invalid="ignore"):
         mean = {k: np.nanmean(masked[k], axis=2) if ok.any() else np.full(shape[:2], np.nan)
                 for k in ("z", "n_m", "dz")}
         dz_std = np.nanstd(masked["dz"], axis=2) if ok.any() else np.full(shape[:2], np.nan)
     slip = TREATMENTS.index("slip")
-    fit = linear_fit(mean["dz"].ravel(), ws["omega_star"][slip].ravel())
+    fit = linear_fit(mean["dz"].ravel(), np.where(resolved[slip], ws["omega_star"][slip], np.nan).ravel())
     pdims, tdims = ("mu", "p", "seed"), ("treatment", "mu", "p")
     data = {
         "z": var(pdims, per["z"], "1", "contact number z = 2 N_c / N' (rattlers removed)"),
@@ -116,10 +130,13 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         "omega_star_h_half": var(tdims, ws["omega_star_h_half"], "1", "w* with half the bandwidth"),
         "omega_star_h_double": var(tdims, ws["omega_star_h_double"], "1", "w* with twice the bandwidth"),
         "n_seeds_dos": var(tdims, ws["n_seeds_dos"], "1", "converged seeds pooled in the DOS"),
+        "omega_star_resolution": var(tdims, ws["omega_star_resolution"], "1",
+                                     "smallest resolvable w*: max(bandwidth, median lowest mode)"),
+        "omega_star_resolved": var(tdims, resolved.astype(np.int8), "1",
+                                   "w* above its resolution (1); else an upper limit (0), left out of the fit"),
     }
     for k, v in fit.items():
-        name = "fit_" + ("r2" if k == "r2" else k)
-        data[name] = var((), v, "1", f"linear fit w* = a dz + b over slip points: {k}")
+        data["fit_" + k] = var((), v, "1", f"linear fit w* = a dz + b over resolved slip points: {k}")
     coords = dict(mu=("mu", mus, dict(units="1", long_name="friction coefficient")),
                   p=("p", ps, dict(units="1", long_name="target pressure")),
                   seed=("seed", np.arange(n_seeds), dict(units="1", long_name="seed")),

@@ -64,18 +64,24 @@ def fig1(ds, outs):
 
 
 def fig2a(ds, outs):
-    """w* (slip) against mean dz per (mu, p), with the linear fit and its 95 % band."""
+    """w* (slip) against mean dz per (mu, p), with the linear fit over the resolved points and
+    its 95 % band; unresolved w* (upper limits) drawn open and left out of the fit."""
     t = list(ds["treatment"].values).index("slip")
     x = ds["dz_mean"].values.ravel()
     xe = ds["dz_std"].values.ravel()
     y = ds["omega_star"].values[t].ravel()
+    res = ds["omega_star_resolved"].values[t].ravel() == 1
     lo, hi = ds["omega_star_low"].values[t].ravel(), ds["omega_star_high"].values[t].ravel()
     ok = np.isfinite(x) & np.isfinite(y)
     fig, ax = plt.subplots(figsize=(4.2, 3.4))
     yerr = np.vstack([np.clip(y - lo, 0, None), np.clip(hi - y, 0, None)])
     yerr = np.where(np.isfinite(yerr), yerr, 0)
-    ax.errorbar(x[ok], y[ok], xerr=xe[ok], yerr=yerr[:, ok], fmt="o", ms=4, capsize=2,
-                label="packings (mean over seeds)")
+    sel = ok & res
+    ax.errorbar(x[sel], y[sel], xerr=xe[sel], yerr=yerr[:, sel], fmt="o", ms=4, capsize=2,
+                label="resolved $\\tilde\\omega^*$ (mean over seeds)")
+    up = ok & ~res
+    ax.plot(x[up], ds["omega_star_resolution"].values[t].ravel()[up], "v", mfc="none", color="0.5",
+            ms=4, label="unresolved: below resolution (upper limit)")
     a, b = float(ds["fit_slope"]), float(ds["fit_intercept"])
     xx = np.linspace(0, np.nanmax(x[ok]) * 1.05 if ok.any() else 1, 50)
     if np.isfinite(a):
@@ -88,7 +94,7 @@ def fig2a(ds, outs):
     ax.legend(fontsize=6)
     _note(ax, ds)
     _save(fig, outs)
-    return dict(dz=x[ok], omega_star=y[ok], slope=a, intercept=b)
+    return dict(dz=x[sel], omega_star=y[sel], dz_unresolved=x[up], slope=a, intercept=b)
 
 
 def fig2b(outs):
