@@ -98,33 +98,48 @@ def fig2a(ds, outs):
 
 
 def fig2b(outs):
-    """Contact geometry: displacements, rotations and the tangential displacement dt."""
-    fig, ax = plt.subplots(figsize=(3.4, 3.0))
-    Ri, Rj = 1.0, 0.8
+    """Contact geometry (particle i fixed): normal n, tangent t, the displacement dr and
+    rotation dalpha_j of j, and the tangential displacement dt of the contact point."""
+    Ri, Rj = 1.0, 0.75
     ci, cj = np.array([0.0, 0.0]), np.array([Ri + Rj, 0.0])
+    dr, dal = np.array([0.12, 0.55]), 0.35
+    fig, ax = plt.subplots(figsize=(3.6, 3.2))
     ax.add_patch(Circle(ci, Ri, fill=False, lw=1.2))
     ax.add_patch(Circle(cj, Rj, fill=False, lw=1.2))
-    du = np.array([0.15, 0.45])
-    ax.add_patch(Circle(cj + du, Rj, fill=False, lw=1, ls="--", color="C0"))
-    arrow = dict(arrowstyle="->", mutation_scale=10)
-    ax.add_patch(FancyArrowPatch(cj, cj + du, color="C0", **arrow))
-    ax.text(*(cj + du / 2 + [0.05, 0]), r"$\delta\vec r$", color="C0")
-    ax.add_patch(FancyArrowPatch(ci, ci + [0.9, 0], color="k", **arrow))
-    ax.text(0.35, -0.18, r"$\hat n$")
-    ax.add_patch(FancyArrowPatch([Ri, 0], [Ri, 0.6], color="k", **arrow))
-    ax.text(Ri + 0.05, 0.45, r"$\hat t$")
-    ax.annotate("", xy=(cj[0] + 0.35, cj[1] + 0.3), xytext=(cj[0] + 0.45, cj[1] - 0.1),
-                arrowprops=dict(arrowstyle="->", connectionstyle="arc3,rad=0.5", color="C3"))
-    ax.text(cj[0] + 0.5, cj[1] + 0.05, r"$\delta\alpha_j$", color="C3")
-    ax.text(Ri - 0.1, -0.75, r"$\delta t = \delta\vec r\cdot\hat t - (R_i\delta\alpha_i + R_j\delta\alpha_j)$",
-            fontsize=7, ha="center")
-    ax.text(0, 0, "$i$ (fixed)", ha="center", fontsize=8)
-    ax.set_xlim(-1.2, 3.0)
-    ax.set_ylim(-1.2, 1.6)
+    ax.add_patch(Circle(cj + dr, Rj, fill=False, lw=1.0, ls="--", color="C0"))
+    arrow = dict(arrowstyle="-|>", mutation_scale=9, lw=1.0)
+    P = np.array([Ri, 0.0])  # contact point
+    rel = P - cj
+    rot = np.array([[np.cos(dal), -np.sin(dal)], [np.sin(dal), np.cos(dal)]])
+    P2 = cj + dr + rot @ rel  # the material point of j that touched P, after dr and dalpha_j
+    ax.add_patch(FancyArrowPatch(ci, ci + [0.8, 0], color="k", **arrow))
+    ax.text(0.4, 0.07, r"$\hat n$", ha="center", va="bottom")
+    ax.add_patch(FancyArrowPatch(P, P + [0, 0.5], color="k", **arrow))
+    ax.text(P[0] - 0.06, P[1] + 0.45, r"$\hat t$", ha="right")
+    ax.add_patch(FancyArrowPatch(cj, cj + dr, color="C0", **arrow))
+    ax.text(*(cj + dr + [0.06, 0.02]), r"$\delta\vec r$", color="C0", fontsize=9)
+    ax.plot([cj[0] + dr[0], P2[0]], [cj[1] + dr[1], P2[1]], color="C3", lw=0.9)
+    ax.annotate("", xy=cj + dr + rot @ (0.7 * rel), xytext=cj + dr + 0.7 * rel,
+                arrowprops=dict(arrowstyle="->", connectionstyle="arc3,rad=-0.4", color="C3"))
+    ax.text(*(cj + dr + [-0.55, -0.38]), r"$\delta\alpha_j$", color="C3", fontsize=9)
+    ax.plot(*P, "ko", ms=3)
+    ax.plot(*P2, "o", color="C3", ms=3)
+    xb = cj[0] + Rj + 0.45  # the dt bracket, right of both positions of j
+    ax.plot([xb, xb], [P[1], P2[1]], color="C2", lw=1.4)
+    ax.plot([P[0], xb + 0.05], [P[1], P[1]], ":", color="C2", lw=0.7)
+    ax.plot([P2[0], xb + 0.05], [P2[1], P2[1]], ":", color="C2", lw=0.7)
+    ax.text(xb + 0.08, 0.5 * P2[1], r"$\delta t$", color="C2", va="center", fontsize=9)
+    ax.text(-0.25, -0.35, "$i$ (fixed)", ha="center", fontsize=8)
+    ax.text(cj[0] + 0.15, cj[1] - 0.35, "$j$", ha="center", fontsize=8)
+    ax.text(0.85, -1.3, r"$\delta t = \delta\vec r\cdot\hat t - (R_i\,\delta\alpha_i + R_j\,\delta\alpha_j)$",
+            ha="center", fontsize=8)
+    ax.set_xlim(-1.15, 3.35)
+    ax.set_ylim(-1.5, 1.5)
     ax.set_aspect("equal")
     ax.axis("off")
     _save(fig, outs)
-    return dict()
+    dt_sketch = float((P2 - P) @ np.array([0.0, 1.0]))
+    return dict(delta_t=dt_sketch, expected=float(dr[1] - Rj * dal))
 
 
 def _dos_panel(ds, outs, treatment, sel_mu=None, sel_p=None, title=""):
