@@ -1,4 +1,5 @@
 # Path and wildcard helpers, the canonical spelling of floats in paths, code hashes.
+import ast
 import hashlib
 import json
 from pathlib import Path
@@ -48,6 +49,19 @@ def code_hash(*modules):
     h = hashlib.sha256()
     for m in modules:
         h.update((SRC / f"{m}.py").read_bytes())
+    return h.hexdigest()[:16]
+
+
+def figure_hash(name):
+    """Hash of one figure's function in figures.py plus the module's shared code (helpers
+    named _*, imports, constants): editing one figure reruns only that figure."""
+    src = (SRC / "figures.py").read_text()
+    h = hashlib.sha256()
+    for node in ast.parse(src).body:
+        is_fn = isinstance(node, ast.FunctionDef)
+        if not is_fn or node.name == name or node.name.startswith("_"):
+            h.update((ast.get_source_segment(src, node) or "").encode())
+    h.update((SRC / "cli_study.py").read_bytes())
     return h.hexdigest()[:16]
 
 

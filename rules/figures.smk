@@ -24,7 +24,7 @@ rule figure_from_dataset:
         "benchmarks/snakemake/figures/{fig}.tsv"
     params:
         extra=lambda wc: FIG_ARGS[wc.fig],
-        code=code_hash("figures", "cli_study"),
+        code=lambda wc: figure_hash(wc.fig),
     threads: 1
     resources:
         mem_mb=1000,
@@ -45,7 +45,7 @@ rule figure_sketch:
     benchmark:
         "benchmarks/snakemake/figures/fig2b.tsv"
     params:
-        code=code_hash("figures", "cli_study"),
+        code=figure_hash("fig2b"),
     threads: 1
     resources:
         mem_mb=500,
@@ -69,7 +69,7 @@ rule figure_mode:
     benchmark:
         "benchmarks/snakemake/figures/fig4.tsv"
     params:
-        code=code_hash("figures", "cli_study"),
+        code=figure_hash("fig4"),
     threads: 1
     resources:
         mem_mb=1000,

@@ -108,18 +108,26 @@ def test_added_seed_runs_only_new_points(study):
     assert jobs["pack"] == 4 and jobs["classify"] == 4  # 2 mu x 2 p, one new seed
 
 
-def test_contact_law_edit_reruns_packings_figure_edit_only_figures(study):
+def test_contact_law_edit_reruns_packings_figure_edit_only_that_figure(study):
     src = study / "src" / "fricjam"
-    for module, expect_pack in (("contacts.py", True), ("figures.py", False)):
-        original = (src / module).read_text()
-        try:
-            (src / module).write_text(original + "\n# edited\n")
-            jobs = planned(study)
-            assert ("pack" in jobs) == expect_pack, (module, jobs)
-            if not expect_pack:
-                assert set(jobs) == {"figure_from_dataset", "figure_sketch", "figure_mode", "all"}
-        finally:
-            (src / module).write_text(original)
+    original = (src / "contacts.py").read_text()
+    try:
+        (src / "contacts.py").write_text(original + "\n# edited\n")
+        assert planned(study)["pack"] == 8
+    finally:
+        (src / "contacts.py").write_text(original)
+    original = (src / "figures.py").read_text()
+    try:  # an edit inside fig1's function reruns fig1 and nothing else
+        (src / "figures.py").write_text(original.replace('    """z against n_m for every converged',
+                                                         '    # edited\n    """z against n_m for every converged'))
+        assert planned(study) == {"figure_from_dataset": 1, "all": 1}
+        # an edit of a helper every figure shares reruns every figure, still nothing upstream
+        (src / "figures.py").write_text(original.replace("def _save(fig, outs):",
+                                                         "def _save(fig, outs):\n    # edited"))
+        assert planned(study) == {"figure_from_dataset": 6, "figure_sketch": 1, "figure_mode": 1,
+                                  "all": 1}
+    finally:
+        (src / "figures.py").write_text(original)
 
 
 @pytest.mark.parametrize("override,key", [
