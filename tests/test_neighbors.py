@@ -1,7 +1,7 @@
 """Neighbour list against brute force; history transfer; the Verlet criterion."""
 import numpy as np
 
-from fricjam.neighbors import build_pairs, needs_rebuild, transfer_history
+from fricjam.neighbors import build_pairs, transfer_history, verlet_exceeded
 
 
 def brute(x, y, R, L, skin):
@@ -36,9 +36,12 @@ def test_history_transfer_by_pair():
 
 
 def test_verlet_criterion_counts_affine_shrink():
-    x = np.array([1.0, 2.0])
-    y = np.array([1.0, 1.0])
-    assert not needs_rebuild(x, y, x, y, 10.0, 10.0, 0.6, 0.3)
-    assert needs_rebuild(x + 0.16, y, x, y, 10.0, 10.0, 0.6, 0.3)
-    # pure affine compression by 25 %: no non-affine motion but pairs came closer
-    assert needs_rebuild(0.75 * x, 0.75 * y, x, y, 7.5, 10.0, 0.6, 0.3)
+    # skin 0.3, largest cutoff 2 R_max + skin = 1.5
+    assert not verlet_exceeded(0.0, 10.0, 10.0, 0.6, 0.3)
+    assert not verlet_exceeded(0.14**2, 10.0, 10.0, 0.6, 0.3)  # 2 x 0.14 < 0.3
+    assert verlet_exceeded(0.16**2, 10.0, 10.0, 0.6, 0.3)  # 2 x 0.16 > 0.3
+    # pure affine compression by 25 %: no non-affine motion, but pairs at the cutoff came
+    # closer by 0.25 x 1.5 = 0.375 > skin
+    assert verlet_exceeded(0.0, 7.5, 10.0, 0.6, 0.3)
+    assert not verlet_exceeded(0.0, 9.9, 10.0, 0.6, 0.3)
+    assert not verlet_exceeded(0.0, 12.0, 10.0, 0.6, 0.3)  # expansion never brings pairs closer

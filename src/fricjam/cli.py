@@ -35,10 +35,6 @@ PROTOCOL_HELP = {
 }
 
 
-class UsageError(ValueError):
-    """Bad command-line input."""
-
-
 def _add_pack(sub):
     p = sub.add_parser("pack", help="prepare one static packing at fixed mu and p")
     p.add_argument("--n", type=int, required=True, help="number of discs (>= 4)")
@@ -84,6 +80,6 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.run(args) or 0)
-    except (UsageError, ValueError, FileFormatError) as exc:
+    except (ValueError, FileFormatError) as exc:
         print(f"fricjam {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -6,8 +6,9 @@ Contract
 (i, j). It uses a periodic cell list when the box holds at least 3 cells per side and an
 all-pairs minimum-image search otherwise (tiny test systems). :func:`transfer_history` maps
 the tangential history of the old list onto the new one by (i, j) lookup, so that a rebuild
-never changes a force. :func:`needs_rebuild` is the Verlet criterion including the affine
-change of all distances when the box is rescaled.
+never changes a force. :func:`verlet_exceeded` is the Verlet criterion including the affine
+change of all distances when the box is rescaled (the integrator measures the largest
+non-affine displacement in its particle pass).
 
 Units: lengths in mean diameters. All functions are ``numba.njit``.
 """
@@ -126,22 +127,3 @@ def verlet_exceeded(dmax2, L, L0, R_max, skin):
     of a pair at the largest cutoff could bring an unlisted pair into contact."""
     shrink = max(0.0, 1.0 - L / L0) * (2.0 * R_max + skin)
     return 2.0 * np.sqrt(dmax2) + shrink > skin
-
-
-@numba.njit(cache=True)
-def needs_rebuild(x, y, x0, y0, L, L0, R_max, skin):
-    """Verlet criterion: True when two particles could have come closer than the skin allows.
-
-    x0, y0, L0: positions and box side at the last build. The non-affine displacement of each
-    particle is measured against the affinely rescaled reference position; the affine
-    contraction of a pair at the largest cutoff is added.
-    """
-    s = L / L0
-    dmax2 = 0.0
-    for k in range(x.shape[0]):
-        dx = minimum_image(x[k] - x0[k] * s, L)
-        dy = minimum_image(y[k] - y0[k] * s, L)
-        d2 = dx * dx + dy * dy
-        if d2 > dmax2:
-            dmax2 = d2
-    return verlet_exceeded(dmax2, L, L0, R_max, skin)

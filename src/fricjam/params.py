@@ -15,7 +15,7 @@ set of numbers means the same protocol at every pressure.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 
 R_MIN, R_MAX = 0.4, 0.6  # radii drawn uniformly from [R_MIN, R_MAX] (SPEC 1)
 R_EFF_TYPICAL = 0.25  # R_eff of two mean discs, used for the overlap scale delta_p
@@ -131,5 +131,5 @@ def _check(ok: bool, name: str, value, why: str) -> None:
         raise ValueError(f"parameter {name!r} = {value!r} {why}")
 
 
-__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "delta_scale", "contact_time",
-           "R_MIN", "R_MAX", "asdict"]
+__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "INTEGRATORS", "delta_scale",
+           "contact_time", "R_MIN", "R_MAX"]
