@@ -27,8 +27,6 @@ protocol:
   max_steps: 20000000      # a packing that needs more is kept, flagged unconverged
   skin: 0.3                # neighbour-list skin [mean diameters]
   check_every: 500         # steps between convergence checks
-  final_drag: 0.0          # drag of the optional fast final stage [1/tau_c]; 0 = off
-  final_stage_tol: 1.0e-3  # force residual [<f_n>] at which that stage starts
 
 # --- classification (SPEC 4) ------------------------------------------------------------
 classify:

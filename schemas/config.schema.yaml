@@ -39,8 +39,6 @@ properties:
       max_steps: {type: integer, minimum: 1}
       skin: {type: number, minimum: 0.05, maximum: 1}
       check_every: {type: integer, minimum: 1}
-      final_drag: {type: number, minimum: 0}
-      final_stage_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
   classify:
     type: object
     additionalProperties: false

@@ -15,11 +15,13 @@ import xarray as xr
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.workflow
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+# the rules call `python -m fricjam`: make that the interpreter running the tests, activated or not
+ENV = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", ""))
 
 
 def smk(cwd, *args, check=True):
     r = subprocess.run(SNAKEMAKE + ["--configfile", "tests/config.tiny.yaml", *args], cwd=cwd,
-                       capture_output=True, text=True)
+                       capture_output=True, text=True, env=ENV)
     if check and r.returncode != 0:
         raise AssertionError(r.stdout[-3000:] + r.stderr[-3000:])
     return r
@@ -137,7 +139,7 @@ def test_contact_law_edit_reruns_packings_figure_edit_only_that_figure(study):
 def test_bad_config_stops_before_any_job(study, override, key):
     (study / "bad.yaml").write_text(override + "\n")
     r = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "tests/config.tiny.yaml", "bad.yaml"],
-                       cwd=study, capture_output=True, text=True)
+                       cwd=study, capture_output=True, text=True, env=ENV)
     assert r.returncode != 0
     assert re.search(rf"\b{key}\b", r.stdout + r.stderr), r.stdout[-1500:] + r.stderr[-1500:]
 
@@ -152,7 +154,7 @@ def test_truncated_packing_named(study, tmp_path):
 
 
 def test_lint_clean(study):
-    r = subprocess.run(SNAKEMAKE + ["--lint"], cwd=study, capture_output=True, text=True)
+    r = subprocess.run(SNAKEMAKE + ["--lint"], cwd=study, capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
 
 
@@ -170,7 +172,7 @@ def test_sigkill_midway_then_resume(tmp_path):
         (shutil.copytree if src.is_dir() else shutil.copy)(src, d / name)
     proc = subprocess.Popen(SNAKEMAKE + ["-j2", "--configfile", "tests/config.tiny.yaml"], cwd=d,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+                            start_new_session=True, env=ENV)
     packs = d / "results" / "packings"
     deadline = time.time() + 120
     while time.time() < deadline and len(list(packs.rglob("seed*.nc"))) < 3:
@@ -189,9 +191,9 @@ def test_sigkill_midway_then_resume(tmp_path):
     arrays = {p: xr.open_dataset(p)["x"].values.copy() for p in before}
     # a killed Snakemake leaves its lock: the user's recovery is --unlock, then the same command
     subprocess.run(SNAKEMAKE + ["--unlock", "--configfile", "tests/config.tiny.yaml"], cwd=d,
-                   check=True, capture_output=True)
+                   check=True, capture_output=True, env=ENV)
     r = subprocess.run(SNAKEMAKE + ["-j2", "--configfile", "tests/config.tiny.yaml"], cwd=d,
-                       capture_output=True, text=True)
+                       capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     finished = [p for p in before if p not in in_flight]
     assert finished, "no packing was recorded finished before the kill"
@@ -207,6 +209,6 @@ def test_sigkill_midway_then_resume(tmp_path):
 
 def test_report_builds(study):
     r = subprocess.run(SNAKEMAKE + ["--configfile", "tests/config.tiny.yaml", "--report",
-                                    "results/report.html"], cwd=study, capture_output=True, text=True)
+                                    "results/report.html"], cwd=study, capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert (study / "results" / "report.html").stat().st_size > 10_000

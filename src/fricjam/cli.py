@@ -30,8 +30,6 @@ PROTOCOL_HELP = {
     "max_steps": "largest number of MD steps",
     "skin": "neighbour-list skin [mean diameters]",
     "check_every": "steps between convergence checks",
-    "final_drag": "drag of the optional fast final stage [1/tau_c]; 0 = off (faithful default)",
-    "final_stage_tol": "force residual [<f_n>] at which the final stage starts",
 }
 
 

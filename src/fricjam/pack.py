@@ -20,8 +20,8 @@ Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks
    ``integrator = "fire"`` replaces the drag by FIRE relaxation (Bitzek et al. 2006) in
    mass-weighted coordinates with adaptive dt <= 3 dt, under the same barostat (an option,
    measured against the default in benchmarks/RESULTS.md).
-   Optionally (``final_drag`` > 0) the drag is lowered once the force residual falls below
-   ``final_stage_tol`` <f_n>: a faster final relaxation, an option, not the default.
+   (A weaker drag for the final relaxation was measured and dropped: it unloads contacts
+   from the Coulomb cap, n_m 0.92 -> 0.39 at mu = 0.001, for 15-20 % fewer steps.)
 The residual is evaluated from the stored configuration alone (zero velocities, no history
 step), so the file passes the same test when re-read.
 
@@ -125,7 +125,7 @@ class Preparation:
         self.fire_state = np.array([self.dt, 0.1, 0.0]) if fire else np.zeros(0)
         damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
         self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
-        self.steps, self.rebuilds, self.final_stage_step = 0, 0, -1
+        self.steps, self.rebuilds = 0, 0
         self.p_max = 0.0
 
     @property
@@ -210,10 +210,6 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
         if ok:
             reason = "converged"
             break
-        if (protocol.final_drag > 0 and st.final_stage_step < 0 and scaled["dp"] < 10 * protocol.tol_p
-                and scaled["f"] < protocol.final_stage_tol):
-            st.gamma_g = protocol.final_drag / st.tau_c
-            st.final_stage_step = st.steps
         now = time.perf_counter()
         if progress is not None and now - last_print > progress_seconds:
             last_print = now
@@ -229,7 +225,7 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                  max_torque_residual=float(scaled["t"]), kinetic_energy=float(scaled["k"]),
                  residual_units="force and torque residuals in <f_n>; kinetic energy per "
                                 "non-rattler in <f_n><delta>",
-                 neighbor_rebuilds=st.rebuilds, final_stage_step=st.final_stage_step,
+                 neighbor_rebuilds=st.rebuilds,
                  p_max_over_target=st.p_max / p,
                  dt=st.dt, tau_c=st.tau_c, delta_p=st.delta_p, kn0=contact.kn0,
                  poisson=contact.poisson, kappa=contact.kappa,

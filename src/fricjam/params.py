@@ -62,8 +62,6 @@ PROTOCOL_DEFAULTS = dict(
     max_steps=20_000_000,
     skin=0.3,  # neighbour-list skin [mean diameters]
     check_every=500,  # steps between convergence checks
-    final_drag=0.0,  # drag in the final relaxation stage [1/tau_c]; 0 keeps gamma_g
-    final_stage_tol=1e-3,  # force residual [<f_n>] at which the final stage starts
 )
 
 
@@ -85,12 +83,10 @@ class ProtocolParams:
     max_steps: int = PROTOCOL_DEFAULTS["max_steps"]
     skin: float = PROTOCOL_DEFAULTS["skin"]
     check_every: int = PROTOCOL_DEFAULTS["check_every"]
-    final_drag: float = PROTOCOL_DEFAULTS["final_drag"]
-    final_stage_tol: float = PROTOCOL_DEFAULTS["final_stage_tol"]
 
     def __post_init__(self):
         _check(self.integrator in INTEGRATORS, "integrator", self.integrator, f"must be one of {INTEGRATORS}")
-        for name in ("gamma_g", "gamma_n", "gamma_t", "final_drag"):
+        for name in ("gamma_g", "gamma_n", "gamma_t"):
             v = getattr(self, name)
             _check(math.isfinite(v) and v >= 0, name, v, "must be finite and >= 0")
         _check(0 < self.barostat_rate <= 0.1, "barostat_rate", self.barostat_rate, "must be in (0, 0.1]")
@@ -98,7 +94,7 @@ class ProtocolParams:
                "must be in [1, 1e6]")
         _check(0 < self.c_dt <= 0.5, "c_dt", self.c_dt, "must be in (0, 0.5]")
         _check(0.05 <= self.phi_init <= 0.8, "phi_init", self.phi_init, "must be in [0.05, 0.8]")
-        for name in ("tol_p", "tol_f", "tol_k", "final_stage_tol"):
+        for name in ("tol_p", "tol_f", "tol_k"):
             v = getattr(self, name)
             _check(0 < v < 1, name, v, "must be in (0, 1)")
         _check(self.max_steps >= 1, "max_steps", self.max_steps, "must be >= 1")
