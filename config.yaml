@@ -19,7 +19,7 @@ protocol:
   gamma_t: 0.0             # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
   barostat_rate: 1.0e-3    # largest box strain rate, fluid compression [1/tau_c]
   barostat_time: 10.0      # relaxation time of the pressure near the target [tau_c]
-  c_dt: 0.15               # time step dt = c_dt tau_c
+  c_dt: 0.25               # time step dt = c_dt tau_c (z, n_m converged in dt for 0.1-0.25)
   phi_init: 0.5            # initial packing fraction
   tol_p: 1.0e-3            # |p - p_target| / p_target
   tol_f: 1.0e-6            # max |F_i|, |tau_i|/R_i in units of <f_n>

@@ -54,7 +54,7 @@ PROTOCOL_DEFAULTS = dict(
     gamma_t=0.0,  # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
     barostat_rate=1e-3,  # largest box strain rate |dlnL/dt| [1/tau_c] (fluid compression)
     barostat_time=10.0,  # relaxation time tau_p of the pressure near the target [tau_c]
-    c_dt=0.15,  # time step dt = c_dt * tau_c
+    c_dt=0.25,  # time step dt = c_dt * tau_c (results converged in dt: benchmarks/RESULTS.md)
     phi_init=0.5,  # initial packing fraction
     tol_p=1e-3,  # |p_measured - p| / p
     tol_f=1e-6,  # max |F_i|, max |tau_i|/R_i, in units of <f_n>
