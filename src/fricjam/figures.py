@@ -89,6 +89,10 @@ def fig2a(ds, outs):
         lines = [float(ds[f"fit_slope_{s}"]) * xx + float(ds[f"fit_intercept_{s}"]) for s in ("low", "high")]
         ax.fill_between(xx, np.minimum(*lines), np.maximum(*lines), color="0.8", alpha=0.6,
                         label="95 % bootstrap band")
+    else:
+        ax.text(0.02, 0.02, f"no fit: {int(sel.sum())} resolved point(s), 3 needed;\n"
+                "w* is below the lowest mode in small boxes (resolvable at N = 1000)",
+                transform=ax.transAxes, fontsize=6, va="bottom", color="C3")
     ax.set_xlabel("$z - 3 - n_m$")
     ax.set_ylabel(r"$\tilde\omega^* = \omega^*/p^{1/6}$")
     ax.legend(fontsize=6)
