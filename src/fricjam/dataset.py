@@ -93,7 +93,7 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         for n in ws:
             ws[n][t, i, j] = r[n]
     resolved = ws["omega_star"] > ws["omega_star_resolution"]
-    masked = {k: np.where(ok, v, np.nan) for k, v in per.items()}
+    masked = {k: np.where(ok, per[k], np.nan) for k in ("z", "n_m", "dz")}
     with np.errstate(invalid="ignore"):
         mean = {k: np.nanmean(masked[k], axis=2) if ok.any() else np.full(shape[:2], np.nan)
                 for k in ("z", "n_m", "dz")}

@@ -18,6 +18,8 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
+from fricjam.contacts import separations  # noqa: E402
+
 MARKERS = "osD^v<>ph*"
 
 
@@ -211,11 +213,7 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=0):
     if amplitude is None:
         amplitude = 0.3 / max(np.abs(u[:, :2]).max(), 1e-300)
     u *= amplitude
-    dx = x[cj] - x[ci]
-    dy = y[cj] - y[ci]
-    dx -= L * np.round(dx / L)
-    dy -= L * np.round(dy / L)
-    r = np.hypot(dx, dy)
+    dx, dy, r = separations(x, y, ci, cj, L)
     nx, ny = dx / r, dy / r
     fig, axes = plt.subplots(1, 2, figsize=(8, 4))
     segs_a, segs_b, col = [], [], []

@@ -39,7 +39,7 @@ import numpy as np
 import xarray as xr
 
 from fricjam.classify import find_rattlers
-from fricjam.contacts import pair_forces, separations
+from fricjam.contacts import minimum_image, pair_forces, separations
 from fricjam.integrate import run_chunk
 from fricjam.ncio import var
 from fricjam.neighbors import build_pairs
@@ -75,10 +75,8 @@ def remove_overlaps(x, y, R, L, target, max_sweeps):
         worst = 0.0
         for c in range(pi.shape[0]):
             i, j = pi[c], pj[c]
-            dx = x[j] - x[i]
-            dx -= L * np.floor(dx / L + 0.5)
-            dy = y[j] - y[i]
-            dy -= L * np.floor(dy / L + 0.5)
+            dx = minimum_image(x[j] - x[i], L)
+            dy = minimum_image(y[j] - y[i], L)
             r = np.sqrt(dx * dx + dy * dy)
             d = R[i] + R[j] - r
             if d > worst:
