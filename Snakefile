@@ -1,5 +1,10 @@
 # fricjam: frictional jamming in the generalized isostaticity picture (Henkes et al. 2010).
-# Thin: configuration, validation, stage rules, the default target. See README.md.
+# Thin: configuration (numbers from --config coerced, then validated), stage rules, the
+# default target. See README.md.
+import sys
+from pathlib import Path
+
+import yaml
 from snakemake.utils import min_version, validate
 
 min_version("8.0")
@@ -8,7 +13,14 @@ min_version("8.0")
 configfile: "config.yaml"
 
 
-validate(config, "schemas/config.schema.yaml")
+sys.path.insert(0, str(Path(workflow.basedir) / "src"))
+from fricjam.config import coerce_numbers, figure_choices  # noqa: E402
+
+SCHEMA = Path(workflow.basedir) / "schemas" / "config.schema.yaml"
+config.update(coerce_numbers(config, yaml.safe_load(SCHEMA.read_text())))
+
+
+validate(config, str(SCHEMA))
 
 
 include: "rules/common.smk"

@@ -1,11 +1,12 @@
 # fricjam study configuration (science settings only; runtime settings: profiles/default).
 # Validated against schemas/config.schema.yaml before any job runs.
 
-# --- the grid ---------------------------------------------------------------------------
-N: 128                     # discs per packing (paper: 1000; see configs/paper.yaml)
+# --- the grid (each key can be set from the command line, e.g.
+#     snakemake -j2 --config n_discs=256 'mu=[0.1,1]' 'pressures=[1e-4]' seeds=1) ---------
+n_discs: 1000              # discs per packing (the paper's N; configs/quick.yaml: 128)
 mu: [0.001, 0.01, 0.1, 0.3, 1, 10, 1000]   # friction coefficients (paper's range)
-p: [1.41e-6, 1.0e-5, 1.0e-4, 1.0e-3]       # target pressures (units of k_n0)
-seeds: 3                   # packings per (mu, p): seeds 0 .. seeds-1
+pressures: [1.41e-6, 1.0e-5, 1.0e-4, 1.0e-3]  # target pressures p (units of k_n0)
+seeds: 2                   # packings per (mu, p): seeds 0 .. seeds-1
 
 # --- contact law (SPEC 2) ---------------------------------------------------------------
 contact:
@@ -19,7 +20,7 @@ protocol:
   gamma_t: 0.0             # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
   barostat_rate: 1.0e-3    # largest box strain rate, fluid compression [1/tau_c]
   barostat_time: 10.0      # relaxation time of the pressure near the target [tau_c]
-  c_dt: 0.25               # time step dt = c_dt tau_c (z, n_m converged in dt for 0.1-0.25)
+  c_dt: 0.5                # time step dt = c_dt tau_c (z, n_m, dz as at 0.25: benchmarks/RESULTS.md; max 0.6)
   phi_init: 0.5            # initial packing fraction
   tol_p: 1.0e-3            # |p - p_target| / p_target
   tol_f: 1.0e-6            # max |F_i|, |tau_i|/R_i in units of <f_n>
@@ -34,14 +35,16 @@ classify:
 
 # --- spectrum (SPEC 5-6) ----------------------------------------------------------------
 dos:
+  method: auto             # dense (eigvalsh), slice (inertia counts, large N) or auto (by size)
   zero_tol: 1.0e-9         # |omega^2| <= zero_tol * max omega^2 is a zero mode
   bins: {w_min: 0.0, w_max: 3.0, n: 60}    # shared DOS bin grid in w = omega / p^(1/6)
-  omega_star_bandwidth: 0.05  # Gaussian smoothing width of the integrated DOS (in w)
+  omega_star_bandwidth: 0.02  # Gaussian smoothing width of the integrated DOS (in w); 3000 modes a packing at N = 1000
   bootstrap: 200           # bootstrap resamples over seeds for omega* intervals
 
 # --- figures (SPEC 7) -------------------------------------------------------------------
+# fig3c's mu, fig3d's mu and fig4's mu default to the grid value nearest the paper's choice
+# (0.3, 0.001, 0.001; nearest in log10 mu), written on the figure; a value set here (or with
+# --config 'figures={fig3c_mu: 0.1}') must lie in the grid.
 figures:
-  fig3c_mu: 0.3            # mu of fig3c (slip DOS at all p); must be in the grid
-  fig3d_mu: 0.001          # mu of fig3d (soft DOS at all p); must be in the grid
   soft_scale: 0.04         # s of fig3d: k_t = s^2 k_n
-  fig4: {mu: 0.001, seed: 0, vectors: 4}   # the packing of fig4 (at the smallest p)
+  fig4: {seed: 0, vectors: 6}   # fig4's packing (at the smallest p) and how many lowest modes to choose from

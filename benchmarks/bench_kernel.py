@@ -2,15 +2,23 @@
 
 Prepares one jammed packing (N, mu, p below), then times `run_chunk` (velocity Verlet +
 Hertz-Mindlin-Coulomb forces + neighbour-list checks) over `--steps` steps, `--repeats`
-times, on one core. Baseline in the same run: one NumPy evaluation of the same pair forces
-(`pair_forces_numpy`), so the ratio is robust to machine noise.
+times, on one core (thread CPU time, robust to a busy second core). Baselines in the same run,
+alternated with it: the same pair forces in plain NumPy (`pair_forces_numpy`), and, with
+`--baseline REV`, the kernel of an earlier git revision (its contacts, neighbors and integrate
+modules loaded from git into a private package), started from the same state, whose
+trajectory is checked to be bit-identical.
 
-    python benchmarks/bench_kernel.py --n 1000 --repeats 7
+    python benchmarks/bench_kernel.py --n 1000 --repeats 7 --baseline c83acd2
 """
 import argparse
+import copy
+import importlib
 import json
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -19,9 +27,11 @@ from fricjam.contacts import pair_forces_numpy
 from fricjam.pack import Preparation
 from fricjam.params import ContactParams, ProtocolParams
 
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-def jammed_state(n, mu, p, seed):
-    st = Preparation(n, seed, ContactParams(mu=mu), p, ProtocolParams())
+
+def jammed_state(n, mu, p, seed, skin):
+    st = Preparation(n, seed, ContactParams(mu=mu), p, ProtocolParams(skin=skin))
     while st.steps < 2_000_000:
         st.advance(2000)
         s = st.static_state()
@@ -30,38 +40,94 @@ def jammed_state(n, mu, p, seed):
     return st
 
 
+def baseline_run_chunk(rev: str, tmp: str):
+    """run_chunk of git revision rev, as the private package fricjam_base_<rev>."""
+    name = f"fricjam_base_{rev}"
+    pkg = os.path.join(tmp, name)
+    os.makedirs(pkg, exist_ok=True)
+    open(os.path.join(pkg, "__init__.py"), "w").close()
+    for mod in ("contacts", "neighbors", "integrate", "contactset"):
+        r = subprocess.run(["git", "show", f"{rev}:src/fricjam/{mod}.py"], cwd=ROOT,
+                           capture_output=True, text=True)
+        if r.returncode:
+            continue  # a module that did not exist yet
+        src = r.stdout
+        for m in ("contacts", "neighbors", "contactset"):
+            src = src.replace(f"from fricjam.{m} import", f"from {name}.{m} import")
+        with open(os.path.join(pkg, f"{mod}.py"), "w") as f:
+            f.write(src)
+    sys.path.insert(0, tmp)
+    return importlib.import_module(f"{name}.integrate").run_chunk
+
+
+def advance_with(fn, st, nsteps):
+    """st.advance, through a given run_chunk (same arguments as Preparation.advance)."""
+    c, pr = st.contact, st.protocol
+    out = fn(nsteps, st.x, st.y, st.th, st.vx, st.vy, st.w, st.fx, st.fy, st.tau, st.R,
+             st.inv_m, st.inv_I, st.box, (st.pi, st.pj), st.ft, st.ref, c.kn0, c.kappa, c.mu,
+             st.gamma_n, st.gamma_t, st.gamma_g, st.dt, st.p, pr.barostat_rate / st.tau_c,
+             (2.0 / 3.0) * st.delta_p / (pr.barostat_time * st.tau_c), pr.skin, st.fire_state)
+    st.pi, st.pj, st.ft = out[0], out[1], out[2]
+    st.ref = (out[3], out[4])
+
+
+def timed(fn, st0, steps, n):
+    st = copy.deepcopy(st0)
+    advance_with(fn, st, 10)
+    t = time.thread_time()
+    advance_with(fn, st, steps)
+    return (time.thread_time() - t) / (steps * n) * 1e6, st
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1000)
     ap.add_argument("--mu", type=float, default=0.3)
     ap.add_argument("--p", type=float, default=1e-4)
+    ap.add_argument("--skin", type=float, default=ProtocolParams().skin)
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--baseline", default=None, help="git revision whose kernel to time alongside")
     ap.add_argument("--out", default="benchmarks/results/kernel.json")
     a = ap.parse_args()
-    st = jammed_state(a.n, a.mu, a.p, 1)
-    st.advance(10)  # compiled already; warm caches
-    per = []
-    for _ in range(a.repeats):
-        t = time.perf_counter()
-        st.advance(a.steps)
-        per.append((time.perf_counter() - t) / (a.steps * a.n) * 1e6)
-    c = st.contact
+    from fricjam.integrate import run_chunk
+
+    st0 = jammed_state(a.n, a.mu, a.p, 1, a.skin)
+    kernels = {"current": run_chunk}
+    with tempfile.TemporaryDirectory() as tmp:
+        if a.baseline:
+            kernels[f"baseline {a.baseline}"] = baseline_run_chunk(a.baseline, tmp)
+        per = {k: [] for k in kernels}
+        ends = {}
+        for _ in range(a.repeats):  # alternated, so that machine noise hits all alike
+            for k, fn in kernels.items():
+                t, ends[k] = timed(fn, st0, a.steps, a.n)
+                per[k].append(t)
+    identical = None
+    if a.baseline:
+        e0, e1 = ends["current"], ends[f"baseline {a.baseline}"]
+        identical = all(np.array_equal(getattr(e0, v), getattr(e1, v))
+                        for v in ("x", "y", "vx", "vy", "w", "fx", "fy", "tau", "ft"))
+    c = st0.contact
     base = []
     for _ in range(a.repeats):
-        t = time.perf_counter()
+        t = time.thread_time()
         for _ in range(20):
-            pair_forces_numpy(st.x, st.y, st.vx, st.vy, st.w, st.R, st.L, 0.0, st.pi, st.pj,
-                              st.ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, st.dt)
-        base.append((time.perf_counter() - t) / (20 * a.n) * 1e6)
-    med, bmed = statistics.median(per), statistics.median(base)
-    res = dict(n=a.n, mu=a.mu, p=a.p, steps=a.steps, repeats=a.repeats,
+            pair_forces_numpy(st0.x, st0.y, st0.vx, st0.vy, st0.w, st0.R, st0.L, 0.0, st0.pi,
+                              st0.pj, st0.ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, st0.dt)
+        base.append((time.thread_time() - t) / (20 * a.n) * 1e6)
+    med = {k: statistics.median(v) for k, v in per.items()}
+    bmed = statistics.median(base)
+    for k, v in per.items():
+        print(f"{k:22s} N={a.n} mu={a.mu} p={a.p} skin={a.skin}: {med[k]:.4f} us/particle-step "
+              f"(median of {a.repeats}; min {min(v):.4f} max {max(v):.4f}); "
+              f"ratio to current {med[k] / med['current']:.3f}")
+    print(f"NumPy forces alone {bmed:.3f} us/particle ({bmed / med['current']:.1f}x the current kernel); "
+          f"{st0.pi.size} pairs in list" + ("" if identical is None else f"; trajectories bit-identical: {identical}"))
+    res = dict(n=a.n, mu=a.mu, p=a.p, skin=a.skin, steps=a.steps, repeats=a.repeats,
                us_per_particle_step_median=med, us_per_particle_step_all=per,
-               numpy_forces_only_us_per_particle_median=bmed, ratio_numpy_over_kernel=bmed / med,
-               pairs_in_list=int(st.pi.size), cpu=os.cpu_count())
-    print(f"N={a.n} mu={a.mu} p={a.p}: kernel {med:.4f} us/particle-step (median of {a.repeats}; "
-          f"min {min(per):.4f} max {max(per):.4f}); NumPy forces alone {bmed:.3f} us/particle "
-          f"({bmed / med:.1f}x slower); {st.pi.size} pairs in list")
+               numpy_forces_only_us_per_particle_median=bmed, pairs_in_list=int(st0.pi.size),
+               bit_identical_to_baseline=identical, cpu=os.cpu_count())
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump(res, f, indent=1)

@@ -19,8 +19,9 @@ import scipy.linalg
 
 from fricjam.cli import main as cli
 from fricjam.classify import classify
-from fricjam.cli_spectrum import contact_set_of, load_packing
-from fricjam.dos import _grid, rescaled_frequencies, smoothed_dos, spectrum
+from fricjam.cli.spectrum import contact_set_of, load_packing
+from fricjam.dos import _grid, rescaled_frequencies, smoothed_dos
+from fricjam.eigen import spectrum
 from fricjam.dynmat import dynamical_matrix
 
 

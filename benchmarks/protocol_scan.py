@@ -6,42 +6,54 @@ what it finished, and a rerun skips rows already there), and a table of medians 
 spreads (min-max over seeds) is printed.
 
     python benchmarks/protocol_scan.py --n 256 --mu 0.001 0.3 1000 --p 1e-5 --seeds 3 \
-        --variant default --variant gamma_g=1.0 --variant barostat_rate=1e-4
+        --variant default --variant gamma_g=1.0 --variant barostat_rate=1e-4 --jobs 2
 """
 import argparse
 import json
 import os
 import statistics
 import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from fricjam.classify import classify
-from fricjam.contacts import build_contact_set
+from fricjam.contactset import build_contact_set
 from fricjam.pack import prepare
-from fricjam.params import PROTOCOL_DEFAULTS, ContactParams, ProtocolParams
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, ContactParams, ProtocolParams
 
 
 def parse_variant(text):
+    """'default', a preset name (fricjam.params.PROTOCOL_PRESETS), or k=v,k=v overrides (a
+    preset name may lead the list: 'founding,barostat_time=3')."""
     if text == "default":
         return {}
     out = {}
-    for item in text.split(","):
+    items = text.split(",")
+    if items[0] in PROTOCOL_PRESETS:
+        out.update(PROTOCOL_PRESETS[items.pop(0)])
+    for item in items:
         k, v = item.split("=")
         kind = type(PROTOCOL_DEFAULTS[k])
         out[k] = v if kind is str else kind(float(v))
     return out
 
 
-def run_one(n, mu, p, seed, overrides):
+def run_one(n, mu, p, seed, overrides, variant=None):
     contact = ContactParams(mu=mu)
     pk = prepare(n, seed, contact, p, ProtocolParams(**overrides), progress=None)
     cs = build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
                            pk.f_t, mu, kappa=contact.kappa)
     c = classify(cs, n, mu)
     a = pk.attrs
-    return dict(n=n, mu=mu, p=p, seed=seed, converged=a["converged"], steps=a["steps"],
-                wall_time_s=a["wall_time_s"], z=c["z"], n_m=c["n_m"], dz=c["dz"],
+    head = {} if variant is None else dict(variant=variant)
+    return dict(**head, n=n, mu=mu, p=p, seed=seed, converged=a["converged"], steps=a["steps"],
+                wall_time_s=a["wall_time_s"], p_max_over_target=a["p_max_over_target"],
+                z=c["z"], n_m=c["n_m"], dz=c["dz"],
                 n_nonrattlers=c["n_nonrattlers"],
                 n_m_eps={str(k): v for k, v in c["n_m_eps"].items()})
+
+
+def _run_args(args):
+    return run_one(*args)
 
 
 def summarize(rows):
@@ -67,23 +79,22 @@ def main():
     ap.add_argument("--variant", action="append", default=None)
     ap.add_argument("--out", default="benchmarks/results/protocol_scan.jsonl")
     ap.add_argument("--summary-only", action="store_true")
+    ap.add_argument("--jobs", type=int, default=1, help="packings prepared at once (one per core)")
     a = ap.parse_args()
     variants = a.variant or ["default"]
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     rows = [json.loads(l) for l in open(a.out)] if os.path.exists(a.out) else []
     done = {(r["variant"], r["n"], r["mu"], r["p"], r["seed"]) for r in rows}
+    todo = [(a.n, mu, p, seed, parse_variant(v), v) for v in variants for p in a.p for mu in a.mu
+            for seed in range(a.seeds) if (v, a.n, mu, p, seed) not in done]
     if not a.summary_only:
-        for v in variants:
-            for p in a.p:
-                for mu in a.mu:
-                    for seed in range(a.seeds):
-                        if (v, a.n, mu, p, seed) in done:
-                            continue
-                        r = dict(variant=v, **run_one(a.n, mu, p, seed, parse_variant(v)))
-                        rows.append(r)
-                        with open(a.out, "a") as f:
-                            f.write(json.dumps(r) + "\n")
-                        print(json.dumps(r), file=sys.stderr, flush=True)
+        with ProcessPoolExecutor(a.jobs) as ex:
+            for fut in as_completed([ex.submit(_run_args, t) for t in todo]):
+                r = fut.result()
+                rows.append(r)
+                with open(a.out, "a") as f:
+                    f.write(json.dumps(r) + "\n")
+                print(json.dumps(r), file=sys.stderr, flush=True)
     summarize([r for r in rows if r["n"] == a.n])
 
 

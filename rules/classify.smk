@@ -10,7 +10,7 @@ rule classify:
         "benchmarks/snakemake/classify/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
-        code=code_hash("contacts", "classify", "cli_spectrum"),
+        code=code_hash("contactset", "classify", "cli/spectrum"),
     threads: 1
     resources:
         mem_mb=300,

@@ -14,26 +14,19 @@ def fnum(x):
 
 
 def check_config(cfg):
-    """Checks the JSON schema cannot express; each names the key."""
-    for key in ("fig3c_mu", "fig3d_mu"):
-        if not any(abs(m - cfg["figures"][key]) <= 1e-12 * max(1, m) for m in cfg["mu"]):
-            raise ValueError(f"config figures.{key} = {cfg['figures'][key]} is not in the mu grid {cfg['mu']}")
-    f4 = cfg["figures"]["fig4"]
-    if not any(abs(m - f4["mu"]) <= 1e-12 * max(1, m) for m in cfg["mu"]):
-        raise ValueError(f"config figures.fig4.mu = {f4['mu']} is not in the mu grid {cfg['mu']}")
-    if f4["seed"] >= cfg["seeds"]:
-        raise ValueError(f"config figures.fig4.seed = {f4['seed']} must be < seeds = {cfg['seeds']}")
+    """Checks the JSON schema cannot express, each naming the key; returns the figure choices."""
     if cfg["dos"]["bins"]["w_max"] <= cfg["dos"]["bins"]["w_min"]:
         raise ValueError("config dos.bins.w_max must be > dos.bins.w_min")
+    return figure_choices(cfg)
 
 
-check_config(config)
+FIGC = check_config(config)
 
-N = config["N"]
+N = config["n_discs"]
 MUS = [fnum(m) for m in config["mu"]]
-PS = [fnum(p) for p in config["p"]]
+PS = [fnum(p) for p in config["pressures"]]
 SEEDS = list(range(config["seeds"]))
-P_MIN = fnum(min(config["p"]))
+P_MIN = fnum(min(config["pressures"]))
 
 
 wildcard_constraints:
@@ -61,7 +54,7 @@ def figure_hash(name):
         is_fn = isinstance(node, ast.FunctionDef)
         if not is_fn or node.name == name or node.name.startswith("_"):
             h.update((ast.get_source_segment(src, node) or "").encode())
-    h.update((SRC / "cli_study.py").read_bytes())
+    h.update((SRC / "cli" / "study.py").read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -72,10 +65,9 @@ def point(stage, mu, p, seed, treatment=None):
 
 def modes_needed():
     """(treatment, mu, p) whose eigenvalues the figures need (SPEC 7), nothing else."""
-    f = config["figures"]
     need = {("slip", mu, p) for mu in MUS for p in PS}  # fig2a, fig3a, fig3c
     need |= {("elastic", mu, P_MIN) for mu in MUS}  # fig3b
-    need |= {("soft", fnum(f["fig3d_mu"]), p) for p in PS}  # fig3d
+    need |= {("soft", fnum(FIGC["fig3d_mu"]), p) for p in PS}  # fig3d
     return sorted(need)
 
 
@@ -101,8 +93,15 @@ def protocol_args():
     return " ".join(out)
 
 
+def spectrum_args():
+    d = config["dos"]
+    b = d["bins"]
+    return (f"--method {d.get('method', 'auto')} --bins {b['w_min']},{b['w_max']},{b['n']} "
+            f"--bandwidth {d['omega_star_bandwidth']} --zero-tol {d['zero_tol']}")
+
+
 def dataset_settings():
     d = config["dos"]
-    return json.dumps(dict(mu=config["mu"], p=config["p"], seeds=config["seeds"], N=N,
+    return json.dumps(dict(mu=config["mu"], p=config["pressures"], seeds=config["seeds"], N=N,
                            dos_bins=d["bins"], omega_star_bandwidth=d["omega_star_bandwidth"],
                            bootstrap=d["bootstrap"], config=config))

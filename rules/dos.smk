@@ -1,4 +1,5 @@
-# Stage 4: eigenvalues of D; the lowest eigenvectors only for the packing of fig4.
+# Stage 4: the integrated DOS of D (dense or slicing, config dos.method); the lowest
+# eigenvectors only for the packing of fig4.
 rule dos:
     input:
         "results/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.nc",
@@ -9,8 +10,8 @@ rule dos:
     benchmark:
         "benchmarks/snakemake/dos/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
-        zero_tol=config["dos"]["zero_tol"],
-        code=code_hash("dos", "cli_spectrum"),
+        spectrum=spectrum_args(),
+        code=code_hash("eigen", "dos", "cli/spectrum"),
     threads: 1
     resources:
         mem_mb=2000,
@@ -18,7 +19,7 @@ rule dos:
     conda:
         "../envs/fricjam.yaml"
     shell:
-        "python -m fricjam dos {input} --zero-tol {params.zero_tol} --out {output} 2> {log}"
+        "python -m fricjam dos {input} {params.spectrum} --out {output} 2> {log}"
 
 
 rule vectors:
@@ -31,9 +32,9 @@ rule vectors:
     benchmark:
         "benchmarks/snakemake/vectors/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
-        k=config["figures"]["fig4"]["vectors"],
-        zero_tol=config["dos"]["zero_tol"],
-        code=code_hash("dos", "cli_spectrum"),
+        k=FIGC["fig4"]["vectors"],
+        spectrum=spectrum_args(),
+        code=code_hash("eigen", "dos", "cli/spectrum"),
     threads: 1
     resources:
         mem_mb=2000,
@@ -41,5 +42,5 @@ rule vectors:
     conda:
         "../envs/fricjam.yaml"
     shell:
-        "python -m fricjam dos {input} --vectors {params.k} --zero-tol {params.zero_tol} "
+        "python -m fricjam dos {input} --vectors {params.k} {params.spectrum} "
         "--out {output} 2> {log}"

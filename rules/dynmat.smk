@@ -1,7 +1,9 @@
-# Stage 3: the mass-weighted dynamical matrix of a packing for one k_t treatment.
+# Stage 3: the mass-weighted dynamical matrix of a packing for one k_t treatment, with the
+# rattlers and mobilized contacts of its classes file (one classification for both).
 rule dynmat:
     input:
-        "results/packings/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+        packing="results/packings/N{N}/mu{mu}/p{p}/seed{seed}.nc",
+        classes="results/classes/N{N}/mu{mu}/p{p}/seed{seed}.nc",
     output:
         "results/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.nc",
     log:
@@ -10,8 +12,8 @@ rule dynmat:
         "benchmarks/snakemake/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
-        soft=config["figures"]["soft_scale"],
-        code=code_hash("contacts", "classify", "dynmat", "cli_spectrum"),
+        soft=FIGC["soft_scale"],
+        code=code_hash("contactset", "classify", "dynmat", "cli/spectrum"),
     threads: 1
     resources:
         mem_mb=500,
@@ -19,6 +21,6 @@ rule dynmat:
     conda:
         "../envs/fricjam.yaml"
     shell:
-        "python -m fricjam dynmat {input} --treatment {wildcards.treatment} "
+        "python -m fricjam dynmat {input.packing} --classes {input.classes} --treatment {wildcards.treatment} "
         "--soft-scale {params.soft} --eps-m {params.eps_m} --allow-unconverged "
         "--out {output} 2> {log}"

@@ -1,13 +1,16 @@
 # Stage 6: the paper's figures, each from only what it shows (SPEC 7).
+from shlex import quote
+
 FIG_ARGS = {
     "fig1": "",
     "fig2a": "",
     "fig3a": "",
     "fig3b": "",
-    "fig3c": f"--mu {config['figures']['fig3c_mu']}",
-    "fig3d": f"--mu {config['figures']['fig3d_mu']} --soft-scale {config['figures']['soft_scale']}",
+    "fig3c": f"--mu {FIGC['fig3c_mu']} --choice {quote(FIGC['notes']['fig3c_mu'])}",
+    "fig3d": f"--mu {FIGC['fig3d_mu']} --soft-scale {FIGC['soft_scale']} "
+    f"--choice {quote(FIGC['notes']['fig3d_mu'])}",
 }
-FIG4 = config["figures"]["fig4"]
+FIG4 = FIGC["fig4"]
 
 
 rule figure_from_dataset:
@@ -70,6 +73,7 @@ rule figure_mode:
         "benchmarks/snakemake/figures/fig4.tsv"
     params:
         code=figure_hash("fig4"),
+        choice=quote(FIGC["notes"]["fig4_mu"]),
     threads: 1
     resources:
         mem_mb=1000,
@@ -78,4 +82,4 @@ rule figure_mode:
         "../envs/fricjam.yaml"
     shell:
         "python -m fricjam figure fig4 --packing {input.packing} --classes {input.classes} "
-        "--modes {input.modes} --out {output.pdf} {output.png} 2> {log}"
+        "--modes {input.modes} --choice {params.choice} --out {output.pdf} {output.png} 2> {log}"

@@ -8,7 +8,7 @@ rule pack:
         "benchmarks/snakemake/pack/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         protocol=protocol_args(),
-        code=code_hash("params", "contacts", "neighbors", "integrate", "pack", "classify"),
+        code=code_hash("params", "contacts", "contactset", "neighbors", "integrate", "pack", "classify"),
     threads: 1
     resources:
         mem_mb=500,

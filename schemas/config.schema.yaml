@@ -2,15 +2,15 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: fricjam study configuration
 type: object
 additionalProperties: false
-required: [N, mu, p, seeds, contact, protocol, classify, dos, figures]
+required: [n_discs, mu, pressures, seeds, contact, protocol, classify, dos]
 properties:
-  N: {type: integer, minimum: 4, description: discs per packing}
+  n_discs: {type: integer, minimum: 8, description: "discs per packing (below 8 the box is smaller than twice the contact range)"}
   mu:
     type: array
     minItems: 1
     uniqueItems: true
     items: {type: number, minimum: 0}
-  p:
+  pressures:
     type: array
     minItems: 1
     uniqueItems: true
@@ -31,7 +31,7 @@ properties:
       gamma_t: {type: number, minimum: 0}
       barostat_rate: {type: number, exclusiveMinimum: 0, maximum: 0.1}
       barostat_time: {type: number, minimum: 1}
-      c_dt: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+      c_dt: {type: number, exclusiveMinimum: 0, maximum: 0.6}
       phi_init: {type: number, minimum: 0.05, maximum: 0.8}
       tol_p: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       tol_f: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
@@ -49,6 +49,7 @@ properties:
     additionalProperties: false
     required: [zero_tol, bins, omega_star_bandwidth, bootstrap]
     properties:
+      method: {enum: [dense, slice, auto], description: "eigvalsh, spectrum slicing, or by size (fricjam.eigen.AUTO_SLICE_DOF)"}
       zero_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.001}
       bins:
         type: object
@@ -61,9 +62,9 @@ properties:
       omega_star_bandwidth: {type: number, exclusiveMinimum: 0}
       bootstrap: {type: integer, minimum: 0}
   figures:
+    description: "figure choices; fig3c_mu, fig3d_mu and fig4.mu default to the grid value nearest the paper's (0.3, 0.001, 0.001)"
     type: object
     additionalProperties: false
-    required: [fig3c_mu, fig3d_mu, soft_scale, fig4]
     properties:
       fig3c_mu: {type: number, minimum: 0}
       fig3d_mu: {type: number, minimum: 0}
@@ -71,7 +72,6 @@ properties:
       fig4:
         type: object
         additionalProperties: false
-        required: [mu, seed, vectors]
         properties:
           mu: {type: number, minimum: 0}
           seed: {type: integer, minimum: 0}

@@ -1,7 +1,7 @@
 # A tiny study that runs the whole DAG in well under 2 minutes (used by the tests).
-N: 24
+n_discs: 24
 mu: [0.001, 0.3]
-p: [1.0e-4, 1.0e-3]
+pressures: [1.0e-4, 1.0e-3]
 seeds: 2
 dos:
   zero_tol: 1.0e-9
@@ -9,7 +9,5 @@ dos:
   omega_star_bandwidth: 0.1
   bootstrap: 20
 figures:
-  fig3c_mu: 0.3
-  fig3d_mu: 0.001
   soft_scale: 0.04
-  fig4: {mu: 0.001, seed: 0, vectors: 2}
+  fig4: {seed: 0, vectors: 3}

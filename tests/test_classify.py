@@ -2,7 +2,7 @@
 import numpy as np
 
 from fricjam.classify import classify, eps_label, find_rattlers
-from fricjam.contacts import build_contact_set
+from fricjam.contactset import build_contact_set
 
 
 def test_rattler_removal_is_iterative():

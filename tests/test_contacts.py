@@ -3,8 +3,8 @@ numba against NumPy."""
 import numpy as np
 import pytest
 
-from fricjam.contacts import (build_contact_set, hertz_energy, mobilization, pair_forces,
-                              pair_forces_numpy)
+from fricjam.contacts import hertz_energy, pair_forces, pair_forces_numpy
+from fricjam.contactset import build_contact_set, mobilization
 
 KAPPA = 2.0 / 3.0
 

@@ -4,7 +4,9 @@ import pytest
 import xarray as xr
 
 from fricjam.cli import main
-from fricjam.dos import histogram_dos, linear_fit, omega_star, omega_star_with_errors, spectrum
+from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, omega_star,
+                         omega_star_counts, omega_star_with_errors)
+from fricjam.eigen import spectrum
 from fricjam.ncio import write_atomic
 from fricjam.pack import to_dataset
 
@@ -25,9 +27,18 @@ def test_omega_star_recovers_debye_crossover(rng, w0):
     assert abs(got - expected) <= 0.05 * expected
 
 
+EDGES = np.linspace(0, 3, 61)
+
+
+def counts_on(w, grid):
+    """The integrated DOS C(w) of samples on a count grid (what a modes file stores)."""
+    return np.searchsorted(np.sort(w), grid, side="left")
+
+
 def test_omega_star_errors_and_smoothing(rng):
-    seeds = [debye_then_flat(rng, 0.5, 3.0, 20_000) for _ in range(5)]
-    r = omega_star_with_errors(seeds, h=0.01, n_boot=50)
+    grid = count_grid(EDGES, 0.01)
+    seeds = [counts_on(debye_then_flat(rng, 0.5, 3.0, 20_000), grid) for _ in range(5)]
+    r = omega_star_with_errors(seeds, grid, h=0.01, n_boot=50)
     assert r["omega_star_low"] <= r["omega_star"] <= r["omega_star_high"]
     for k in ("omega_star_h_half", "omega_star_h_double"):
         assert abs(r[k] - 0.1) < 0.02
@@ -44,11 +55,26 @@ def test_binned_smoothing_matches_direct_kde(rng):
     np.testing.assert_allclose(smoothed_dos(w, grid, h), direct, rtol=0, atol=1e-3 * direct.max())
 
 
-def test_histogram_normalised(rng):
-    edges = np.linspace(0, 3, 61)
-    d = histogram_dos(rng.uniform(0, 3, 1000), edges)
-    assert np.sum(d * np.diff(edges)) == pytest.approx(1.0)
-    assert np.all(histogram_dos(np.zeros(0), edges) == 0)
+@pytest.mark.parametrize("h", [0.02, 0.05])
+@pytest.mark.parametrize("w0", [0.25, 0.5, 1.0])
+def test_count_estimator_matches_exact_frequencies(rng, h, w0):
+    """w* from C(w) on the count grid (all a slice spectrum gives) equals w* from the exact
+    frequencies (the kernel density estimate of the paper's method) to 2e-3."""
+    w = debye_then_flat(rng, w0, 3.0, 40_000)
+    grid = count_grid(EDGES, h)
+    assert omega_star_counts(grid, counts_on(w, grid), h) == pytest.approx(omega_star(w, h), abs=2e-3)
+
+
+def test_histogram_from_counts_is_the_histogram(rng):
+    w = rng.uniform(0, 3.5, 1000)
+    grid = count_grid(EDGES, 0.05)
+    d = histogram_from_counts(grid, counts_on(w, grid), EDGES)
+    n, _ = np.histogram(w, EDGES)
+    np.testing.assert_allclose(d, n / (n.sum() * 0.05), rtol=1e-12)
+    assert np.sum(d * np.diff(EDGES)) == pytest.approx(1.0)
+    assert np.all(histogram_from_counts(grid, np.zeros(grid.size), EDGES) == 0)
+    with pytest.raises(ValueError, match="w_grid"):
+        histogram_from_counts(grid, counts_on(w, grid), EDGES + 0.013)
 
 
 def test_fit_recovers_slope(rng):
@@ -113,15 +139,13 @@ def test_all_rattlers_and_single_contact(tmp_path, packings):
 
 
 def test_bootstrap_shortcut_equals_recomputation(rng):
-    """The count-weighted per-seed curves give exactly the w* of the pooled resample."""
-    from fricjam.dos import _grid, crossing, smoothed_dos
+    """The weighted per-seed curves give exactly the w* of the pooled resample."""
+    from fricjam.dos import _eval_grid, crossing, smoothed_dos_counts
 
-    seeds = [debye_then_flat(rng, 0.4, 3.0, n) for n in (3000, 5000, 4000)]
-    grid = _grid()
-    counts = np.array([2, 0, 1])
-    pooled = np.concatenate([seeds[0], seeds[0], seeds[2]])
-    direct = crossing(grid, smoothed_dos(pooled, grid, 0.02))
-    n = np.array([s.size for s in seeds], float)
-    curves = np.array([smoothed_dos(s, grid, 0.02) * k for s, k in zip(seeds, n)])
-    via = crossing(grid, (counts / (counts @ n)) @ curves)
+    grid = count_grid(EDGES, 0.02)
+    seeds = np.array([counts_on(debye_then_flat(rng, 0.4, 3.0, n), grid) for n in (3000, 5000, 4000)])
+    weights = np.array([2, 0, 1])
+    g = _eval_grid()
+    direct = omega_star_counts(grid, 2 * seeds[0] + seeds[2], 0.02)
+    via = crossing(g, weights @ smoothed_dos_counts(grid, seeds, 0.02, g))
     assert via == pytest.approx(direct, rel=1e-10)

@@ -5,9 +5,9 @@ import pytest
 import scipy.linalg
 
 from fricjam.classify import classify
-from fricjam.contacts import build_contact_set
+from fricjam.contactset import build_contact_set
 from fricjam.dynmat import TREATMENTS, dynamical_matrix, hessian, tangential_stiffness
-from fricjam.dos import spectrum
+from fricjam.eigen import spectrum
 
 KAPPA = 2.0 / 3.0
 

@@ -8,8 +8,8 @@ import xarray as xr
 
 from fricjam.cli import main
 from fricjam.classify import find_rattlers
-from fricjam.ncio import FileFormatError, open_checked, write_atomic
-from fricjam.pack import PACKING_VARS, prepare, to_dataset
+from fricjam.ncio import PACKING_VARS, FileFormatError, open_checked, write_atomic
+from fricjam.pack import prepare, to_dataset
 from fricjam.params import ContactParams, ProtocolParams
 
 

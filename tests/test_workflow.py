@@ -133,7 +133,8 @@ def test_contact_law_edit_reruns_packings_figure_edit_only_that_figure(study):
 
 
 @pytest.mark.parametrize("override,key", [
-    ("p: [-1.0e-4]", "p"), ("mu: []", "mu"), ("N: many", "N"), ("bogus: 1", "bogus"),
+    ("pressures: [-1.0e-4]", "pressures"), ("mu: []", "mu"), ("n_discs: many", "n_discs"),
+    ("bogus: 1", "bogus"),
     ("figures: {fig3c_mu: 0.5, fig3d_mu: 0.001, soft_scale: 0.04, fig4: {mu: 0.001, seed: 0, vectors: 2}}",
      "fig3c_mu")])
 def test_bad_config_stops_before_any_job(study, override, key):
@@ -212,3 +213,25 @@ def test_report_builds(study):
                                     "results/report.html"], cwd=study, capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert (study / "results" / "report.html").stat().st_size > 10_000
+
+
+def test_grid_from_the_command_line(study):
+    """Every grid key can be set with --config, list elements arriving as strings; the
+    figure choices follow the narrowed grid without further keys."""
+    jobs = planned(study, "--config", "n_discs=256", "mu=[0.1,1]", "pressures=[1e-4]", "seeds=1")
+    assert jobs["pack"] == 2 and jobs["classify"] == 2
+    # slip at both mu, elastic at p_min for both mu, soft at fig3d's mu (nearest 0.001: 0.1)
+    assert jobs["dynmat"] == 5 and jobs["dos"] == 5 and jobs["vectors"] == 1
+    out = smk(study, "-n", "-p", "--config", "n_discs=256", "mu=[0.1,1]", "pressures=[1e-4]",
+              "seeds=1").stdout
+    assert "results/packings/N256/mu0.1/p0.0001/seed0.nc" in out
+    assert "--mu 0.1" in out  # fig3c and fig3d at the grid value nearest the paper's choices
+
+
+@pytest.mark.parametrize("entry,key", [("mu=[abc]", "mu"), ("pressures=[-1e-5]", "pressures"),
+                                       ("n_discs=1", "n_discs"), ("seeds=0", "seeds"),
+                                       ("figures={fig3c_mu: 0.5}", "fig3c_mu")])
+def test_bad_command_line_config_refused_before_any_job(study, entry, key):
+    r = smk(study, "-n", "--config", entry, check=False)
+    assert r.returncode != 0 and "Job stats" not in r.stdout
+    assert re.search(rf"\b{key}\b", r.stdout + r.stderr), r.stdout[-1500:] + r.stderr[-1500:]

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fricjam.contacts import ContactSet
+from fricjam.contactset import ContactSet
 
 EPS_M_LIST = (1e-2, 1e-4, 1e-6, 1e-8)
 

@@ -16,22 +16,23 @@ contact point (j relative to i): v_t = (v_j - v_i).t - (R_i w_i + R_j w_j).
 Units: lengths in mean diameters, forces in k_n0 (mean diameter)^2, time in
 sqrt(density (mean diameter)^2 / k_n0). Arrays are float64, shapes given per function.
 
-:class:`ContactSet` is the single contact structure (flat arrays i, j, n, delta, f_n, f_t,
-k_n, k_t, mobilized) used by classification and by the dynamical matrix.
+The static contact structure of a finished packing, used by classification and by the
+dynamical matrix, is :class:`fricjam.contactset.ContactSet` (NumPy only, so the light stages
+never import numba).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numba
 import numpy as np
+
+from fricjam.contactset import separations
 
 # ---------------------------------------------------------------------------------------
 # scalar kernels (each one equation of SPEC 2)
 # ---------------------------------------------------------------------------------------
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def minimum_image(d, L):
     """Minimum-image component of a separation d in a periodic box of side L.
 
@@ -43,7 +44,7 @@ def minimum_image(d, L):
     return d
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def geometry(dx, dy, Ri, Rj):
     """Centre distance r, unit normal n = r_ij/r (i -> j) and overlap delta = Ri + Rj - r."""
     r = np.sqrt(dx * dx + dy * dy)
@@ -51,26 +52,26 @@ def geometry(dx, dy, Ri, Rj):
     return r, dx * inv_r, dy * inv_r, Ri + Rj - r
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def hertz_normal(delta, R_eff, kn0):
     """Hertz force f_n = kn0 sqrt(R_eff) delta^(3/2) and stiffness k_n = df_n/ddelta (SPEC 2)."""
     s = kn0 * np.sqrt(R_eff * delta)
     return s * delta, 1.5 * s
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def dashpot(gamma, v):
     """Linear dashpot force -gamma v on a relative velocity v (normal or tangential)."""
     return -gamma * v
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def mindlin_increment(f_t, k_t, v_t, dt):
     """Incremental Mindlin spring, force-history form: f_t <- f_t - k_t v_t dt (SPEC 2)."""
     return f_t - k_t * v_t * dt
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def coulomb_limit(f_t, mu, f_n):
     """Coulomb cap |f_t| <= mu f_n on the elastic tangential force; returns (f_t, sliding)."""
     cap = mu * f_n
@@ -86,9 +87,9 @@ def coulomb_limit(f_t, mu, f_n):
 # ---------------------------------------------------------------------------------------
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n, gamma_t, dt,
-                fx, fy, tau, fn_pair):
+                fx, fy, tau, fn_pair, reff=None):
     """Forces and torques of all pairs; updates the tangential history ft in place.
 
     x, y, vx, vy, w, R : (N,) positions, peculiar velocities, angular velocities, radii.
@@ -97,7 +98,11 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
     dt : time step of the Mindlin increment (0 evaluates forces without advancing history).
     fx, fy, tau : (N,) outputs, overwritten; fn_pair : (P,) output, the elastic f_n of each
     pair (0 if not in contact): the very value the Coulomb cap used, so f_t and f_n of a
-    stored contact are consistent to the last bit.
+    stored contact are consistent to the last bit; pass an empty array to skip it (the
+    integrator does: only the static state needs it).
+    reff : optional (P,) effective radii R_i R_j / (R_i + R_j) of the pairs (:func:`pair_reff`,
+    the same operations, so the same bits); the integrator passes them, which takes a
+    division off the critical path of every contact (15 % of a step at N = 1000).
     Returns (virial sum_c f_n r, number of contacts). A pair with delta <= 0 loses its history.
     """
     fx[:] = 0.0
@@ -105,29 +110,39 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
     tau[:] = 0.0
     virial = 0.0
     n_contacts = 0
+    store = fn_pair.shape[0] > 0
     for c in range(pi.shape[0]):
-        i = pi[c]
-        j = pj[c]
+        i = np.uint64(pi[c])  # unsigned: no negative-index fix-up on the 20 particle accesses
+        j = np.uint64(pj[c])
         dx = minimum_image(x[j] - x[i], L)
         dy = minimum_image(y[j] - y[i], L)
         r2 = dx * dx + dy * dy
-        s = R[i] + R[j]
+        Ri = R[i]
+        Rj = R[j]
+        s = Ri + Rj
         if r2 >= s * s:
             ft[c] = 0.0
-            fn_pair[c] = 0.0
+            if store:
+                fn_pair[c] = 0.0
             continue
-        r, nx, ny, delta = geometry(dx, dy, R[i], R[j])
+        r, nx, ny, delta = geometry(dx, dy, Ri, Rj)
         tx = -ny
         ty = nx
-        f_n, k_n = hertz_normal(delta, R[i] * R[j] / s, kn0)
+        if reff is None:
+            R_eff = Ri * Rj / s
+        else:
+            R_eff = reff[c]
+        f_n, k_n = hertz_normal(delta, R_eff, kn0)
         dvx = vx[j] - vx[i]
         dvy = vy[j] - vy[i]
-        v_n = dvx * nx + dvy * ny + edot * r
-        v_t = dvx * tx + dvy * ty - (R[i] * w[i] + R[j] * w[j])
+        v_t = dvx * tx + dvy * ty - (Ri * w[i] + Rj * w[j])
         f_el, _ = coulomb_limit(mindlin_increment(ft[c], kappa * k_n, v_t, dt), mu, f_n)
         ft[c] = f_el
-        fn_pair[c] = f_n
-        fn_tot = f_n + dashpot(gamma_n, v_n)
+        if store:
+            fn_pair[c] = f_n
+        fn_tot = f_n
+        if gamma_n != 0.0:  # f_n + (-0 v_n) is f_n to the bit (f_n > 0): skip the dashpot
+            fn_tot = f_n + dashpot(gamma_n, dvx * nx + dvy * ny + edot * r)
         ft_tot = f_el + dashpot(gamma_t, v_t)
         gx = fn_tot * nx + ft_tot * tx
         gy = fn_tot * ny + ft_tot * ty
@@ -135,20 +150,22 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
         fy[j] += gy
         fx[i] -= gx
         fy[i] -= gy
-        tau[i] -= R[i] * ft_tot
-        tau[j] -= R[j] * ft_tot
+        tau[i] -= Ri * ft_tot
+        tau[j] -= Rj * ft_tot
         virial += f_n * r
         n_contacts += 1
     return virial, n_contacts
 
 
-def separations(x, y, i, j, L):
-    """Minimum-image separations r_ij = r_j - r_i of index pairs (NumPy): (dx, dy, |r_ij|)."""
-    dx = x[j] - x[i]
-    dy = y[j] - y[i]
-    dx -= L * np.floor(dx / L + 0.5)
-    dy -= L * np.floor(dy / L + 0.5)
-    return dx, dy, np.hypot(dx, dy)
+@numba.njit(cache=True, error_model="numpy")
+def pair_reff(R, pi, pj):
+    """Effective radius R_i R_j / (R_i + R_j) of every pair (P,), as pair_forces computes it."""
+    out = np.empty(pi.shape[0])
+    for c in range(pi.shape[0]):
+        Ri = R[pi[c]]
+        Rj = R[pj[c]]
+        out[c] = Ri * Rj / (Ri + Rj)
+    return out
 
 
 def pair_forces_numpy(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n, gamma_t,
@@ -184,75 +201,3 @@ def pair_forces_numpy(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, g
 def hertz_energy(delta, R_eff, kn0=1.0):
     """Hertz elastic energy (2/5) kn0 sqrt(R_eff) delta^(5/2) per contact (delta > 0)."""
     return 0.4 * kn0 * np.sqrt(R_eff) * np.clip(delta, 0.0, None) ** 2.5
-
-
-# ---------------------------------------------------------------------------------------
-# the one contact structure
-# ---------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ContactSet:
-    """All contacts (delta > 0) of a static packing, as flat arrays of length C.
-
-    i, j : int64 particle indices (i < j not required); n : (C, 2) unit normals i -> j;
-    r : centre distances; delta : overlaps; f_n, f_t : normal and elastic tangential forces;
-    k_n : Hertz stiffness 1.5 kn0 sqrt(R_eff delta); k_t : kappa k_n;
-    mobilization : |f_t| / (mu f_n) (1 for mu = 0, where every contact slides);
-    mobilized : mobilization >= 1 - eps_m.
-    """
-
-    i: np.ndarray
-    j: np.ndarray
-    n: np.ndarray
-    r: np.ndarray
-    delta: np.ndarray
-    f_n: np.ndarray
-    f_t: np.ndarray
-    k_n: np.ndarray
-    k_t: np.ndarray
-    mobilization: np.ndarray
-    mobilized: np.ndarray
-
-    @property
-    def size(self) -> int:
-        return int(self.i.shape[0])
-
-    def subset(self, keep: np.ndarray) -> "ContactSet":
-        """The contacts selected by a boolean mask or index array."""
-        return ContactSet(**{k: getattr(self, k)[keep] for k in self.__dataclass_fields__})
-
-
-def mobilization(f_t, f_n, mu):
-    """m = |f_t| / (mu f_n) (SPEC 4); defined as 1 when mu == 0 (the contact cannot stick)."""
-    f_t, f_n = np.asarray(f_t, float), np.asarray(f_n, float)
-    if mu == 0:
-        return np.ones_like(f_t)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        m = np.abs(f_t) / (mu * f_n)
-    return np.where(f_n > 0, m, 0.0)
-
-
-def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps_m=1e-6,
-                      f_n=None):
-    """The :class:`ContactSet` of contacts (ci, cj) with stored elastic f_t (and f_n).
-
-    Geometry and k_n are recomputed from the stored positions. Pass the stored f_n (the value
-    the packer's Coulomb cap used at these positions) so that the mobilization of a contact
-    at the cap is exactly 1; recomputing f_n would differ by rounding, by up to 1e-9 relative
-    for a barely touching contact, and move m off 1 (SPEC 3's consistency trap).
-    """
-    ci = np.asarray(ci, np.int64)
-    cj = np.asarray(cj, np.int64)
-    dx, dy, r = separations(x, y, ci, cj, L)
-    s = R[ci] + R[cj]
-    delta = s - r
-    R_eff = R[ci] * R[cj] / s
-    if f_n is None:
-        f_n = kn0 * np.sqrt(R_eff) * np.clip(delta, 0, None) ** 1.5
-    f_n = np.asarray(f_n, float)
-    k_n = 1.5 * kn0 * np.sqrt(R_eff * np.clip(delta, 0, None))
-    m = mobilization(f_t, f_n, mu)
-    n = np.column_stack([dx / r, dy / r]) if r.size else np.zeros((0, 2))
-    return ContactSet(i=ci, j=cj, n=n, r=r, delta=delta, f_n=f_n, f_t=np.asarray(f_t, float),
-                      k_n=k_n, k_t=kappa * k_n, mobilization=m, mobilized=m >= 1.0 - eps_m)

@@ -11,11 +11,15 @@ one xarray Dataset with
 * (mu, p): z_mean, n_m_mean, dz_mean, dz_std, n_converged (converged packings only);
 * (treatment, mu, p, w): dos, the pooled histogram of w = omega / p^(1/6) over converged
   seeds, unit area; NaN where the study did not compute that treatment;
+* every spectrum enters as its integrated DOS C(w) (``count_below`` on the modes files'
+  common ``w_grid``), whether the modes file was made by dense eigenvalues or by spectrum
+  slicing, so both methods give the same dataset;
 * (treatment, mu, p): omega_star with omega_star_low / omega_star_high (95 % bootstrap over
   seeds) and omega_star_h_half / omega_star_h_double (smoothing sensitivity);
 * (treatment, mu, p): omega_star_resolution = max(bandwidth, median lowest mode) and
   omega_star_resolved; an unresolved w* is an upper limit (the plateau reaches the lowest
-  resolvable frequency) and is left out of the fit;
+  resolvable frequency): omega_star (and its interval) is NaN there, the estimator's value is
+  kept as omega_star_raw, and the point is left out of the fit;
 * scalars fit_slope, fit_intercept, fit_r2 (+ _low/_high), fit_n_points: w* = a dz + b over
   the resolved slip points.
 
@@ -31,7 +35,7 @@ import xarray as xr
 
 from fricjam import __version__
 from fricjam.classify import EPS_M_LIST, eps_label
-from fricjam.dos import histogram_dos, linear_fit, omega_star_with_errors, rescaled_frequencies
+from fricjam.dos import count_grid, histogram_from_counts, linear_fit, omega_star_with_errors
 from fricjam.dynmat import TREATMENTS
 from fricjam.ncio import open_checked, var
 
@@ -43,10 +47,10 @@ def _index(values, x, what):
     raise ValueError(f"{what} = {x!r} is not in the grid {list(values)}")
 
 
-def resolution(w_per_seed, bandwidth: float) -> float:
+def resolution(lowest_w, bandwidth: float) -> float:
     """Smallest w* the data can resolve: the smoothing width, or the lowest mode frequency
     (median over seeds) when that is larger (a small box has no modes below ~ 1/L)."""
-    lowest = [np.min(w) for w in w_per_seed if len(w)]
+    lowest = [w for w in lowest_w if np.isfinite(w)]
     return float(max(bandwidth, np.median(lowest))) if lowest else float("nan")
 
 
@@ -69,30 +73,42 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
     ok = per["converged"] == 1
     tshape = (len(TREATMENTS),) + shape
     n_zero, n_neg, n_free = (np.full(tshape, np.nan) for _ in range(3))
-    w_lists = {}
+    w_grid = count_grid(edges, bandwidth)
+    counts, lowest, methods = {}, {}, set()
     for path in modes_files:
-        ds = open_checked(path, "modes", ("omega2",))
+        ds = open_checked(path, "modes", ("w_grid", "count_below", "lowest_omega2"))
         a = ds.attrs
+        g = ds["w_grid"].values
+        if g.shape != w_grid.shape or not np.allclose(g, w_grid, rtol=1e-9, atol=1e-12):
+            raise ValueError(f"{path}: its w_grid is not the study's (dos bins and bandwidth "
+                             f"{bandwidth} of the config); rerun its dos step")
         t = TREATMENTS.index(a["treatment"])
         k = (_index(mus, a["mu"], f"{path}: mu"), _index(ps, a["p_target"], f"{path}: p"), int(a["seed"]))
         n_zero[(t,) + k], n_neg[(t,) + k] = a["n_zero"], a["n_negative"]
         n_free[(t,) + k] = a.get("n_free_rotations", np.nan)
+        methods.add(str(a.get("method", "dense")))
         if int(a.get("packing_converged", 0)):
-            w = rescaled_frequencies(ds["omega2"].values, a["zero_tol_abs"], a["p_target"])
-            w_lists.setdefault((t, k[0], k[1]), []).append(w)
+            counts.setdefault((t, k[0], k[1]), []).append(ds["count_below"].values)
+            low = ds["lowest_omega2"].values
+            lowest.setdefault((t, k[0], k[1]), []).append(
+                np.sqrt(low[0]) / a["p_target"] ** (1 / 6) if low.size else np.nan)
     centres = 0.5 * (edges[1:] + edges[:-1])
     dos = np.full((len(TREATMENTS), len(mus), len(ps), centres.size), np.nan)
     ws = {n: np.full((len(TREATMENTS), len(mus), len(ps)), np.nan) for n in
           ("omega_star", "omega_star_low", "omega_star_high", "omega_star_h_half",
            "omega_star_h_double", "n_seeds_dos", "omega_star_resolution")}
-    for (t, i, j), lists in w_lists.items():
-        dos[t, i, j] = histogram_dos(np.concatenate(lists), edges)
-        r = omega_star_with_errors(lists, bandwidth, n_boot=n_boot)
+    for (t, i, j), c in counts.items():
+        c = np.array(c)
+        dos[t, i, j] = histogram_from_counts(w_grid, c.sum(axis=0), edges)
+        r = omega_star_with_errors(c, w_grid, bandwidth, n_boot=n_boot)
         r["n_seeds_dos"] = r["n_seeds"]
-        r["omega_star_resolution"] = resolution(lists, bandwidth)
+        r["omega_star_resolution"] = resolution(lowest[(t, i, j)], bandwidth)
         for n in ws:
             ws[n][t, i, j] = r[n]
     resolved = ws["omega_star"] > ws["omega_star_resolution"]
+    raw = ws["omega_star"].copy()
+    for n in ("omega_star", "omega_star_low", "omega_star_high"):
+        ws[n] = np.where(resolved, ws[n], np.nan)
     masked = {k: np.where(ok, per[k], np.nan) for k in ("z", "n_m", "dz")}
     with np.errstate(invalid="ignore"):
         mean = {k: np.nanmean(masked[k], axis=2) if ok.any() else np.full(shape[:2], np.nan)
@@ -124,7 +140,11 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         "dos": var(tdims + ("w",), dos, "1", "density of states in w, unit area, pooled over seeds"),
         "w_edges": var(("w_edge",), edges, "1", "bin edges of the DOS in w = omega / p^(1/6)"),
         "omega_star": var(tdims, ws["omega_star"], "1",
-                          "crossover w* where D_s(w) / D_s(1) first reaches 0.2"),
+                          "crossover w* where D_s(w) / D_s(1) first reaches 0.2; NaN where not "
+                          "resolved (then omega_star_resolution is an upper limit)"),
+        "omega_star_raw": var(tdims, raw, "1",
+                              "the estimator's w* before the resolution test (unresolved values "
+                              "are not measurements)"),
         "omega_star_low": var(tdims, ws["omega_star_low"], "1", "w* 2.5 % bootstrap bound (seeds)"),
         "omega_star_high": var(tdims, ws["omega_star_high"], "1", "w* 97.5 % bootstrap bound (seeds)"),
         "omega_star_h_half": var(tdims, ws["omega_star_h_half"], "1", "w* with half the bandwidth"),
@@ -132,8 +152,10 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
         "n_seeds_dos": var(tdims, ws["n_seeds_dos"], "1", "converged seeds pooled in the DOS"),
         "omega_star_resolution": var(tdims, ws["omega_star_resolution"], "1",
                                      "smallest resolvable w*: max(bandwidth, median lowest mode)"),
-        "omega_star_resolved": var(tdims, resolved.astype(np.int8), "1",
-                                   "w* above its resolution (1); else an upper limit (0), left out of the fit"),
+        "omega_star_resolved": var(tdims, np.where(np.isfinite(raw), resolved, -1).astype(np.int8), "1",
+                                   "w* above its resolution (1); else an upper limit (0), left out "
+                                   "of the fit; -1 where no spectrum was computed"),
+        "w_grid": var(("w_grid",), w_grid, "1", "count grid of the integrated DOS (modes files)"),
     }
     for k, v in fit.items():
         data["fit_" + k] = var((), v, "1", f"linear fit w* = a dz + b over resolved slip points: {k}")
@@ -146,7 +168,9 @@ def build_dataset(classes_files, modes_files, mus, ps, n_seeds, edges, bandwidth
     attrs = dict(title="fricjam study dataset", fricjam_version=__version__,
                  n_unconverged=int(np.sum(per["converged"] == 0)),
                  omega_star_bandwidth=bandwidth,
-                 omega_star_method="Gaussian-smoothed integrated DOS (KDE reflected at 0), "
-                                   "first w with D_s(w)/D_s(1) >= 0.2; 95 % bootstrap over seeds",
+                 omega_star_method="Gaussian-smoothed integrated DOS (KDE reflected at 0) from "
+                                   "the counts C(w) on w_grid, first w with D_s(w)/D_s(1) >= 0.2; "
+                                   "95 % bootstrap over seeds",
+                 spectrum_methods=",".join(sorted(methods)),
                  config=json.dumps(config or {}, sort_keys=True))
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -1,20 +1,22 @@
-"""Eigenvalues, density of states and the crossover frequency omega* (SPEC 5-6).
+"""Density of states and the crossover frequency omega* (SPEC 6), from a spectrum.
 
 Contract
 --------
-* :func:`spectrum` diagonalises D densely (LAPACK ``eigvalsh``, exact to rounding) and
-  counts zero modes (|lambda| <= zero_tol * max lambda) and negative modes
-  (lambda < -zero_tol * max lambda, from the pre-stress term) separately; negative values
-  are never square-rooted.
-* :func:`lowest_modes` returns the K lowest non-trivial eigenpairs by sparse shift-invert
-  (ARPACK) around a small negative shift, for when only those are needed (fig4).
+The eigen-solvers live in :mod:`fricjam.eigen`; this module turns their output into the
+quantities of the paper:
+
 * Rescaled frequency w = omega / p^(1/6) of the positive, non-zero modes.
-* :func:`histogram_dos`: pooled w on a shared bin grid, normalised to unit area.
-* :func:`smoothed_dos` / :func:`omega_star`: the integrated DOS C(w) is smoothed by a
-  Gaussian of width h (bandwidth, config), whose derivative is the interpolated D_s(w)
-  (a kernel density estimate, reflected at w = 0 where the DOS ends, evaluated by binning on
-  a grid of spacing 0.001 and convolving); w* is the smallest w with D_s(w) / D_s(1) >= 0.2
-  (linear interpolation on that grid).
+* Every spectrum reaches the study as its integrated DOS C(w), the exact number of modes
+  below w, on a standard grid (:func:`count_grid`: the DOS bin edges and a fine grid of
+  spacing h/2), whether it was computed from dense eigenvalues or by spectrum slicing.
+* :func:`histogram_from_counts`: the histogram DOS, differences of C at the bin edges, unit
+  area over the bin range.
+* :func:`smoothed_dos_counts` / :func:`omega_star_counts`: C(w) smoothed by a Gaussian of
+  width h (bandwidth, config; a kernel density estimate reflected at w = 0, where the DOS
+  ends), whose derivative is the interpolated D_s(w); w* is the smallest w with
+  D_s(w) / D_s(1) >= 0.2 (linear interpolation on a grid of spacing 0.001).
+  :func:`smoothed_dos` / :func:`omega_star` are the same estimator on exact frequencies, the
+  reference the count version is tested against.
 * :func:`omega_star_with_errors`: w* with a bootstrap over seeds (95 % percentile interval)
   and w* at h/2 and 2h.
 * :func:`linear_fit`: w* = a dz + b by least squares, R^2, bootstrap 95 % intervals.
@@ -24,53 +26,15 @@ Units: omega in 1/time (time unit sqrt(density d^2 / k_n0)); w dimensionless.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse.linalg as spla
 
 W_REF = 1.0  # normalisation frequency of D_s (paper: the plateau height at w = 1)
 THRESHOLD = 0.2  # the paper's level D_s(w*) / D_s(1) = 0.2
-
-
-def spectrum(D, zero_tol: float = 1e-9) -> dict:
-    """All eigenvalues (ascending) of D (sparse or dense) with zero and negative mode counts."""
-    A = D.toarray() if hasattr(D, "toarray") else np.asarray(D)
-    if A.shape[0] == 0:
-        return dict(omega2=np.zeros(0), n_zero=0, n_negative=0, tol=0.0)
-    lam = scipy.linalg.eigvalsh(A, overwrite_a=True, check_finite=False)
-    tol = zero_tol * max(abs(lam[-1]), abs(lam[0]), np.finfo(float).tiny)
-    return dict(omega2=lam, n_zero=int(np.sum(np.abs(lam) <= tol)),
-                n_negative=int(np.sum(lam < -tol)), tol=float(tol))
-
-
-def lowest_modes(D, k: int, n_trivial: int, scale: float):
-    """K lowest eigenpairs above the n_trivial lowest (zero) ones, by shift-invert ARPACK.
-
-    scale: a typical eigenvalue (e.g. the mean diagonal of D) to place the shift at
-    -1e-6 scale, just below zero, so that the factorisation is regular.
-    Returns (omega2 (K,), vectors (n_dof, K)).
-    """
-    n = D.shape[0]
-    want = min(k + n_trivial, n - 1)
-    if want <= 0:
-        return np.zeros(0), np.zeros((n, 0))
-    lam, vec = spla.eigsh(D.tocsc(), k=want, sigma=-1e-6 * scale, which="LM")
-    order = np.argsort(lam)
-    lam, vec = lam[order], vec[:, order]
-    return lam[n_trivial:n_trivial + k], vec[:, n_trivial:n_trivial + k]
 
 
 def rescaled_frequencies(omega2, tol: float, p: float):
     """w = sqrt(lambda) / p^(1/6) of the modes with lambda > tol."""
     lam = np.asarray(omega2)
     return np.sqrt(lam[lam > tol]) / p ** (1.0 / 6.0)
-
-
-def histogram_dos(w, edges):
-    """Histogram of w on edges, normalised to unit area (zeros if w is empty)."""
-    counts, _ = np.histogram(w, bins=edges)
-    total = counts.sum()
-    widths = np.diff(edges)
-    return counts / (total * widths) if total else np.zeros_like(widths)
 
 
 def smoothed_dos(w, grid, h: float):
@@ -119,36 +83,102 @@ def _grid(w_max=3.0, n_grid=3001):
 
 
 def omega_star(w, h: float, w_max: float = 3.0, n_grid: int = 3001) -> float:
-    """Smallest w with D_s(w) / D_s(1) >= 0.2 (NaN if D_s(1) = 0 or never reached)."""
+    """Smallest w with D_s(w) / D_s(1) >= 0.2 (NaN if D_s(1) = 0 or never reached), from the
+    exact frequencies w (the reference estimator; the study uses :func:`omega_star_counts`)."""
     grid = _grid(w_max, n_grid)
     return crossing(grid, smoothed_dos(w, grid, h))
 
 
-def omega_star_with_errors(w_per_seed, h: float, n_boot: int = 200, seed: int = 0) -> dict:
+def count_grid(edges, h: float) -> np.ndarray:
+    """The w values at which every modes file gives the integrated DOS C(w) (``w_grid``).
+
+    The DOS bin edges, and a fine grid of spacing h/2 from 0 to W_REF + 12 h: what the w*
+    estimator needs for bandwidths h/2, h and 2h (D_s on [0, W_REF]; each point of it draws on
+    counts within 6 bandwidths). Sorted, unique, spelled to 12 significant digits.
+    """
+    dw = h / 2.0
+    fine = dw * np.arange(int(np.ceil((W_REF + 12.0 * h) / dw)) + 1)
+    return np.unique(np.round(np.concatenate([fine, np.asarray(edges, float)]), 12))
+
+
+def _bins(w_grid, counts):
+    """Bins [w_k, w_k+1) of a count grid and the number of modes in each."""
+    w_grid = np.asarray(w_grid, float)
+    c = np.asarray(counts, float)
+    return w_grid[:-1], w_grid[1:], np.diff(c, axis=-1)
+
+
+def smoothed_dos_counts(w_grid, counts, h: float, grid) -> np.ndarray:
+    """D_s on grid from an integrated DOS known at w_grid (counts: (G,) or (S, G)).
+
+    Within each bin the modes are spread uniformly (the only assumption), mirrored at w = 0,
+    and convolved with a Gaussian of variance h^2 - dw^2 / 12 (dw the bin width), so that
+    the total smoothing variance is exactly h^2, as for the kernel density estimate of the
+    exact frequencies; the two differ at O((dw / h)^4). Unnormalised (sum over modes of the
+    kernel), which the ratio D_s(w) / D_s(1) does not need; linear in the counts.
+    """
+    from scipy.special import ndtr
+
+    a, b, n = _bins(w_grid, counts)
+    width = b - a
+    hk = np.sqrt(np.maximum(h * h - width**2 / 12.0, 0.25 * h * h))[:, None]
+    g = np.asarray(grid, float)[None, :]
+    kern = (ndtr((b[:, None] - g) / hk) - ndtr((a[:, None] - g) / hk)
+            + ndtr((-a[:, None] - g) / hk) - ndtr((-b[:, None] - g) / hk)) / width[:, None]
+    return n @ kern
+
+
+def _eval_grid():
+    return np.linspace(0.0, W_REF, 1001)
+
+
+def omega_star_counts(w_grid, counts, h: float) -> float:
+    """w* (the smallest w with D_s(w) / D_s(1) >= 0.2) from an integrated DOS on w_grid."""
+    g = _eval_grid()
+    return crossing(g, smoothed_dos_counts(w_grid, counts, h, g))
+
+
+def omega_star_with_errors(counts_per_seed, w_grid, h: float, n_boot: int = 200,
+                           seed: int = 0) -> dict:
     """w* of the pooled spectra with bootstrap over seeds and its smoothing sensitivity.
 
-    w_per_seed: list of arrays of w, one per packing. Returns omega_star, omega_star_low /
-    omega_star_high (95 % bootstrap percentile interval over seeds), omega_star_h_half,
-    omega_star_h_double. The smoothed DOS of a resample of seeds is exactly the
-    count-weighted mean of the per-seed curves, so each seed's curve is computed once.
+    counts_per_seed: (S, G) integrated DOS C(w) of each packing on w_grid (count_below).
+    Returns omega_star, omega_star_low / omega_star_high (95 % bootstrap percentile interval
+    over seeds), omega_star_h_half, omega_star_h_double, n_seeds. D_s is linear in the
+    counts, so the curve of a resample of seeds is a weighted sum of per-seed curves, each
+    computed once.
     """
-    grid = _grid()
-    n = np.array([len(w) for w in w_per_seed], float)
-    pooled = np.concatenate(w_per_seed) if len(w_per_seed) else np.zeros(0)
-    out = dict(omega_star=omega_star(pooled, h), omega_star_h_half=omega_star(pooled, h / 2),
-               omega_star_h_double=omega_star(pooled, 2 * h), n_seeds=len(w_per_seed))
+    c = np.atleast_2d(np.asarray(counts_per_seed, float))
+    pooled = c.sum(axis=0)
+    out = dict(omega_star=omega_star_counts(w_grid, pooled, h),
+               omega_star_h_half=omega_star_counts(w_grid, pooled, h / 2),
+               omega_star_h_double=omega_star_counts(w_grid, pooled, 2 * h), n_seeds=c.shape[0])
     lo = hi = float("nan")
-    if len(w_per_seed) >= 2:
-        curves = np.array([smoothed_dos(w, grid, h) * k for w, k in zip(w_per_seed, n)])
+    if c.shape[0] >= 2:
+        g = _eval_grid()
+        curves = smoothed_dos_counts(w_grid, c, h, g)
         rng = np.random.default_rng(seed)
-        counts = rng.multinomial(len(w_per_seed), np.full(len(w_per_seed), 1 / len(w_per_seed)), n_boot)
-        weights = counts / np.maximum(counts @ n, 1)[:, None]
-        boots = np.array([crossing(grid, wk @ curves) for wk in weights])
+        weights = rng.multinomial(c.shape[0], np.full(c.shape[0], 1 / c.shape[0]), n_boot)
+        boots = np.array([crossing(g, wk @ curves) for wk in weights])
         boots = boots[np.isfinite(boots)]
         if boots.size:
             lo, hi = np.percentile(boots, [2.5, 97.5])
     out.update(omega_star_low=float(lo), omega_star_high=float(hi))
     return out
+
+
+def histogram_from_counts(w_grid, counts, edges) -> np.ndarray:
+    """The unit-area histogram DOS on edges from an integrated DOS C on w_grid (edges must be
+    points of w_grid): bin counts are differences of C at the edges."""
+    w_grid = np.asarray(w_grid, float)
+    idx = np.searchsorted(w_grid, np.round(np.asarray(edges, float), 12))
+    if np.any(idx >= w_grid.size) or not np.allclose(w_grid[np.minimum(idx, w_grid.size - 1)], edges,
+                                                     rtol=1e-9, atol=1e-12):
+        raise ValueError("the DOS bin edges are not points of the modes files' w_grid")
+    n = np.diff(np.asarray(counts, float)[..., idx], axis=-1)
+    total = n.sum(axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(total > 0, n / (total * np.diff(edges)), 0.0)
 
 
 def linear_fit(x, y, n_boot: int = 2000, seed: int = 0) -> dict:

@@ -16,16 +16,16 @@ Treatments of k_t (SPEC 5): ``slip`` kappa k_n at non-mobilized, 0 at fully mobi
 contacts (the paper); ``elastic`` kappa k_n everywhere; ``soft`` s^2 k_n at non-mobilized, 0
 at mobilized; ``frictionless`` 0 everywhere.
 
-This is exact to floating-point accuracy for eq. (2); the only approximation is the paper's:
+SciPy is imported inside the assembly, so importing this module (e.g. for ``TREATMENTS``) is
+cheap. This is exact to floating-point accuracy for eq. (2); the only approximation is the paper's:
 the non-potential term of order f_t is neglected. Units: stiffnesses in force per length
 (k_n0 mean diameter); D in 1/time^2, so its eigenvalues are omega^2.
 """
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
-from fricjam.contacts import ContactSet
+from fricjam.contactset import ContactSet
 
 TREATMENTS = ("slip", "elastic", "soft", "frictionless")
 
@@ -57,12 +57,14 @@ def constraint_vectors(cs: ContactSet, R_i, R_j):
     return g
 
 
-def hessian(cs: ContactSet, radius, dof_of_particle, k_t) -> sp.csr_matrix:
+def hessian(cs: ContactSet, radius, dof_of_particle, k_t):
     """H = d^2 V / dq dq over the dofs (sparse, symmetric). Contacts must be backbone contacts.
 
     radius: (N,) radii; dof_of_particle: (N,) index k of each non-rattler (-1 for rattlers);
     k_t: (C,) tangential stiffness of each contact.
     """
+    import scipy.sparse as sp
+
     ki, kj = dof_of_particle[cs.i], dof_of_particle[cs.j]
     if cs.size and (np.any(ki < 0) or np.any(kj < 0)):
         raise ValueError("hessian: a contact touches a rattler; pass backbone contacts only")
@@ -101,6 +103,8 @@ def dynamical_matrix(cs: ContactSet, radius, rattler, treatment: str, kappa: flo
 
     cs: all contacts; rattler: (N,) bool. Returns (D csr, dof_mass (3N',), dof_particle (3N',)).
     """
+    import scipy.sparse as sp
+
     keep = ~rattler
     back = cs.subset(~(rattler[cs.i] | rattler[cs.j]))
     dof_of_particle = np.full(radius.shape[0], -1, np.int64)

@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
-from fricjam.contacts import separations  # noqa: E402
+from fricjam.contactset import separations  # noqa: E402
 
 MARKERS = "osD^v<>ph*"
 
@@ -72,9 +72,10 @@ def fig2a(ds, outs):
     x = ds["dz_mean"].values.ravel()
     xe = ds["dz_std"].values.ravel()
     y = ds["omega_star"].values[t].ravel()
-    res = ds["omega_star_resolved"].values[t].ravel() == 1
+    flag = ds["omega_star_resolved"].values[t].ravel()
+    res = flag == 1
     lo, hi = ds["omega_star_low"].values[t].ravel(), ds["omega_star_high"].values[t].ravel()
-    ok = np.isfinite(x) & np.isfinite(y)
+    ok = np.isfinite(x) & (flag >= 0)
     fig, ax = plt.subplots(figsize=(4.2, 3.4))
     yerr = np.vstack([np.clip(y - lo, 0, None), np.clip(hi - y, 0, None)])
     yerr = np.where(np.isfinite(yerr), yerr, 0)
@@ -87,7 +88,9 @@ def fig2a(ds, outs):
     a, b = float(ds["fit_slope"]), float(ds["fit_intercept"])
     xx = np.linspace(0, np.nanmax(x[ok]) * 1.05 if ok.any() else 1, 50)
     if np.isfinite(a):
-        ax.plot(xx, a * xx + b, "k-", label=f"fit $a={a:.2f}$, $b={b:.3f}$, $R^2={float(ds['fit_r2']):.2f}$")
+        lo, hi = float(ds["fit_slope_low"]), float(ds["fit_slope_high"])
+        ax.plot(xx, a * xx + b, "k-", label=f"fit $a={a:.3f}$ (95 %: [{lo:.3f}, {hi:.3f}]), "
+                f"$b={b:.3f}$, $R^2={float(ds['fit_r2']):.2f}$, {int(sel.sum())} points")
         lines = [float(ds[f"fit_slope_{s}"]) * xx + float(ds[f"fit_intercept_{s}"]) for s in ("low", "high")]
         ax.fill_between(xx, np.minimum(*lines), np.maximum(*lines), color="0.8", alpha=0.6,
                         label="95 % bootstrap band")
@@ -189,48 +192,96 @@ def fig3b(ds, outs):
     return _dos_panel(ds, outs, "elastic", sel_p=p0, title=f"elastic (all $k_t$), $p={p0:.3g}$")
 
 
-def fig3c(ds, outs, mu):
-    return _dos_panel(ds, outs, "slip", sel_mu=mu, title=f"slip, $\\mu={mu:g}$")
+def fig3c(ds, outs, mu, choice=""):
+    return _dos_panel(ds, outs, "slip", sel_mu=mu, title=f"slip, {_choice(mu, choice)}")
 
 
-def fig3d(ds, outs, mu, s):
+def fig3d(ds, outs, mu, s, choice=""):
     return _dos_panel(ds, outs, "soft", sel_mu=mu,
-                      title=f"soft $k_t^{{1/2}} = {s:g}\\,k_n^{{1/2}}$, $\\mu={mu:g}$")
+                      title=f"soft $k_t^{{1/2}} = {s:g}\\,k_n^{{1/2}}$, {_choice(mu, choice)}")
 
 
-def fig4(packing, classes, modes, outs, amplitude=None, mode=0):
-    """(a) contact network, mobilized contacts red; (b) discs displaced along a low mode,
-    lines from centres to the former contact points carried along by the rotations."""
+def _choice(mu, choice):
+    """The figure's mu with how it was chosen (fricjam.config.figure_choices)."""
+    return choice.replace("mu =", "$\\mu$ =") if choice else f"$\\mu={mu:g}$"
+
+
+BROKEN = 0.1  # a contact line is broken when |delta t| > BROKEN * rms displacement of the mode
+GAP = 0.1  # the drawn amplitude makes the median break this long [mean diameters]
+
+
+def _mode_displacement(modes, k: int, n: int):
+    """Physical displacements (n, 3) = (u_x, u_y, theta) of stored eigenvector k."""
+    vec = modes["vectors"].values[:, k] / np.sqrt(modes["dof_mass"].values)
+    dofp = modes["dof_particle"].values
+    u = np.zeros((n, 3))
+    u[dofp[0::3], 0], u[dofp[1::3], 1], u[dofp[2::3], 2] = vec[0::3], vec[1::3], vec[2::3]
+    return u
+
+
+def contact_slip(u, R, ci, cj, nx, ny):
+    """Tangential displacement of the contact point, delta t = (u_j - u_i).t - (R_i th_i + R_j th_j)
+    (paper eq. 2), per contact (C,)."""
+    du_x, du_y = u[cj, 0] - u[ci, 0], u[cj, 1] - u[ci, 1]
+    return du_x * -ny + du_y * nx - (R[ci] * u[ci, 2] + R[cj] * u[cj, 2])
+
+
+def choose_mode(packing, classes, modes):
+    """Among the stored lowest modes, the one with the largest share of sliding at fully
+    mobilized contacts, S = sum_mob delta t^2 / sum_all delta t^2 (backbone contacts).
+    Returns (index, S of every mode)."""
+    x, y, R = packing["x"].values, packing["y"].values, packing["radius"].values
+    ci, cj = packing["contact_i"].values, packing["contact_j"].values
+    back = classes["backbone"].values.astype(bool)
+    mob = classes["fully_mobilized"].values.astype(bool)[back]
+    dx, dy, r = separations(x, y, ci[back], cj[back], float(packing["box_length"]))
+    shares = []
+    for k in range(modes["vectors"].values.shape[1]):
+        dt = contact_slip(_mode_displacement(modes, k, x.size), R, ci[back], cj[back], dx / r, dy / r)
+        tot = float(np.sum(dt**2))
+        shares.append(float(np.sum(dt[mob] ** 2)) / tot if tot > 0 else 0.0)
+    return int(np.argmax(shares)), shares
+
+
+def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
+    """(a) contact network, mobilized contacts red; (b) discs displaced along a low mode, lines
+    from centres to the former contact points carried along by the rotations; a line broken
+    (delta t != 0: the contact slides) is drawn in its own colour. The mode is the one of the
+    stored lowest modes with the largest share of sliding at mobilized contacts
+    (:func:`choose_mode`), unless given; the rule, the mode's w and the amplitude are written
+    on the figure."""
     x, y, R = packing["x"].values, packing["y"].values, packing["radius"].values
     L = float(packing["box_length"])
     ci, cj = packing["contact_i"].values, packing["contact_j"].values
     mob = classes["fully_mobilized"].values.astype(bool)
     back = classes["backbone"].values.astype(bool)
-    vec = modes["vectors"].values[:, mode] / np.sqrt(modes["dof_mass"].values)
-    dofp = modes["dof_particle"].values
-    u = np.zeros((x.size, 3))
-    u[dofp[0::3], 0], u[dofp[1::3], 1], u[dofp[2::3], 2] = vec[0::3], vec[1::3], vec[2::3]
-    if amplitude is None:
-        amplitude = 0.3 / max(np.abs(u[:, :2]).max(), 1e-300)
-    u *= amplitude
+    best, shares = choose_mode(packing, classes, modes)
+    mode = best if mode is None else mode
+    u = _mode_displacement(modes, mode, x.size)
     dx, dy, r = separations(x, y, ci, cj, L)
     nx, ny = dx / r, dy / r
-    fig, axes = plt.subplots(1, 2, figsize=(8, 4))
-    segs_a, segs_b, col = [], [], []
+    dt = contact_slip(u, R, ci, cj, nx, ny)
+    rms = float(np.sqrt(np.mean(np.sum(u[:, :2] ** 2, axis=1))))
+    broken = back & (np.abs(dt) > BROKEN * rms)
+    if amplitude is None:
+        gap = np.median(np.abs(dt[broken])) if broken.any() else rms
+        amplitude = min(GAP / max(gap, 1e-300), 1.0 / max(np.abs(u[:, :2]).max(), 1e-300))
+    ua = u * amplitude
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4.4))
+    segs_a, col_a, segs_b, col_b = [], [], [], []
     for k in np.flatnonzero(back):
         i, j = ci[k], cj[k]
         pc = np.array([x[i] + R[i] * nx[k], y[i] + R[i] * ny[k]])
         segs_a.append([[x[i], y[i]], [x[i] + dx[k], y[i] + dy[k]]])
-        col.append("r" if mob[k] else "k")
-        for a, sgn in ((i, 1.0), (j, -1.0)):
-            ca = np.array([x[i], y[i]]) if a == i else np.array([x[i] + dx[k], y[i] + dy[k]])
-            rel = pc - ca
-            th = u[a, 2]
-            rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]]) @ rel
-            segs_b.append([ca + u[a, :2], ca + u[a, :2] + rot])
-    axes[0].add_collection(LineCollection(segs_a, colors=col, linewidths=0.8))
-    axes[1].add_collection(LineCollection(segs_b, colors="k", linewidths=0.6))
-    for ax, shift in ((axes[0], np.zeros((x.size, 2))), (axes[1], u[:, :2])):
+        col_a.append("r" if mob[k] else "k")
+        for a, ca in ((i, np.array([x[i], y[i]])), (j, np.array([x[i] + dx[k], y[i] + dy[k]]))):
+            th = ua[a, 2]
+            rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]]) @ (pc - ca)
+            segs_b.append([ca + ua[a, :2], ca + ua[a, :2] + rot])
+            col_b.append("C0" if broken[k] else "k")
+    axes[0].add_collection(LineCollection(segs_a, colors=col_a, linewidths=0.8))
+    axes[1].add_collection(LineCollection(segs_b, colors=col_b, linewidths=0.7))
+    for ax, shift in ((axes[0], np.zeros((x.size, 2))), (axes[1], ua[:, :2])):
         for k in range(x.size):
             ax.add_patch(Circle((x[k] + shift[k, 0], y[k] + shift[k, 1]), R[k], fill=False,
                                 lw=0.4, color="0.5"))
@@ -240,9 +291,18 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=0):
         ax.set_xticks([])
         ax.set_yticks([])
     a = packing.attrs
-    axes[0].set_title(f"(a) contacts, mobilized in red; $\\mu={a['mu']:g}$, $p={a['p_target']:.3g}$", fontsize=8)
+    n_b, n_bm = int(broken.sum()), int((broken & mob).sum())
+    axes[0].set_title(f"(a) contacts, fully mobilized in red; {_choice(a['mu'], choice)}, "
+                      f"$p={a['p_target']:.3g}$", fontsize=8)
     w = np.sqrt(max(float(modes["vector_omega2"].values[mode]), 0)) / a["p_target"] ** (1 / 6)
-    axes[1].set_title(f"(b) displaced along mode {mode} ($\\tilde\\omega={w:.3f}$)", fontsize=8)
+    axes[1].set_title(f"(b) mode {mode + 1} of the {len(shares)} lowest, $\\tilde\\omega={w:.3f}$; "
+                      f"blue: broken lines ($\\delta t \\neq 0$, sliding), {n_bm} of {n_b} at "
+                      "mobilized contacts", fontsize=7)
+    axes[1].text(0.0, -0.02, f"mode rule: largest share of sliding at mobilized contacts, "
+                 f"S = sum_mob dt^2 / sum dt^2 = {shares[mode]:.3f}; broken: |dt| > {BROKEN:g} x rms "
+                 f"displacement; amplitude {amplitude:.3g} (median break {GAP:g} diameter)",
+                 transform=axes[1].transAxes, fontsize=5.5, va="top", color="0.3")
     _save(fig, outs)
     return dict(n_contacts=int(back.sum()), n_mobilized=int((mob & back).sum()), w=w,
-                amplitude=amplitude)
+                amplitude=amplitude, mode=mode, shares=shares, n_broken=n_b,
+                n_broken_mobilized=n_bm)

@@ -10,7 +10,9 @@ carrying the tangential history across rebuilds. Per step:
 2. drift      r <- r + v dt, then affine rescaling r <- r e^(edot dt), L <- L e^(edot dt)
 3. forces at the new positions, the Mindlin increment using the half-step velocities, so the
    stored history is exactly the one of the stored positions (no step lag);
-4. half kick  v <- (v + dt/2 F/m) / (1 + gamma_g dt/2)   (semi-implicit drag)
+4. half kick  v <- (v + dt/2 F/m) / (1 + gamma_g dt/2)   (semi-implicit drag); fused with
+   steps 1-2 of the next step in one pass over the particles (the same operations in the
+   same order, so bit-identical to separate passes)
 5. barostat   edot <- clip(gain * ln(p / p_target), -rate, rate), p = sum f_n r / (2 L^2),
    with gain = (2/3) delta_p / tau_p: near the target a relative pressure error eps needs a
    strain of about (2/3) delta_p eps (Hertz, p ~ delta^(3/2)), so the error relaxes on the
@@ -31,11 +33,11 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from fricjam.contacts import minimum_image, pair_forces
+from fricjam.contacts import minimum_image, pair_forces, pair_reff
 from fricjam.neighbors import build_pairs, transfer_history, verlet_exceeded
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def wrap(xk, L):
     """xk - L floor(xk / L), with the division only when xk is more than one box away."""
     if xk >= L:
@@ -49,7 +51,7 @@ def wrap(xk, L):
     return xk
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x, ref_y,
                 s_ref):
     """Steps 1-2 for every particle in one pass; returns the largest squared non-affine
@@ -73,7 +75,7 @@ def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L,
     return dmax2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt):
     """Step 4 (semi-implicit drag) for every particle in one pass."""
     h = 0.5 * dt
@@ -84,16 +86,47 @@ def _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt):
         w[k] = (w[k] + h * tau[k] * inv_I[k]) * c
 
 
+@numba.njit(cache=True, error_model="numpy")
+def _close_kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x,
+                      ref_y, s_ref):
+    """Step 4 of one step fused with steps 1-2 of the next, particle by particle (the same
+    floating-point operations in the same order as the two passes)."""
+    h = 0.5 * dt
+    c = 1.0 / (1.0 + h * gamma)
+    dmax2 = 0.0
+    for k in range(x.shape[0]):
+        vxk = (vx[k] + h * fx[k] * inv_m[k]) * c
+        vyk = (vy[k] + h * fy[k] * inv_m[k]) * c
+        wk = (w[k] + h * tau[k] * inv_I[k]) * c
+        vxk += h * (fx[k] * inv_m[k] - gamma * vxk)
+        vyk += h * (fy[k] * inv_m[k] - gamma * vyk)
+        wk += h * (tau[k] * inv_I[k] - gamma * wk)
+        vx[k] = vxk
+        vy[k] = vyk
+        w[k] = wk
+        xk = (x[k] + vxk * dt) * s
+        yk = (y[k] + vyk * dt) * s
+        x[k] = wrap(xk, L)
+        y[k] = wrap(yk, L)
+        th[k] += wk * dt
+        ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
+        ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
+        d2 = ddx * ddx + ddy * ddy
+        if d2 > dmax2:
+            dmax2 = d2
+    return dmax2
+
+
 FIRE_N_MIN, FIRE_F_INC, FIRE_F_DEC, FIRE_ALPHA0, FIRE_F_ALPHA = 5, 1.1, 0.5, 0.1, 0.99
 
 
-@numba.njit(cache=True)
-def fire_mix(vx, vy, w, fx, fy, tau, m, I, state, dt0, dt_max_factor):
+@numba.njit(cache=True, error_model="numpy")
+def fire_mix(vx, vy, w, fx, fy, tau, m, I, state):
     """One FIRE update (Bitzek et al. 2006) in mass-weighted coordinates, after a full step.
 
     P = sum F.v + tau w. If P > 0, mix v <- (1 - alpha) v + alpha |v|_M M^-1 F / |F|_M^-1 and,
-    after FIRE_N_MIN such steps, grow dt (<= dt_max_factor dt0) and shrink alpha; else stop
-    every particle, halve dt and reset alpha. state: float64 (3,) = [dt, alpha, n_pos].
+    after FIRE_N_MIN such steps, grow dt (<= dt_max) and shrink alpha; else stop every
+    particle, halve dt and reset alpha. state: float64 (4,) = [dt, alpha, n_pos, dt_max].
     """
     P = 0.0
     v2 = 0.0
@@ -111,7 +144,7 @@ def fire_mix(vx, vy, w, fx, fy, tau, m, I, state, dt0, dt_max_factor):
             w[k] = (1.0 - a) * w[k] + c * tau[k] / I[k]
         state[2] += 1.0
         if state[2] > FIRE_N_MIN:
-            state[0] = min(state[0] * FIRE_F_INC, dt_max_factor * dt0)
+            state[0] = min(state[0] * FIRE_F_INC, state[3])
             state[1] = a * FIRE_F_ALPHA
     else:
         vx[:] = 0.0
@@ -122,7 +155,7 @@ def fire_mix(vx, vy, w, fx, fy, tau, m, I, state, dt0, dt_max_factor):
         state[2] = 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pairs, ft, ref,
               kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, gain, skin,
               fire_state):
@@ -135,49 +168,59 @@ def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pa
     rate = 0 switches the barostat off (fixed box); gain = (2/3) delta_p / tau_p. stats: float64 (5,) =
     [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run,
     largest pressure of any step].
-    fire_state : float64 (3,) [dt, alpha, n_pos] switches on FIRE (gamma_g should be 0; dt is
-    then adaptive, at most 3 dt) or an empty array for plain damped dynamics.
+    fire_state : float64 (4,) [dt, alpha, n_pos, dt_max] switches on FIRE (gamma_g should be 0;
+    dt is then adaptive, at most dt_max) or an empty array for plain damped dynamics.
     """
     pi, pj = pairs
     ref_x, ref_y = ref
     L, edot, L_ref = box[0], box[1], box[2]
     R_max = R.max()
     stats = np.zeros(5)
-    fn_pair = np.empty(pi.shape[0])
+    no_fn = np.empty(0)  # the integrator does not keep f_n per pair (pair_forces skips it)
+    reff = pair_reff(R, pi, pj)
     p = 0.0
-    fire = fire_state.shape[0] == 3
-    dt0 = dt
+    fire = fire_state.shape[0] == 4
     m = 1.0 / inv_m
     I = 1.0 / inv_I
+    dmax2 = 0.0
     for step in range(nsteps):
         if fire:
             dt = fire_state[0]
-        s = np.exp(edot * dt)
-        L = L * s
-        dmax2 = _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt, s, L,
-                            ref_x, ref_y, L / L_ref)
+        if fire or step == 0:
+            s = np.exp(edot * dt)
+            L = L * s
+            dmax2 = _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt, s,
+                                L, ref_x, ref_y, L / L_ref)
         if verlet_exceeded(dmax2, L, L_ref, R_max, skin):
             npi, npj = build_pairs(x, y, R, L, skin)
             ft = transfer_history(pi, pj, ft, npi, npj, x.shape[0])
             pi, pj = npi, npj
-            fn_pair = np.empty(pi.shape[0])
             ref_x, ref_y, L_ref = x.copy(), y.copy(), L
+            reff = pair_reff(R, pi, pj)
             stats[2] += 1
         virial, _ = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu,
-                                gamma_n, gamma_t, dt, fx, fy, tau, fn_pair)
-        _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
-        if fire:
-            fire_mix(vx, vy, w, fx, fy, tau, m, I, fire_state, dt0, 3.0)
+                                gamma_n, gamma_t, dt, fx, fy, tau, no_fn, reff)
         p = virial / (2.0 * L * L)
         stats[0] = step + 1
         if p > stats[4]:
             stats[4] = p
         if not np.isfinite(virial):
+            _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
             stats[3] = 1.0
             break
         if rate > 0.0:
             err = np.log(p / p_target) if p > 0.0 else -np.inf
             edot = min(rate, max(-rate, gain * err))
+        if fire:
+            _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
+            fire_mix(vx, vy, w, fx, fy, tau, m, I, fire_state)
+        elif step == nsteps - 1:
+            _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
+        else:
+            s = np.exp(edot * dt)
+            L = L * s
+            dmax2 = _close_kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g,
+                                      dt, s, L, ref_x, ref_y, L / L_ref)
     box[0], box[1], box[2] = L, edot, L_ref
     stats[1] = p
     return pi, pj, ft, ref_x, ref_y, stats

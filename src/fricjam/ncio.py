@@ -2,34 +2,80 @@
 
 Contract
 --------
-* :func:`write_atomic` writes a dataset under a temporary name (``.NAME.tmp-*``) in the
-  target folder and renames it into place, so a killed run never leaves a partial file under
-  the final name and an existing file is only replaced by a complete one; the next writer of
-  the same output removes temporaries a killed writer left.
-* :func:`open_checked` opens a file produced by fricjam, loads it into memory and checks its
-  ``fricjam_kind`` attribute and required variables; a missing, truncated or foreign file
+* :class:`NcData` is a light in-memory netCDF file (variables with dims, values and
+  attributes, plus global attributes), read and written with netCDF4 directly: the
+  per-packing stages (packings, classes, dynamical matrices, modes) use it, so a job does not
+  pay for importing xarray and pandas. Its variables (:class:`Var`) are (dims, values, attrs)
+  tuples, which ``xarray.Dataset`` also accepts, so one :func:`var` serves both.
+* :func:`write_atomic` writes an :class:`NcData` or an ``xarray.Dataset`` under a temporary
+  name (``.NAME.tmp-*``) in the target folder and renames it into place, so a killed run
+  never leaves a partial file under the final name and an existing file is only replaced by a
+  complete one; the next writer of the same output removes temporaries a killed writer left.
+  Every file is tagged with ``fricjam_kind``, ``fricjam_version`` and ``Conventions``.
+* :func:`open_checked` reads a fricjam file fully into an :class:`NcData` and checks its
+  ``fricjam_kind`` and required variables; :func:`open_dataset_checked` does the same into an
+  ``xarray.Dataset`` (the study dataset). A missing, truncated, corrupt or foreign file
   raises :class:`FileFormatError` naming the file.
-* :func:`var` builds a variable with ``units`` and ``long_name``.
 """
 from __future__ import annotations
 
 import glob
 import os
 import tempfile
+from typing import NamedTuple
 
 import numpy as np
-import xarray as xr
 
 from fricjam import __version__
+
+
+PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")
+"""The variables of a packing file (written by :func:`fricjam.pack.to_dataset`)."""
 
 
 class FileFormatError(ValueError):
     """A fricjam input file is missing, truncated, corrupt or of the wrong kind."""
 
 
-def var(dims, data, units: str, long_name: str, **attrs) -> xr.Variable:
-    """An xarray variable with CF ``units`` and ``long_name``."""
-    return xr.Variable(dims, data, attrs=dict(units=units, long_name=long_name, **attrs))
+class Var(NamedTuple):
+    """One variable: dims (tuple of names), values (ndarray), attrs (dict)."""
+
+    dims: tuple
+    values: np.ndarray
+    attrs: dict
+
+    def __float__(self):
+        return float(self.values)
+
+    def __int__(self):
+        return int(self.values)
+
+
+def var(dims, data, units: str, long_name: str, **attrs) -> Var:
+    """A variable with CF ``units`` and ``long_name``."""
+    dims = (dims,) if isinstance(dims, str) else tuple(dims)
+    return Var(dims, np.asarray(data), dict(units=units, long_name=long_name, **attrs))
+
+
+class NcData:
+    """An in-memory netCDF file: ``variables`` {name: Var} and global ``attrs``."""
+
+    def __init__(self, variables: dict, attrs: dict | None = None):
+        self.variables = dict(variables)
+        self.attrs = dict(attrs or {})
+
+    def __getitem__(self, name: str) -> Var:
+        return self.variables[name]
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.variables
+
+    @property
+    def sizes(self) -> dict:
+        out = {}
+        for v in self.variables.values():
+            out.update(zip(v.dims, np.shape(v.values)))
+        return out
 
 
 def check_writable(path: str) -> None:
@@ -45,13 +91,46 @@ def check_writable(path: str) -> None:
         raise ValueError(f"output path {path!r} is a directory")
 
 
-def write_atomic(ds: xr.Dataset, path: str, kind: str) -> None:
-    """Write ``ds`` to ``path`` (netCDF4) atomically, tagging it with kind and code version."""
-    ds = ds.copy()
-    ds.attrs.update(fricjam_kind=kind, fricjam_version=__version__, Conventions="CF-1.10")
-    for k, v in list(ds.attrs.items()):
-        if isinstance(v, (bool, np.bool_)):
-            ds.attrs[k] = int(v)
+def _attr_value(v):
+    if isinstance(v, (bool, np.bool_)):
+        return int(v)
+    return v
+
+
+def _write_nc4(data: NcData, path: str) -> None:
+    import netCDF4
+
+    with netCDF4.Dataset(path, "w", format="NETCDF4") as nc:
+        for v in data.variables.values():
+            for dim, n in zip(v.dims, np.shape(v.values)):
+                if dim not in nc.dimensions:
+                    nc.createDimension(dim, n)
+        for name, v in data.variables.items():
+            arr = np.asarray(v.values)
+            if arr.dtype == bool:
+                arr = arr.astype(np.int8)
+            kind = str if arr.dtype.kind in "UO" else arr.dtype
+            out = nc.createVariable(name, kind, v.dims)
+            out.setncatts({k: _attr_value(a) for k, a in v.attrs.items()})
+            if kind is str:
+                for idx in np.ndindex(arr.shape):
+                    out[idx] = str(arr[idx])
+            else:
+                out[...] = arr
+        nc.setncatts({k: _attr_value(a) for k, a in data.attrs.items()})
+
+
+def write_atomic(data, path: str, kind: str) -> None:
+    """Write ``data`` (NcData or xarray.Dataset) to ``path`` (netCDF4) atomically, tagged with
+    kind and code version."""
+    tags = dict(fricjam_kind=kind, fricjam_version=__version__, Conventions="CF-1.10")
+    if isinstance(data, NcData):
+        data = NcData(data.variables, {**data.attrs, **tags})
+    else:
+        data = data.copy()
+        data.attrs.update(tags)
+        for k, v in list(data.attrs.items()):
+            data.attrs[k] = _attr_value(v)
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
     prefix = f".{os.path.basename(path)}.tmp-"
@@ -60,7 +139,10 @@ def write_atomic(ds: xr.Dataset, path: str, kind: str) -> None:
     fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=".nc", dir=folder)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        if isinstance(data, NcData):
+            _write_nc4(data, tmp)
+        else:
+            data.to_netcdf(tmp, engine="netcdf4")
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
@@ -71,20 +153,51 @@ def write_atomic(ds: xr.Dataset, path: str, kind: str) -> None:
         raise
 
 
-def open_checked(path: str, kind: str, required=()) -> xr.Dataset:
-    """Load a fricjam file of the given kind fully into memory, or raise FileFormatError."""
+def _read_nc4(path: str) -> NcData:
+    import netCDF4
+
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_mask(False)
+        variables = {}
+        for name, v in nc.variables.items():
+            variables[name] = Var(tuple(v.dimensions), np.asarray(v[...]),
+                                  {a: v.getncattr(a) for a in v.ncattrs()})
+        attrs = {a: nc.getncattr(a) for a in nc.ncattrs()}
+    return NcData(variables, attrs)
+
+
+def _check(path: str, kind: str, found, names, required) -> None:
+    if found != kind:
+        raise FileFormatError(f"{path}: expected a fricjam {kind!r} file, found {found!r}")
+    missing = [v for v in required if v not in names]
+    if missing:
+        raise FileFormatError(f"{path}: missing variables {missing}")
+
+
+def open_checked(path: str, kind: str, required=()) -> NcData:
+    """Read a fricjam file of the given kind fully into memory, or raise FileFormatError."""
+    if not os.path.exists(path):
+        raise FileFormatError(f"{path}: no such file")
+    try:
+        data = _read_nc4(path)
+    except Exception as exc:  # netCDF4 raises OSError/RuntimeError for truncated files
+        raise FileFormatError(f"{path}: not a readable netCDF file "
+                              f"(truncated or corrupt?): {exc}") from None
+    _check(path, kind, data.attrs.get("fricjam_kind"), data.variables, required)
+    return data
+
+
+def open_dataset_checked(path: str, kind: str, required=()):
+    """As :func:`open_checked`, into an ``xarray.Dataset`` (loaded into memory)."""
+    import xarray as xr
+
     if not os.path.exists(path):
         raise FileFormatError(f"{path}: no such file")
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             ds = ds.load()
-    except Exception as exc:  # netCDF4 raises OSError/RuntimeError for truncated files
+    except Exception as exc:
         raise FileFormatError(f"{path}: not a readable netCDF file "
                               f"(truncated or corrupt?): {exc}") from None
-    found = ds.attrs.get("fricjam_kind")
-    if found != kind:
-        raise FileFormatError(f"{path}: expected a fricjam {kind!r} file, found {found!r}")
-    missing = [v for v in required if v not in ds.variables]
-    if missing:
-        raise FileFormatError(f"{path}: missing variables {missing}")
+    _check(path, kind, ds.attrs.get("fricjam_kind"), ds.variables, required)
     return ds

@@ -20,7 +20,7 @@ import numpy as np
 from fricjam.contacts import minimum_image
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _cell_index(x, y, L, nc):
     ic = np.empty(x.shape[0], np.int64)
     for k in range(x.shape[0]):
@@ -30,7 +30,7 @@ def _cell_index(x, y, L, nc):
     return ic
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _append(buf_i, buf_j, n, i, j):
     if n == buf_i.shape[0]:
         new_i = np.empty(2 * n, np.int64)
@@ -43,7 +43,7 @@ def _append(buf_i, buf_j, n, i, j):
     return buf_i, buf_j, n + 1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def build_pairs(x, y, R, L, skin):
     """Pairs (i < j) within R_i + R_j + skin, sorted by (i, j). x, y, R: (N,). Returns (pi, pj)."""
     N = x.shape[0]
@@ -95,7 +95,7 @@ def build_pairs(x, y, R, L, skin):
     return buf_i[:n].copy(), buf_j[:n].copy()
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def transfer_history(old_i, old_j, old_ft, new_i, new_j, N):
     """Tangential history on the new pair list: f_t of (i, j) if it was in the old list, else 0.
 
@@ -121,7 +121,7 @@ def transfer_history(old_i, old_j, old_ft, new_i, new_j, N):
     return new_ft
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def verlet_exceeded(dmax2, L, L0, R_max, skin):
     """True when a largest squared non-affine displacement dmax2 plus the affine contraction
     of a pair at the largest cutoff could bring an unlisted pair into contact."""

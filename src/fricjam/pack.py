@@ -18,7 +18,7 @@ Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks
    |p - p_t|/p_t <= tol_p; max|F_i| and max|tau_i|/R_i <= tol_f <f_n>;
    kinetic energy per non-rattler <= tol_k <f_n><delta>.
    ``integrator = "fire"`` replaces the drag by FIRE relaxation (Bitzek et al. 2006) in
-   mass-weighted coordinates with adaptive dt <= 3 dt, under the same barostat (an option,
+   mass-weighted coordinates with adaptive dt <= 0.75 tau_c, under the same barostat (an option,
    measured against the default in benchmarks/RESULTS.md).
    (A weaker drag for the final relaxation was measured and dropped: it unloads contacts
    from the Coulomb cap, n_m 0.92 -> 0.39 at mu = 0.001, for 15-20 % fewer steps.)
@@ -36,15 +36,16 @@ from dataclasses import dataclass, field
 
 import numba
 import numpy as np
-import xarray as xr
 
 from fricjam.classify import find_rattlers
-from fricjam.contacts import minimum_image, pair_forces, separations
+from fricjam.contacts import minimum_image, pair_forces
+from fricjam.contactset import separations
 from fricjam.integrate import run_chunk
-from fricjam.ncio import var
+from fricjam.ncio import NcData, var
 from fricjam.neighbors import build_pairs
 from fricjam.params import R_MAX, R_MIN, ContactParams, ProtocolParams, contact_time, delta_scale
 
+FIRE_DT_MAX = 0.75  # FIRE's largest adaptive time step [tau_c]
 PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial, static, no kinetic part)"
 
 
@@ -120,7 +121,8 @@ class Preparation:
         self.ref = (self.x.copy(), self.y.copy())
         fire = protocol.integrator == "fire"
         self.gamma_g = 0.0 if fire else protocol.gamma_g / self.tau_c
-        self.fire_state = np.array([self.dt, 0.1, 0.0]) if fire else np.zeros(0)
+        dt_max = FIRE_DT_MAX * self.tau_c  # as when FIRE was measured (3 x dt at c_dt = 0.25)
+        self.fire_state = np.array([self.dt, 0.1, 0.0, max(dt_max, self.dt)]) if fire else np.zeros(0)
         damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
         self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
         self.steps, self.rebuilds = 0, 0
@@ -174,6 +176,19 @@ class Preparation:
                     t_res=float(np.max(np.abs(tau[keep]) / self.R[keep])) if n_keep else np.inf,
                     ke=float(ke[keep].sum() / n_keep) if n_keep else np.inf)
 
+    def trace_row(self, s: dict, scaled: dict, wall: float) -> dict:
+        """One diagnostic record of a static_state(): the scaled residuals, the box, and z,
+        n_m and the number of contacts at the Coulomb cap among the non-rattlers."""
+        mu = self.contact.mu
+        back = ~(s["rattler"][s["ci"]] | s["rattler"][s["cj"]])
+        at_cap = np.abs(s["f_t"][back]) >= (1.0 - 1e-6) * mu * s["f_n"][back]
+        n_keep = max(s["n_keep"], 1)
+        return dict(step=self.steps, wall_s=wall, p_ratio=s["p"] / self.p, f_res=scaled["f"],
+                    t_res=scaled["t"], ke=scaled["k"], edot_tau_c=float(self.box[1]) * self.tau_c,
+                    L=self.L, n_nonrattlers=s["n_keep"], n_contacts=int(back.sum()),
+                    n_sliding=int(at_cap.sum()), z=2.0 * back.sum() / n_keep,
+                    n_m=at_cap.sum() / n_keep)
+
     def converged(self, s: dict) -> tuple[bool, dict]:
         """SPEC 3 convergence test on a static_state(); returns (ok, scaled residuals)."""
         pr = self.protocol
@@ -189,8 +204,12 @@ class Preparation:
 
 def prepare(n: int, seed: int, contact: ContactParams, p: float,
             protocol: ProtocolParams = ProtocolParams(), progress=sys.stderr,
-            progress_seconds: float = 5.0) -> Packing:
-    """Prepare one packing (see module docstring). Progress lines go to ``progress``."""
+            progress_seconds: float = 5.0, trace: list | None = None) -> Packing:
+    """Prepare one packing (see module docstring). Progress lines go to ``progress``.
+
+    trace: a diagnostic (off by default); when a list, one :meth:`Preparation.trace_row` is
+    appended at every convergence check (it costs a classification per check).
+    """
     validate_request(n, seed, p)
     t0 = time.perf_counter()
     st = Preparation(n, seed, contact, p, protocol)
@@ -205,6 +224,8 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
             break
         s = st.static_state()
         ok, scaled = st.converged(s)
+        if trace is not None:
+            trace.append(st.trace_row(s, scaled, time.perf_counter() - t0))
         if ok:
             reason = "converged"
             break
@@ -247,11 +268,11 @@ def validate_request(n: int, seed: int, p: float) -> None:
         raise ValueError(f"parameter 'p' = {p!r} must be finite and > 0")
 
 
-def to_dataset(pk: Packing) -> xr.Dataset:
+def to_dataset(pk: Packing) -> NcData:
     """The packing file's dataset (names fixed by the packer issue; CF units and long names)."""
     L = "mean particle diameter"
     F = "k_n0 (mean diameter)^2"
-    ds = xr.Dataset(
+    ds = NcData(
         {"x": var("particle", pk.x, L, "x coordinate of disc centre"),
          "y": var("particle", pk.y, L, "y coordinate of disc centre"),
          "radius": var("particle", pk.radius, L, "disc radius"),
@@ -265,12 +286,10 @@ def to_dataset(pk: Packing) -> xr.Dataset:
     return ds
 
 
-def from_dataset(ds: xr.Dataset) -> Packing:
+def from_dataset(ds) -> Packing:
     """Inverse of :func:`to_dataset`."""
     return Packing(x=ds["x"].values, y=ds["y"].values, radius=ds["radius"].values,
                    box_length=float(ds["box_length"]), contact_i=ds["contact_i"].values,
                    contact_j=ds["contact_j"].values, delta=ds["delta"].values,
                    f_n=ds["f_n"].values, f_t=ds["f_t"].values, attrs=dict(ds.attrs))
 
-
-PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")

@@ -7,6 +7,8 @@ Contract
   time-step factor, tolerances, limits.
 * ``PROTOCOL_DEFAULTS`` is the single source of default values; the command line and
   ``config.yaml`` use the same numbers (a test checks ``config.yaml`` against it).
+  ``PROTOCOL_PRESETS`` names earlier defaults (overrides of PROTOCOL_DEFAULTS), so that a
+  comparison with them can be rerun.
 
 Units: mean diameter 1, k_n0 = 1, areal density 1. Rates and damping constants are given in
 units of the contact time tau_c = sqrt(m_min / k_n(delta_p)) at the target pressure, so one
@@ -54,7 +56,7 @@ PROTOCOL_DEFAULTS = dict(
     gamma_t=0.0,  # tangential contact dashpot [sqrt(m_min k_n(delta_p))]
     barostat_rate=1e-3,  # largest box strain rate |dlnL/dt| [1/tau_c] (fluid compression)
     barostat_time=10.0,  # relaxation time tau_p of the pressure near the target [tau_c]
-    c_dt=0.25,  # time step dt = c_dt * tau_c (results converged in dt: benchmarks/RESULTS.md)
+    c_dt=0.5,  # time step dt = c_dt * tau_c (z, n_m, dz unchanged from 0.25: benchmarks/RESULTS.md)
     phi_init=0.5,  # initial packing fraction
     tol_p=1e-3,  # |p_measured - p| / p
     tol_f=1e-6,  # max |F_i|, max |tau_i|/R_i, in units of <f_n>
@@ -63,6 +65,13 @@ PROTOCOL_DEFAULTS = dict(
     skin=0.3,  # neighbour-list skin [mean diameters]
     check_every=500,  # steps between convergence checks
 )
+
+
+PROTOCOL_PRESETS = {
+    # The default of the founding session (dt = 0.25 tau_c), kept so that the faithfulness
+    # test of the current default against it can be rerun (benchmarks/faithfulness.py).
+    "founding": dict(c_dt=0.25),
+}
 
 
 @dataclass(frozen=True)
@@ -92,7 +101,8 @@ class ProtocolParams:
         _check(0 < self.barostat_rate <= 0.1, "barostat_rate", self.barostat_rate, "must be in (0, 0.1]")
         _check(1.0 <= self.barostat_time <= 1e6, "barostat_time", self.barostat_time,
                "must be in [1, 1e6]")
-        _check(0 < self.c_dt <= 0.5, "c_dt", self.c_dt, "must be in (0, 0.5]")
+        _check(0 < self.c_dt <= 0.6, "c_dt", self.c_dt,
+               "must be in (0, 0.6] (0.7 never converges: the fastest modes go unstable)")
         _check(0.05 <= self.phi_init <= 0.8, "phi_init", self.phi_init, "must be in [0.05, 0.8]")
         for name in ("tol_p", "tol_f", "tol_k"):
             v = getattr(self, name)
@@ -127,5 +137,5 @@ def _check(ok: bool, name: str, value, why: str) -> None:
         raise ValueError(f"parameter {name!r} = {value!r} {why}")
 
 
-__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "INTEGRATORS", "delta_scale",
+__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_PRESETS", "INTEGRATORS", "delta_scale",
            "contact_time", "R_MIN", "R_MAX"]

@@ -1,11 +1,13 @@
-"""Subcommands ``dataset`` (collect the grid into results/dataset.nc) and ``figure``."""
+"""Subcommands ``dataset`` (collect the grid into results/dataset.nc) and ``figure``.
+
+xarray and matplotlib are imported inside the subcommands, not at module level."""
 from __future__ import annotations
 
 import json
 
 import numpy as np
 
-from fricjam.ncio import check_writable, open_checked, write_atomic
+from fricjam.ncio import check_writable, open_checked, open_dataset_checked, write_atomic
 
 FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4")
 
@@ -40,16 +42,18 @@ def run_figure(a):
         if not (a.packing and a.classes and a.modes):
             raise ValueError("fig4 needs --packing, --classes and --modes")
         figures.fig4(open_checked(a.packing, "packing"), open_checked(a.classes, "classes"),
-                     open_checked(a.modes, "modes", ("vectors",)), outs)
+                     open_checked(a.modes, "modes", ("vectors",)), outs, choice=a.choice)
         return 0
     if not a.dataset:
         raise ValueError(f"{a.name} needs --dataset")
-    ds = open_checked(a.dataset, "dataset")
+    ds = open_dataset_checked(a.dataset, "dataset")
     fn = getattr(figures, a.name)
+    if a.name in ("fig3c", "fig3d") and a.mu is None:
+        raise ValueError(f"{a.name} needs --mu")
     if a.name == "fig3c":
-        fn(ds, outs, a.mu)
+        fn(ds, outs, a.mu, choice=a.choice)
     elif a.name == "fig3d":
-        fn(ds, outs, a.mu, a.soft_scale)
+        fn(ds, outs, a.mu, a.soft_scale, choice=a.choice)
     else:
         fn(ds, outs)
     return 0
@@ -72,5 +76,6 @@ def add_commands(sub):
     p.add_argument("--modes")
     p.add_argument("--mu", type=float, default=None, help="mu of fig3c / fig3d")
     p.add_argument("--soft-scale", dest="soft_scale", type=float, default=0.04)
+    p.add_argument("--choice", default="", help="how the figure's mu was chosen, written on it")
     p.add_argument("--out", nargs="+", required=True, help="output files (.pdf, .png)")
     p.set_defaults(run=run_figure)

@@ -10,13 +10,11 @@ import sys
 import time
 
 import numpy as np
-import xarray as xr
 
-from fricjam.classify import EPS_M_LIST, classify, eps_label
-from fricjam.contacts import build_contact_set
-from fricjam.dynmat import TREATMENTS, dynamical_matrix
-from fricjam.ncio import check_writable, open_checked, var, write_atomic
-from fricjam.pack import PACKING_VARS
+from fricjam.classify import classify, eps_label
+from fricjam.contactset import build_contact_set
+from fricjam.dynmat import TREATMENTS
+from fricjam.ncio import PACKING_VARS, NcData, check_writable, open_checked, var, write_atomic
 
 REFUSED = 3
 
@@ -31,7 +29,7 @@ def load_packing(path: str, allow_unconverged: bool):
     return ds
 
 
-def contact_set_of(ds: xr.Dataset, eps_m: float):
+def contact_set_of(ds: NcData, eps_m: float):
     """The ContactSet of a packing dataset (geometry recomputed from positions)."""
     a = ds.attrs
     return build_contact_set(ds["x"].values, ds["y"].values, ds["radius"].values,
@@ -41,7 +39,26 @@ def contact_set_of(ds: xr.Dataset, eps_m: float):
                              eps_m=eps_m, f_n=ds["f_n"].values)
 
 
-def _carry(ds: xr.Dataset) -> dict:
+def classes_of(path: str, packing_path: str, ds: NcData, cs, eps_m: float):
+    """The classification of a classes file, checked to belong to the packing ds: returns
+    (ContactSet with its fully_mobilized flags, dict with rattler, z, n_m, dz, n_nonrattlers)."""
+    import dataclasses
+
+    cl = open_checked(path, "classes", ("rattler", "fully_mobilized"))
+    for k in ("seed", "mu", "p_target", "n_particles"):
+        if k in cl.attrs and k in ds.attrs and cl.attrs[k] != ds.attrs[k]:
+            raise ValueError(f"{path}: {k} = {cl.attrs[k]} is not the packing's ({ds.attrs[k]}, {packing_path})")
+    if cl.sizes.get("contact") != cs.size or cl.sizes.get("particle") != ds.sizes["particle"]:
+        raise ValueError(f"{path}: its contacts and particles are not those of {packing_path}")
+    if abs(float(cl.attrs["eps_m"]) - eps_m) > 1e-15 * eps_m:
+        raise ValueError(f"parameter 'eps_m' = {eps_m} differs from {path}'s ({cl.attrs['eps_m']})")
+    cs = dataclasses.replace(cs, mobilized=cl["fully_mobilized"].values.astype(bool))
+    c = {k: cl.attrs[k] for k in ("z", "n_m", "dz", "n_nonrattlers")}
+    c["rattler"] = cl["rattler"].values.astype(bool)
+    return cs, c
+
+
+def _carry(ds: NcData) -> dict:
     keys = ("n_particles", "mu", "p_target", "p_measured", "seed", "steps", "wall_time_s",
             "stop_reason")
     out = {k: ds.attrs[k] for k in keys if k in ds.attrs}
@@ -70,7 +87,7 @@ def run_classify(a):
                              "dz = z - 3 - n_m; m = |f_t| / (mu f_n)")
     for e, v in c["n_m_eps"].items():
         attrs[f"n_m_eps_{eps_label(e)}"] = v
-    out = xr.Dataset({
+    out = NcData({
         "rattler": var("particle", c["rattler"].astype(np.int8), "1", "rattler flag (iterative removal)"),
         "mobilization": var("contact", c["mobilization"], "1", "mobilization |f_t| / (mu f_n)"),
         "fully_mobilized": var("contact", c["fully_mobilized"].astype(np.int8), "1",
@@ -85,6 +102,8 @@ def run_classify(a):
 
 # ------------------------------------------------------------------------------ dynmat
 def run_dynmat(a):
+    from fricjam.dynmat import dynamical_matrix
+
     _check_eps(a.eps_m)
     if not a.soft_scale > 0:
         raise ValueError(f"parameter 'soft_scale' = {a.soft_scale!r} must be > 0")
@@ -95,12 +114,15 @@ def run_dynmat(a):
     t0 = time.perf_counter()
     cs = contact_set_of(ds, a.eps_m)
     mu = float(ds.attrs["mu"])
-    c = classify(cs, ds.sizes["particle"], mu, a.eps_m)
+    if a.classes:
+        cs, c = classes_of(a.classes, a.packing, ds, cs, a.eps_m)
+    else:
+        c = classify(cs, ds.sizes["particle"], mu, a.eps_m)
     D, mass, dof_particle, n_free = dynamical_matrix(cs, ds["radius"].values, c["rattler"], a.treatment,
                                              float(ds.attrs.get("kappa", 2 / 3)), a.soft_scale)
     coo = D.tocoo()
     t_asm = time.perf_counter() - t0
-    out = xr.Dataset({
+    out = NcData({
         "row": var("entry", coo.row.astype(np.int64), "1", "row dof index of a nonzero of D"),
         "col": var("entry", coo.col.astype(np.int64), "1", "column dof index of a nonzero of D"),
         "value": var("entry", coo.data, "1/time^2", "mass-weighted dynamical matrix entry"),
@@ -129,35 +151,60 @@ def load_matrix(path: str):
 
 
 # ------------------------------------------------------------------------------ dos
+def _bins(text: str):
+    try:
+        lo, hi, n = text.split(",")
+        lo, hi, n = float(lo), float(hi), int(n)
+    except ValueError:
+        raise ValueError(f"parameter 'bins' = {text!r} must be W_MIN,W_MAX,N") from None
+    if not (0 <= lo < hi and n >= 1):
+        raise ValueError(f"parameter 'bins' = {text!r} needs 0 <= W_MIN < W_MAX and N >= 1")
+    return np.linspace(lo, hi, n + 1)
+
+
 def run_dos(a):
-    from fricjam.dos import lowest_modes, spectrum
+    from fricjam.dos import count_grid
+    from fricjam.eigen import analyse
 
     if a.vectors < 0:
         raise ValueError(f"parameter 'vectors' = {a.vectors!r} must be >= 0")
+    if a.lowest < 1:
+        raise ValueError(f"parameter 'lowest' = {a.lowest!r} must be >= 1")
     if not 0 < a.zero_tol < 1e-3:
         raise ValueError(f"parameter 'zero_tol' = {a.zero_tol!r} must be in (0, 1e-3)")
+    if not a.bandwidth > 0:
+        raise ValueError(f"parameter 'bandwidth' = {a.bandwidth!r} must be > 0")
+    w_grid = count_grid(_bins(a.bins), a.bandwidth)
     check_writable(a.out)
     ds, D = load_matrix(a.matrix)
     t0 = time.perf_counter()
-    s = spectrum(D, a.zero_tol)
+    r = analyse(D, float(ds.attrs["p_target"]), w_grid, a.method, a.zero_tol, a.lowest, a.vectors)
     t_eig = time.perf_counter() - t0
-    data = {"omega2": var("mode", s["omega2"], "1/time^2", "eigenvalue omega^2 of D, ascending")}
+    data = {
+        "w_grid": var("w_grid", w_grid, "1", "rescaled frequency w = omega / p^(1/6) of the count grid"),
+        "count_below": var("w_grid", r["count_below"], "1",
+                           "integrated DOS C(w): modes with zero_tol_abs < omega^2 < (w p^(1/6))^2"),
+        "lowest_omega2": var("lowest", r["lowest_omega2"], "1/time^2",
+                             "lowest non-trivial eigenvalues omega^2, ascending")}
+    if "omega2" in r:
+        data["omega2"] = var("mode", r["omega2"], "1/time^2", "eigenvalue omega^2 of D, ascending")
     attrs = {k: ds.attrs[k] for k in ds.attrs if k not in ("fricjam_kind", "fricjam_version", "Conventions")}
-    attrs.update(n_zero=s["n_zero"], n_negative=s["n_negative"], zero_tol_abs=s["tol"],
-                 zero_tol_rel=a.zero_tol, eigen_time_s=t_eig, source=a.matrix)
+    attrs.update(method=r["method"], n_zero=r["n_zero"], n_negative=r["n_negative"],
+                 zero_tol_abs=r["tol"], zero_tol_rel=a.zero_tol, lambda_max=r["lambda_max"],
+                 n_shifted=r["n_shifted"], max_shift_rel=r["max_shift"],
+                 shift_note="slice: shifts moved off an eigenvalue or a tiny pivot, in units of "
+                            "lambda_max (fricjam.eigen.SHIFTS)",
+                 eigen_time_s=t_eig, bandwidth=a.bandwidth, source=a.matrix)
     if a.vectors:
-        n_triv = s["n_zero"] + s["n_negative"]
-        scale = float(np.mean(D.diagonal())) if D.shape[0] else 1.0
-        lam, vec = lowest_modes(D, a.vectors, n_triv, scale)
-        data["vector_omega2"] = var("vector", lam, "1/time^2", "eigenvalue of a stored eigenvector")
-        data["vectors"] = var(("dof", "vector"), vec, "1",
+        data["vector_omega2"] = var("vector", r["vector_omega2"], "1/time^2", "eigenvalue of a stored eigenvector")
+        data["vectors"] = var(("dof", "vector"), r["vectors"], "1",
                               "lowest non-trivial eigenvectors of D (unit norm, mass-weighted coordinates)")
         data["dof_particle"] = var("dof", ds["dof_particle"].values, "1", "particle index of the dof")
         data["dof_mass"] = var("dof", ds["dof_mass"].values, ds["dof_mass"].attrs["units"],
                                "mass or moment of inertia of the dof")
-    write_atomic(xr.Dataset(data, attrs=attrs), a.out, kind="modes")
-    print(f"{a.matrix}: {s['omega2'].size} modes, {s['n_zero']} zero, {s['n_negative']} negative, "
-          f"eigvalsh {t_eig:.2f}s", file=sys.stderr)
+    write_atomic(NcData(data, attrs), a.out, kind="modes")
+    print(f"{a.matrix}: {D.shape[0]} dof by {r['method']}, {r['n_zero']} zero, {r['n_negative']} "
+          f"negative, {r['n_shifted']} shifted counts, {t_eig:.2f}s", file=sys.stderr)
     return 0
 
 
@@ -173,6 +220,8 @@ def add_commands(sub):
     p = sub.add_parser("dynmat", help="mass-weighted dynamical matrix of a packing (sparse)")
     p.add_argument("packing")
     p.add_argument("--treatment", choices=TREATMENTS, required=True)
+    p.add_argument("--classes", default=None,
+                   help="the packing's classes file: use its rattlers and mobilized contacts")
     p.add_argument("--soft-scale", dest="soft_scale", type=float, default=0.04,
                    help="s of the soft treatment, k_t = s^2 k_n")
     p.add_argument("--eps-m", dest="eps_m", type=float, default=1e-6)
@@ -180,8 +229,13 @@ def add_commands(sub):
     p.add_argument("--out", required=True)
     p.set_defaults(run=run_dynmat)
 
-    p = sub.add_parser("dos", help="eigenvalues (and lowest eigenvectors) of a dynamical matrix")
+    p = sub.add_parser("dos", help="the integrated DOS (and lowest modes) of a dynamical matrix")
     p.add_argument("matrix")
+    p.add_argument("--method", choices=("dense", "slice", "auto"), default="auto",
+                   help="dense eigvalsh, spectrum slicing (inertia counts), or auto (by size)")
+    p.add_argument("--bins", default="0,3,60", help="DOS bins W_MIN,W_MAX,N (in w = omega/p^(1/6))")
+    p.add_argument("--bandwidth", type=float, default=0.05, help="w* smoothing width h (sets the fine grid h/2)")
+    p.add_argument("--lowest", type=int, default=10, help="how many lowest non-trivial eigenvalues to store")
     p.add_argument("--vectors", type=int, default=0, help="store the K lowest non-trivial eigenvectors")
     p.add_argument("--zero-tol", dest="zero_tol", type=float, default=1e-9,
                    help="|lambda| <= zero_tol * max|lambda| counts as a zero mode")

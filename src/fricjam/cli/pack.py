@@ -1,0 +1,49 @@
+"""Subcommand ``pack``: prepare one static packing at fixed mu and p (SPEC 1-3)."""
+from __future__ import annotations
+
+from fricjam.params import PROTOCOL_DEFAULTS
+
+PROTOCOL_HELP = {
+    "integrator": "damped (MD with drag, faithful default) or fire (FIRE relaxation, no drag)",
+    "gamma_g": "viscous drag on translations and rotations [1/tau_c]",
+    "gamma_n": "normal contact dashpot [sqrt(m_min k_n(delta_p))]",
+    "gamma_t": "tangential contact dashpot [sqrt(m_min k_n(delta_p))]",
+    "barostat_rate": "largest box strain rate |dlnL/dt| [1/tau_c]",
+    "barostat_time": "relaxation time of the pressure near the target [tau_c]",
+    "c_dt": "time step factor, dt = c_dt tau_c",
+    "phi_init": "initial packing fraction",
+    "tol_p": "pressure tolerance |p - p_target| / p_target",
+    "tol_f": "force and torque tolerance [<f_n>]",
+    "tol_k": "kinetic energy tolerance per non-rattler [<f_n><delta>]",
+    "max_steps": "largest number of MD steps",
+    "skin": "neighbour-list skin [mean diameters]",
+    "check_every": "steps between convergence checks",
+}
+
+
+def run_pack(a):
+    from fricjam.ncio import check_writable, write_atomic
+    from fricjam.pack import prepare, to_dataset, validate_request
+    from fricjam.params import ContactParams, ProtocolParams
+
+    validate_request(a.n, a.seed, a.p)
+    contact = ContactParams(mu=a.mu, poisson=a.poisson)
+    protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
+    check_writable(a.out)
+    pk = prepare(a.n, a.seed, contact, a.p, protocol)
+    write_atomic(to_dataset(pk), a.out, kind="packing")
+    return 0
+
+
+def add_commands(sub):
+    p = sub.add_parser("pack", help="prepare one static packing at fixed mu and p")
+    p.add_argument("--n", type=int, required=True, help="number of discs (>= 4)")
+    p.add_argument("--mu", type=float, required=True, help="friction coefficient (>= 0)")
+    p.add_argument("--p", type=float, required=True, help="target pressure (> 0)")
+    p.add_argument("--seed", type=int, required=True, help="seed (>= 0)")
+    p.add_argument("--poisson", type=float, default=0.5, help="Poisson ratio nu (kappa = 2(1-nu)/(2-nu))")
+    for key, default in PROTOCOL_DEFAULTS.items():
+        p.add_argument("--" + key.replace("_", "-"), dest=key, type=type(default), default=default,
+                       help=f"{PROTOCOL_HELP[key]} (default {default})")
+    p.add_argument("--out", required=True, help="output packing file (.nc)")
+    p.set_defaults(run=run_pack)

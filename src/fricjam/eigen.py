@@ -1,0 +1,221 @@
+"""Eigen-solvers of the dynamical matrix (SPEC 5): dense spectra and the lowest modes.
+
+Contract
+--------
+* :func:`spectrum` diagonalises D densely (LAPACK ``eigvalsh``, exact to rounding) and
+  counts zero modes (|lambda| <= zero_tol * max lambda) and negative modes
+  (lambda < -zero_tol * max lambda, from the pre-stress term) separately; negative values
+  are never square-rooted.
+* :func:`lowest_modes` returns the K lowest non-trivial eigenpairs by sparse shift-invert
+  (ARPACK) around a small negative shift, for when only those are needed (fig4).
+
+Units: D in 1/time^2, eigenvalues omega^2.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def spectrum(D, zero_tol: float = 1e-9) -> dict:
+    """All eigenvalues (ascending) of D (sparse or dense) with zero and negative mode counts."""
+    A = D.toarray() if hasattr(D, "toarray") else np.asarray(D)
+    if A.shape[0] == 0:
+        return dict(omega2=np.zeros(0), n_zero=0, n_negative=0, tol=0.0)
+    import scipy.linalg
+
+    lam = scipy.linalg.eigvalsh(A, overwrite_a=True, check_finite=False)
+    tol = zero_tol * max(abs(lam[-1]), abs(lam[0]), np.finfo(float).tiny)
+    return dict(omega2=lam, n_zero=int(np.sum(np.abs(lam) <= tol)),
+                n_negative=int(np.sum(lam < -tol)), tol=float(tol))
+
+
+def lowest_modes(D, k: int, n_trivial: int, scale: float):
+    """K lowest eigenpairs above the n_trivial lowest (zero) ones, by shift-invert ARPACK.
+
+    scale: a typical eigenvalue (e.g. the mean diagonal of D) to place the shift at
+    -1e-6 scale, just below zero, so that the factorisation is regular.
+    Returns (omega2 (K,), vectors (n_dof, K)).
+    """
+    n = D.shape[0]
+    want = min(k + n_trivial, n - 1)
+    if want <= 0:
+        return np.zeros(0), np.zeros((n, 0))
+    import scipy.sparse.linalg as spla
+
+    lam, vec = spla.eigsh(D.tocsc(), k=want, sigma=-1e-6 * scale, which="LM")
+    order = np.argsort(lam)
+    lam, vec = lam[order], vec[:, order]
+    return lam[n_trivial:n_trivial + k], vec[:, n_trivial:n_trivial + k]
+
+
+# ---------------------------------------------------------------------------------------
+# spectrum slicing: the integrated DOS by counting (Sylvester's law of inertia)
+# ---------------------------------------------------------------------------------------
+
+NEAR_TOL = 1e-10  # an eigenvalue within NEAR_TOL * lambda_max of sigma makes the count ambiguous
+BERR_TOL = 1e-9  # backward error of a check solve above this: the factorisation is unstable
+SHIFTS = (1e-8, 1e-7, 1e-6)  # sigma moves up by these multiples of lambda_max, in turn
+INVERSE_ITERATIONS = 4  # inverse-iteration steps that estimate the eigenvalue nearest sigma
+
+
+class SliceError(RuntimeError):
+    """No reliable inertia count at a shift even after moving it (never a silent count)."""
+
+
+def largest_eigenvalue(D) -> float:
+    """lambda_max of D by Lanczos (ARPACK, relative accuracy 1e-8); 0 for an empty matrix."""
+    import scipy.sparse.linalg as spla
+
+    n = D.shape[0]
+    if n == 0:
+        return 0.0
+    if n < 20:
+        return float(np.linalg.eigvalsh(D.toarray() if hasattr(D, "toarray") else D)[-1])
+    v0 = np.random.default_rng(0).standard_normal(n)
+    return float(spla.eigsh(D, k=1, which="LA", tol=1e-8, v0=v0, return_eigenvectors=False)[0])
+
+
+def _factor_count(A, rng):
+    """Negative pivots of A = P L D L^T P^T (SuperLU, symmetric mode, no pivoting) with what
+    decides whether to trust them: (count, distance to the nearest eigenvalue, backward error,
+    reason). The distance is 1 / |A^-1 x| after INVERSE_ITERATIONS steps of inverse iteration
+    from a random x, an upper bound on the smallest |eigenvalue| of A that is tight exactly
+    when one eigenvalue is much nearer sigma than the others (the dangerous case)."""
+    import scipy.sparse.linalg as spla
+
+    try:
+        lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True, "Equil": False})
+    except RuntimeError as exc:  # an exactly singular pivot
+        return None, 0.0, np.inf, f"factorisation failed ({exc})"
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        return None, 0.0, np.inf, "row pivoting occurred (the inertia argument needs L D L^T)"
+    d = lu.U.diagonal()
+    b = rng.standard_normal(A.shape[0])
+    x = lu.solve(b)
+    r = b - A @ x
+    norm_a = float(abs(A).sum(axis=1).max())
+    berr = float(np.abs(r).max() / (norm_a * np.abs(x).max() + np.abs(b).max()))
+    y = x / np.linalg.norm(x)
+    grow = 0.0
+    for _ in range(INVERSE_ITERATIONS):
+        z = lu.solve(y)
+        grow = float(np.linalg.norm(z))
+        y = z / grow
+    if not (np.isfinite(berr) and np.isfinite(grow)):
+        return None, 0.0, np.inf, "non-finite solve"
+    return int(np.sum(d < 0)), 1.0 / grow, berr, ""
+
+
+def count_below(D, sigma: float, lam_max: float, rng=None) -> dict:
+    """Number of eigenvalues of the symmetric sparse D strictly below sigma, exactly.
+
+    The count is the number of negative pivots of D - sigma I (Sylvester's law of inertia).
+    It is accepted only if no row pivoting occurred, a check solve has a backward error below
+    BERR_TOL, and no eigenvalue lies within NEAR_TOL * lambda_max of sigma (inverse iteration);
+    otherwise sigma is moved up by SHIFTS[k] * lambda_max, in turn, and the shift used is
+    returned; if none works, SliceError is raised. Returns dict(count, sigma (the one used),
+    shift, distance (to the nearest eigenvalue, an upper bound), backward_error).
+    """
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(1) if rng is None else rng
+    n = D.shape[0]
+    eye = sp.identity(n, format="csc")
+    D = D.tocsc()
+    reasons = []
+    for shift in (0.0,) + SHIFTS:
+        s = sigma + shift * lam_max
+        count, dist, berr, why = _factor_count((D - s * eye).tocsc(), rng)
+        if count is not None and dist > NEAR_TOL * lam_max and berr < BERR_TOL:
+            return dict(count=count, sigma=s, shift=s - sigma, distance=dist, backward_error=berr)
+        reasons.append(why or f"nearest eigenvalue within {dist:.3g}, backward error {berr:.3g}")
+    raise SliceError(f"no reliable inertia count at sigma = {sigma:.6g} "
+                     f"(tried shifts {SHIFTS} x lambda_max): " + "; ".join(reasons))
+
+
+def slice_counts(D, sigmas, zero_tol: float = 1e-9) -> dict:
+    """Counts of the spectrum of D on a grid of shifts, with zero and negative modes.
+
+    sigmas: (G,) shifts (omega^2 values), any order. Returns count_below (G,) = number of
+    eigenvalues in (tol, sigma) (zero and negative modes excluded, as in the DOS), n_zero
+    (|lambda| <= tol), n_negative (lambda < -tol), tol = zero_tol * lambda_max, lambda_max,
+    and the shifts that had to be moved (shifted (G,), largest relative shift).
+    """
+    n = D.shape[0]
+    sigmas = np.asarray(sigmas, float)
+    if n == 0:
+        z = np.zeros(sigmas.size, np.int64)
+        return dict(count_below=z, n_zero=0, n_negative=0, tol=0.0, lambda_max=0.0, shifted=z,
+                    n_shifted=0, max_shift=0.0)
+    lam_max = largest_eigenvalue(D)
+    tol = zero_tol * max(abs(lam_max), np.finfo(float).tiny)
+    rng = np.random.default_rng(1)
+    lo = count_below(D, -tol, lam_max, rng)
+    hi = count_below(D, tol, lam_max, rng)
+    res = [count_below(D, s, lam_max, rng) if s > tol else dict(count=hi["count"], shift=0.0)
+           for s in sigmas]
+    counts = np.array([r["count"] for r in res], np.int64) - hi["count"]
+    order = np.argsort(sigmas, kind="stable")
+    if np.any(np.diff(counts[order]) < 0):
+        raise SliceError("inertia counts are not monotone in sigma: a factorisation lied")
+    shifts = np.array([r["shift"] for r in res])
+    return dict(count_below=np.maximum(counts, 0), n_zero=hi["count"] - lo["count"],
+                n_negative=lo["count"], tol=float(tol), lambda_max=lam_max,
+                shifted=(shifts != 0).astype(np.int8), n_shifted=int(np.sum(shifts != 0)),
+                max_shift=float(np.abs(shifts).max() / lam_max) if lam_max > 0 else 0.0)
+
+
+def counts_from_eigenvalues(omega2, tol: float, sigmas) -> np.ndarray:
+    """count_below of a dense spectrum on the same grid: #{lambda : tol < lambda < sigma}."""
+    lam = np.sort(np.asarray(omega2, float))
+    lam = lam[lam > tol]
+    return np.searchsorted(lam, np.asarray(sigmas, float), side="left").astype(np.int64)
+
+
+AUTO_SLICE_DOF = 3000  # auto: slice above this many dof (crossover measured in benchmarks/)
+METHODS = ("dense", "slice", "auto")
+
+
+def analyse(D, p: float, w_grid, method: str = "auto", zero_tol: float = 1e-9,
+            n_lowest: int = 10, n_vectors: int = 0) -> dict:
+    """Everything a modes file holds, by either method, so both feed the study the same way.
+
+    D: sparse dynamical matrix (n_dof, n_dof); p: pressure (w = omega / p^(1/6)); w_grid: the
+    w values at which the integrated DOS is wanted. Returns method (the one used), count_below
+    (C at each w_grid point: modes with tol < omega^2 < (w p^(1/6))^2), n_zero, n_negative, tol,
+    lowest_omega2 (the n_lowest smallest non-trivial eigenvalues), omega2 (all eigenvalues,
+    dense only), vector_omega2 / vectors (n_vectors lowest eigenpairs, by shift-invert) and
+    the slicing diagnostics (n_shifted, max_shift, lambda_max).
+    """
+    if method not in METHODS:
+        raise ValueError(f"parameter 'method' = {method!r} must be one of {METHODS}")
+    n = D.shape[0]
+    if method == "auto":
+        method = "slice" if n > AUTO_SLICE_DOF else "dense"
+    sig = (np.asarray(w_grid, float) * p ** (1.0 / 6.0)) ** 2
+    out = dict(method=method)
+    if method == "dense":
+        s = spectrum(D, zero_tol)
+        lam = s["omega2"]
+        nontrivial = lam[lam > s["tol"]]
+        out.update(omega2=lam, n_zero=s["n_zero"], n_negative=s["n_negative"], tol=s["tol"],
+                   count_below=counts_from_eigenvalues(lam, s["tol"], sig),
+                   lowest_omega2=nontrivial[:n_lowest],
+                   lambda_max=float(lam[-1]) if lam.size else 0.0, n_shifted=0, max_shift=0.0)
+    else:
+        c = slice_counts(D, sig, zero_tol)
+        out.update(count_below=c["count_below"], n_zero=c["n_zero"], n_negative=c["n_negative"],
+                   tol=c["tol"], lambda_max=c["lambda_max"], n_shifted=c["n_shifted"],
+                   max_shift=c["max_shift"], shifted=c["shifted"])
+    n_triv = out["n_zero"] + out["n_negative"]
+    k = max(n_vectors, n_lowest if method == "slice" else 0)
+    if k and n - n_triv > 0:
+        scale = float(np.mean(D.diagonal())) if n else 1.0
+        lam, vec = lowest_modes(D, min(k, n - n_triv - 1), n_triv, scale)
+        if method == "slice":
+            out["lowest_omega2"] = lam[:n_lowest]
+        if n_vectors:
+            out.update(vector_omega2=lam[:n_vectors], vectors=vec[:, :n_vectors])
+    out.setdefault("lowest_omega2", np.zeros(0))
+    return out

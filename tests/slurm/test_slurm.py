@@ -1,0 +1,120 @@
+"""The workflow through a real SLURM (a single-node cluster on this machine, tests/slurm/
+cluster.sh): the tiny study gives the same dataset as a local -j2 run, value for value, and a
+run whose jobs are cancelled and whose Snakemake is killed completes on a rerun without
+redoing what had finished."""
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from base64 import urlsafe_b64decode
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+ROOT = Path(__file__).resolve().parents[2]
+CLUSTER = ROOT / "tests" / "slurm" / "cluster.sh"
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+ENV = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", ""))
+TINY = ["--configfile", "tests/config.tiny.yaml"]
+SLURM = ["--workflow-profile", "profiles/slurm"] + TINY
+# per-packing wall times differ between any two runs; everything else must be identical
+TIMINGS = {"wall_time_s"}
+
+pytestmark = pytest.mark.slurm
+
+
+def _cluster_or_skip(tmp_path_factory):
+    if os.geteuid() != 0:
+        pytest.skip("a local SLURM needs root (daemons, apt): run as root, as CI does")
+    try:
+        import snakemake_executor_plugin_slurm  # noqa: F401
+    except ImportError:
+        pytest.skip('the SLURM executor plugin is an extra: pip install -e ".[slurm]"')
+    subprocess.run([str(CLUSTER), "install"], check=True)
+    return tmp_path_factory.mktemp("slurm")
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    d = _cluster_or_skip(tmp_path_factory)
+    subprocess.run([str(CLUSTER), "start", str(d)], check=True)
+    yield d
+    subprocess.run([str(CLUSTER), "stop", str(d)], check=False)
+
+
+def workdir(tmp: Path, name: str) -> Path:
+    d = tmp / name
+    d.mkdir()
+    for item in ("Snakefile", "config.yaml", "rules", "schemas", "envs", "profiles", "report", "src", "tests"):
+        src = ROOT / item
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, d / item)
+    return d
+
+
+def run(cwd, args, check=True, **kw):
+    r = subprocess.run(SNAKEMAKE + args, cwd=cwd, capture_output=True, text=True, env=ENV, **kw)
+    if check and r.returncode != 0:
+        raise AssertionError(r.stdout[-3000:] + r.stderr[-3000:])
+    return r
+
+
+def slurm_job_ids(text: str):
+    return re.findall(r"submitted with SLURM jobid (\d+)", text)
+
+
+def assert_same_dataset(a: Path, b: Path):
+    da, db = xr.open_dataset(a), xr.open_dataset(b)
+    assert set(da.variables) == set(db.variables)
+    for v in da.variables:
+        if v in TIMINGS:
+            continue
+        np.testing.assert_array_equal(da[v].values, db[v].values, err_msg=v)
+    assert {k: v for k, v in da.attrs.items()} == {k: v for k, v in db.attrs.items()}
+
+
+def test_slurm_dataset_equals_local(cluster, tmp_path):
+    local, remote = workdir(tmp_path, "local"), workdir(tmp_path, "slurm")
+    run(local, ["-j2"] + TINY)
+    t = time.perf_counter()
+    r = run(remote, SLURM)
+    elapsed = time.perf_counter() - t
+    jobs = slurm_job_ids(r.stdout + r.stderr)
+    print(f"SLURM run: {len(jobs)} SLURM jobs, {elapsed:.0f} s")
+    # 8 packings, 8 group jobs (classify + dynamical matrices + spectra of one point),
+    # the dataset and the 8 figures
+    assert len(jobs) == 25, len(jobs)
+    assert_same_dataset(local / "results" / "dataset.nc", remote / "results" / "dataset.nc")
+
+
+def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
+    """Kill Snakemake and cancel its jobs once some packings exist; the rerun completes, and
+    every output that Snakemake had recorded as finished is left untouched."""
+    d = workdir(tmp_path, "resume")
+    proc = subprocess.Popen(SNAKEMAKE + SLURM, cwd=d, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True, env=ENV)
+    packs = d / "results" / "packings"
+    deadline = time.time() + 300
+    while time.time() < deadline and len(list(packs.rglob("seed*.nc"))) < 3:
+        time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGKILL)  # first Snakemake (it would delete a failed job's output)
+    proc.wait()
+    subprocess.run(["scancel", "--user", "root"], check=False)  # then its jobs on the cluster
+    before = {p: p.stat().st_mtime_ns for p in (d / "results").rglob("*.nc")}
+    assert 3 <= len(list(packs.rglob("seed*.nc"))) < 8, "the cancel should land mid-study"
+    marks = d / ".snakemake" / "incomplete"
+    in_flight = {d / urlsafe_b64decode(m.name).decode() for m in marks.iterdir()
+                 if m.is_file() and m.name != "migration_underway"} if marks.exists() else set()
+    run(d, ["--unlock"] + TINY)
+    r = run(d, SLURM)
+    finished = [p for p in before if p not in in_flight]
+    assert finished, "nothing was recorded as finished before the cancel"
+    for p in finished:
+        assert p.stat().st_mtime_ns == before[p], f"{p} had finished but was redone"
+    assert (d / "results" / "dataset.nc").exists()
+    assert len(slurm_job_ids(r.stdout + r.stderr)) < 25
+    assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"
