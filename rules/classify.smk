@@ -13,8 +13,9 @@ rule classify:
         code=code_hash("contactset", "classify", "cli/spectrum"),
     threads: 1
     resources:
-        mem_mb=300,
+        mem_mb=1000,  # 0.3 s and 150 MB at N = 1000; a few seconds at N = 64000
         runtime=5,
+        cpus_per_task=1,
     conda:
         "../envs/fricjam.yaml"
     shell:

@@ -14,8 +14,9 @@ rule dos:
         code=code_hash("eigen", "dos", "cli/spectrum"),
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=30,
+        mem_mb=dos_mem_mb,
+        runtime=dos_runtime,
+        cpus_per_task=1,
     conda:
         "../envs/fricjam.yaml"
     shell:
@@ -37,8 +38,9 @@ rule vectors:
         code=code_hash("eigen", "dos", "cli/spectrum"),
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=30,
+        mem_mb=dos_mem_mb,
+        runtime=dos_runtime,
+        cpus_per_task=1,
     conda:
         "../envs/fricjam.yaml"
     shell:

@@ -16,8 +16,9 @@ rule dynmat:
         code=code_hash("contactset", "classify", "dynmat", "cli/spectrum"),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=2000,  # 0.3 s at N = 1000; the COO assembly of N = 64000 needs about 1 GB
         runtime=10,
+        cpus_per_task=1,
     conda:
         "../envs/fricjam.yaml"
     shell:

@@ -10,9 +10,11 @@ rule pack:
         protocol=protocol_args(),
         code=code_hash("params", "contacts", "contactset", "neighbors", "integrate", "pack", "classify"),
     threads: 1
+    priority: pack_priority
     resources:
-        mem_mb=500,
-        runtime=240,
+        mem_mb=lambda wc: 300 + int(wc.N) // 50,
+        runtime=pack_runtime,
+        cpus_per_task=1,
     conda:
         "../envs/fricjam.yaml"
     shell:
