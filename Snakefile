@@ -23,6 +23,11 @@ config.update(coerce_numbers(config, yaml.safe_load(SCHEMA.read_text())))
 validate(config, str(SCHEMA))
 
 
+# Every rule runs one thread: keep BLAS from starting one per core in each of the parallel
+# jobs (two dense eigvalsh jobs with 2 threads each on 2 cores take 1.9x as long).
+shell.prefix("export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1; ")
+
+
 include: "rules/common.smk"
 include: "rules/pack.smk"
 include: "rules/classify.smk"
@@ -30,10 +35,11 @@ include: "rules/dynmat.smk"
 include: "rules/dos.smk"
 include: "rules/dataset.smk"
 include: "rules/figures.smk"
+include: "rules/finite_size.smk"
+include: "rules/approach.smk"
 
 
 rule all:
     input:
-        "results/dataset.nc",
-        all_figures(),
+        study_targets(),
     default_target: True

@@ -6,7 +6,7 @@
 n_discs: 1000              # discs per packing (the paper's N; configs/quick.yaml: 128)
 mu: [0.001, 0.01, 0.1, 0.3, 1, 10, 1000]   # friction coefficients (paper's range)
 pressures: [1.41e-6, 1.0e-5, 1.0e-4, 1.0e-3]  # target pressures p (units of k_n0)
-seeds: 2                   # packings per (mu, p): seeds 0 .. seeds-1
+seeds: 3                   # packings per (mu, p): seeds 0 .. seeds-1
 
 # --- contact law (SPEC 2) ---------------------------------------------------------------
 contact:

@@ -105,9 +105,9 @@ def dos_mem_mb(wildcards):
     return int(300 + 0.06 * n)
 
 
-def point(stage, mu, p, seed, treatment=None):
+def point(stage, mu, p, seed, treatment=None, n=None):
     t = f"{treatment}/" if treatment else ""
-    return f"results/{stage}/{t}N{N}/mu{mu}/p{p}/seed{seed}.nc"
+    return f"results/{stage}/{t}N{N if n is None else n}/mu{mu}/p{p}/seed{seed}.nc"
 
 
 def modes_needed():
@@ -133,6 +133,18 @@ def all_figures():
     return [f"results/figures/{f}.{ext}" for f in FIGS for ext in ("pdf", "png")]
 
 
+STUDY = config.get("study", "paper")
+
+
+def study_targets():
+    """What `snakemake` builds for the configured study (config key `study`)."""
+    if STUDY == "finite_size":
+        return finite_size_targets()
+    if STUDY == "approach":
+        return approach_targets()
+    return ["results/dataset.nc"] + all_figures()
+
+
 def protocol_args():
     out = [f"--poisson {config['contact']['poisson']}"]
     for k, v in config["protocol"].items():
@@ -152,3 +164,46 @@ def dataset_settings():
     return json.dumps(dict(mu=config["mu"], p=config["pressures"], seeds=config["seeds"], N=N,
                            dos_bins=d["bins"], omega_star_bandwidth=d["omega_star_bandwidth"],
                            bootstrap=d["bootstrap"], config=config))
+
+
+# --- the finite-size study (rules/finite_size.smk) --------------------------------------
+FS = config.get("finite_size", {})
+FS_DIR = "results/finite_size"
+
+
+def fs_seeds(n):
+    """Seeds at N: enough that every (mu, p) pools at least pooled_discs discs, at least 2."""
+    return max(2, math.ceil(FS["pooled_discs"] / n))
+
+
+def fs_pressures(n):
+    """The grid's pressures, with the low pressure only up to low_pressure_max_n discs."""
+    ps = [float(p) for p in config["pressures"]]
+    if "low_pressure" in FS and n <= FS["low_pressure_max_n"]:
+        ps.append(float(FS["low_pressure"]))
+    return sorted(set(ps))
+
+
+def fs_files(stage, n, treatment=None):
+    return [point(stage, mu, fnum(p), s, treatment, n=n) for mu in MUS for p in fs_pressures(n)
+            for s in range(fs_seeds(n))]
+
+
+def fs_settings(n):
+    d = config["dos"]
+    return json.dumps(dict(mu=config["mu"], p=fs_pressures(n), seeds=fs_seeds(n), N=n,
+                           dos_bins=d["bins"], omega_star_bandwidth=d["omega_star_bandwidth"],
+                           bootstrap=d["bootstrap"], config=config))
+
+
+def finite_size_targets():
+    figs = [f"{FS_DIR}/figures/fig5.{ext}" for ext in ("pdf", "png")]
+    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + figs
+
+
+# --- the approach to the line (rules/approach.smk) ---------------------------------------
+AP_DIR = "results/approach"
+
+
+def approach_targets():
+    return [f"{AP_DIR}/approach.nc"] + [f"{AP_DIR}/figures/fig_approach.{ext}" for ext in ("pdf", "png")]

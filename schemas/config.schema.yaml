@@ -4,6 +4,18 @@ type: object
 additionalProperties: false
 required: [n_discs, mu, pressures, seeds, contact, protocol, classify, dos]
 properties:
+  study:
+    enum: [paper, finite_size, approach]
+    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), or dz against p"
+  finite_size:
+    type: object
+    additionalProperties: false
+    required: [n_discs, pooled_discs]
+    properties:
+      n_discs: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 8}}
+      pooled_discs: {type: integer, minimum: 8, description: "seeds per N = max(2, ceil(pooled_discs / N))"}
+      low_pressure: {type: number, exclusiveMinimum: 0, description: "an extra pressure for the smaller N"}
+      low_pressure_max_n: {type: integer, minimum: 8}
   n_discs: {type: integer, minimum: 8, description: "discs per packing (below 8 the box is smaller than twice the contact range)"}
   mu:
     type: array

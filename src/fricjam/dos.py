@@ -181,11 +181,26 @@ def histogram_from_counts(w_grid, counts, edges) -> np.ndarray:
         return np.where(total > 0, n / (total * np.diff(edges)), 0.0)
 
 
-def linear_fit(x, y, n_boot: int = 2000, seed: int = 0) -> dict:
-    """Least-squares y = a x + b with R^2 and bootstrap (over points) 95 % intervals."""
+def _bootstrap_fits(x, y, n_boot: int, seed: int):
+    """(n, 2) slopes and intercepts of least-squares fits to resamples of the points."""
+    rng = np.random.default_rng(seed)
+    fits = []
+    for _ in range(n_boot):
+        k = rng.integers(0, x.size, x.size)
+        if np.ptp(x[k]) > 0:
+            fits.append(np.polyfit(x[k], y[k], 1))
+    return np.asarray(fits)
+
+
+def _finite(x, y):
     x, y = np.asarray(x, float), np.asarray(y, float)
     ok = np.isfinite(x) & np.isfinite(y)
-    x, y = x[ok], y[ok]
+    return x[ok], y[ok]
+
+
+def linear_fit(x, y, n_boot: int = 2000, seed: int = 0) -> dict:
+    """Least-squares y = a x + b with R^2 and bootstrap (over points) 95 % intervals."""
+    x, y = _finite(x, y)
     nan = float("nan")
     if x.size < 3 or np.ptp(x) == 0:
         return dict(slope=nan, intercept=nan, r2=nan, slope_low=nan, slope_high=nan,
@@ -193,14 +208,20 @@ def linear_fit(x, y, n_boot: int = 2000, seed: int = 0) -> dict:
     a, b = np.polyfit(x, y, 1)
     res = y - (a * x + b)
     r2 = 1.0 - res @ res / np.sum((y - y.mean()) ** 2) if np.ptp(y) > 0 else nan
-    rng = np.random.default_rng(seed)
-    fits = []
-    for _ in range(n_boot):
-        k = rng.integers(0, x.size, x.size)
-        if np.ptp(x[k]) > 0:
-            fits.append(np.polyfit(x[k], y[k], 1))
-    fits = np.asarray(fits)
+    fits = _bootstrap_fits(x, y, n_boot, seed)
     (al, bl), (ah, bh) = np.percentile(fits, 2.5, axis=0), np.percentile(fits, 97.5, axis=0)
     return dict(slope=float(a), intercept=float(b), r2=float(r2), slope_low=float(al),
                 slope_high=float(ah), intercept_low=float(bl), intercept_high=float(bh),
                 n_points=int(x.size))
+
+
+def fit_band(x, y, xx, n_boot: int = 2000, seed: int = 0):
+    """95 % bootstrap band (low, high) of the fitted line a xx + b at the points xx: the
+    percentiles, at each xx, of the lines fitted to the same resamples as :func:`linear_fit`."""
+    x, y = _finite(x, y)
+    xx = np.asarray(xx, float)
+    if x.size < 3 or np.ptp(x) == 0:
+        return np.full_like(xx, np.nan), np.full_like(xx, np.nan)
+    fits = _bootstrap_fits(x, y, n_boot, seed)
+    lines = fits[:, :1] * xx[None, :] + fits[:, 1:]
+    return np.percentile(lines, 2.5, axis=0), np.percentile(lines, 97.5, axis=0)

@@ -19,6 +19,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
 from fricjam.contactset import separations  # noqa: E402
+from fricjam.dos import fit_band  # noqa: E402
 
 MARKERS = "osD^v<>ph*"
 
@@ -91,9 +92,8 @@ def fig2a(ds, outs):
         lo, hi = float(ds["fit_slope_low"]), float(ds["fit_slope_high"])
         ax.plot(xx, a * xx + b, "k-", label=f"fit $a={a:.3f}$ (95 %: [{lo:.3f}, {hi:.3f}]), "
                 f"$b={b:.3f}$, $R^2={float(ds['fit_r2']):.2f}$, {int(sel.sum())} points")
-        lines = [float(ds[f"fit_slope_{s}"]) * xx + float(ds[f"fit_intercept_{s}"]) for s in ("low", "high")]
-        ax.fill_between(xx, np.minimum(*lines), np.maximum(*lines), color="0.8", alpha=0.6,
-                        label="95 % bootstrap band")
+        ax.fill_between(xx, *fit_band(x[sel], y[sel], xx), color="0.8", alpha=0.6,
+                        label="95 % bootstrap band of the line")
     else:
         ax.text(0.02, 0.02, f"no fit: {int(sel.sum())} resolved point(s), 3 needed;\n"
                 "w* is below the lowest mode in small boxes (resolvable at N = 1000)",
@@ -207,7 +207,7 @@ def _choice(mu, choice):
 
 
 BROKEN = 0.1  # a contact line is broken when |delta t| > BROKEN * rms displacement of the mode
-GAP = 0.1  # the drawn amplitude makes the median break this long [mean diameters]
+GAP = 0.15  # the drawn amplitude makes the median break this long [mean diameters]
 
 
 def _mode_displacement(modes, k: int, n: int):
@@ -243,13 +243,31 @@ def choose_mode(packing, classes, modes):
     return int(np.argmax(shares)), shares
 
 
+WINDOW = 12.0  # side of the region fig4 shows [mean diameters] (the whole box if smaller)
+
+
+def _window_centre(x, y, L, weights, side):
+    """The centre of the square window (side) holding the largest total weight (periodic)."""
+    best, centre = -1.0, (0.5 * L, 0.5 * L)
+    for cx in np.linspace(0, L, 13)[:-1]:
+        for cy in np.linspace(0, L, 13)[:-1]:
+            dx, dy = x - cx, y - cy
+            dx -= L * np.round(dx / L)
+            dy -= L * np.round(dy / L)
+            inside = (np.abs(dx) < side / 2) & (np.abs(dy) < side / 2)
+            if weights[inside].sum() > best:
+                best, centre = weights[inside].sum(), (cx, cy)
+    return centre
+
+
 def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     """(a) contact network, mobilized contacts red; (b) discs displaced along a low mode, lines
     from centres to the former contact points carried along by the rotations; a line broken
     (delta t != 0: the contact slides) is drawn in its own colour. The mode is the one of the
     stored lowest modes with the largest share of sliding at mobilized contacts
-    (:func:`choose_mode`), unless given; the rule, the mode's w and the amplitude are written
-    on the figure."""
+    (:func:`choose_mode`), unless given. Both panels show the same window of WINDOW diameters
+    (the one with the most sliding), at an amplitude that makes the median break GAP long;
+    the rule, the mode's w and the amplitude are written on the figure."""
     x, y, R = packing["x"].values, packing["y"].values, packing["radius"].values
     L = float(packing["box_length"])
     ci, cj = packing["contact_i"].values, packing["contact_j"].values
@@ -263,46 +281,156 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     dt = contact_slip(u, R, ci, cj, nx, ny)
     rms = float(np.sqrt(np.mean(np.sum(u[:, :2] ** 2, axis=1))))
     broken = back & (np.abs(dt) > BROKEN * rms)
+    side = min(WINDOW, L)
+    slide = np.bincount(ci[broken], np.abs(dt[broken]), x.size)
+    c0 = _window_centre(x, y, L, slide, side)
+    X, Y = x - c0[0], y - c0[1]  # positions relative to the window centre (minimum image)
+    X -= L * np.round(X / L)
+    Y -= L * np.round(Y / L)
+    near = (np.abs(X) < side / 2 + 1) & (np.abs(Y) < side / 2 + 1)
+    show = back & near[ci]
     if amplitude is None:
-        gap = np.median(np.abs(dt[broken])) if broken.any() else rms
-        amplitude = min(GAP / max(gap, 1e-300), 1.0 / max(np.abs(u[:, :2]).max(), 1e-300))
+        sel = broken & show
+        gap = np.median(np.abs(dt[sel])) if sel.any() else rms
+        amplitude = min(GAP / max(gap, 1e-300), 0.5 / max(np.abs(u[near, :2]).max(), 1e-300))
     ua = u * amplitude
     fig, axes = plt.subplots(1, 2, figsize=(8, 4.4))
+    fig.subplots_adjust(top=0.86, bottom=0.1, wspace=0.06)
     segs_a, col_a, segs_b, col_b = [], [], [], []
-    for k in np.flatnonzero(back):
+    for k in np.flatnonzero(show):
         i, j = ci[k], cj[k]
-        pc = np.array([x[i] + R[i] * nx[k], y[i] + R[i] * ny[k]])
-        segs_a.append([[x[i], y[i]], [x[i] + dx[k], y[i] + dy[k]]])
+        pi = np.array([X[i], Y[i]])
+        pj = pi + [dx[k], dy[k]]
+        pc = pi + R[i] * np.array([nx[k], ny[k]])
+        segs_a.append([pi, pj])
         col_a.append("r" if mob[k] else "k")
-        for a, ca in ((i, np.array([x[i], y[i]])), (j, np.array([x[i] + dx[k], y[i] + dy[k]]))):
+        for a, ca in ((i, pi), (j, pj)):
             th = ua[a, 2]
             rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]]) @ (pc - ca)
             segs_b.append([ca + ua[a, :2], ca + ua[a, :2] + rot])
             col_b.append("C0" if broken[k] else "k")
-    axes[0].add_collection(LineCollection(segs_a, colors=col_a, linewidths=0.8))
-    axes[1].add_collection(LineCollection(segs_b, colors=col_b, linewidths=0.7))
+    axes[0].add_collection(LineCollection(segs_a, colors=col_a, linewidths=1.0))
+    axes[1].add_collection(LineCollection(segs_b, colors=col_b, linewidths=1.0))
     for ax, shift in ((axes[0], np.zeros((x.size, 2))), (axes[1], ua[:, :2])):
-        for k in range(x.size):
-            ax.add_patch(Circle((x[k] + shift[k, 0], y[k] + shift[k, 1]), R[k], fill=False,
-                                lw=0.4, color="0.5"))
-        ax.set_xlim(-0.7, L + 0.7)
-        ax.set_ylim(-0.7, L + 0.7)
+        for k in np.flatnonzero(near):
+            ax.add_patch(Circle((X[k] + shift[k, 0], Y[k] + shift[k, 1]), R[k], fill=False,
+                                lw=0.5, color="0.55"))
+        ax.set_xlim(-side / 2, side / 2)
+        ax.set_ylim(-side / 2, side / 2)
         ax.set_aspect("equal")
         ax.set_xticks([])
         ax.set_yticks([])
     a = packing.attrs
     n_b, n_bm = int(broken.sum()), int((broken & mob).sum())
-    axes[0].set_title(f"(a) contacts, fully mobilized in red; {_choice(a['mu'], choice)}, "
-                      f"$p={a['p_target']:.3g}$", fontsize=8)
     w = np.sqrt(max(float(modes["vector_omega2"].values[mode]), 0)) / a["p_target"] ** (1 / 6)
+    fig.suptitle(f"{_choice(a['mu'], choice)}, $p={a['p_target']:.3g}$, N = {x.size}: "
+                 f"a {side:g} x {side:g} window of the {L:.1f} x {L:.1f} box", fontsize=8)
+    axes[0].set_title("(a) contacts; fully mobilized in red", fontsize=8)
     axes[1].set_title(f"(b) mode {mode + 1} of the {len(shares)} lowest, $\\tilde\\omega={w:.3f}$; "
-                      f"blue: broken lines ($\\delta t \\neq 0$, sliding), {n_bm} of {n_b} at "
-                      "mobilized contacts", fontsize=7)
-    axes[1].text(0.0, -0.02, f"mode rule: largest share of sliding at mobilized contacts, "
-                 f"S = sum_mob dt^2 / sum dt^2 = {shares[mode]:.3f}; broken: |dt| > {BROKEN:g} x rms "
-                 f"displacement; amplitude {amplitude:.3g} (median break {GAP:g} diameter)",
-                 transform=axes[1].transAxes, fontsize=5.5, va="top", color="0.3")
+                      "broken lines in blue", fontsize=8)
+    fig.text(0.5, 0.02, f"Mode rule: largest share of sliding at mobilized contacts, "
+             f"S = sum_mob dt^2 / sum dt^2 = {shares[mode]:.3f}. Broken: |dt| > {BROKEN:g} x rms "
+             f"displacement; {n_bm} of the {n_b} broken lines of the box are at mobilized contacts.\n"
+             f"Amplitude {amplitude:.3g}: the median break in the window is {GAP:g} diameter "
+             "(displacements at most 0.5).", ha="center", fontsize=6, color="0.25")
     _save(fig, outs)
     return dict(n_contacts=int(back.sum()), n_mobilized=int((mob & back).sum()), w=w,
                 amplitude=amplitude, mode=mode, shares=shares, n_broken=n_b,
-                n_broken_mobilized=n_bm)
+                n_broken_mobilized=n_bm, window=(c0, side))
+
+
+def fig5(datasets, outs):
+    """The finite-size study: (a) slip w* against N per (mu, p) with bootstrap intervals, upper
+    limits open and the resolution limit dashed; (b) w* against mean dz over all N, resolved
+    filled, one linear fit over the resolved points with its 95 % band. datasets: one study
+    dataset per N (attribute config with N)."""
+    import json
+
+    from fricjam.dos import linear_fit
+
+    rows = []
+    for ds in datasets:
+        n = int(json.loads(ds.attrs["config"])["N"])
+        t = list(ds["treatment"].values).index("slip")
+        for i, mu in enumerate(ds["mu"].values):
+            for j, p in enumerate(ds["p"].values):
+                flag = int(ds["omega_star_resolved"].values[t, i, j])
+                if flag < 0 or not np.isfinite(ds["dz_mean"].values[i, j]):
+                    continue
+                rows.append(dict(N=n, mu=float(mu), p=float(p), flag=flag,
+                                 w=float(ds["omega_star"].values[t, i, j]),
+                                 lo=float(ds["omega_star_low"].values[t, i, j]),
+                                 hi=float(ds["omega_star_high"].values[t, i, j]),
+                                 res=float(ds["omega_star_resolution"].values[t, i, j]),
+                                 dz=float(ds["dz_mean"].values[i, j]),
+                                 dz_se=float(ds["dz_std"].values[i, j] / np.sqrt(max(ds["n_converged"].values[i, j], 1)))))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8))
+    keys = sorted({(r["mu"], r["p"]) for r in rows})
+    for k, (mu, p) in enumerate(keys):
+        rr = sorted([r for r in rows if (r["mu"], r["p"]) == (mu, p)], key=lambda r: r["N"])
+        col, mk = f"C{k % 10}", MARKERS[k % len(MARKERS)]
+        n = np.array([r["N"] for r in rr])
+        ax.plot(n, [r["res"] for r in rr], "--", color=col, lw=0.6)
+        for r in rr:
+            if r["flag"] == 1:
+                ax.errorbar(r["N"], r["w"], yerr=[[max(r["w"] - r["lo"], 0)], [max(r["hi"] - r["w"], 0)]],
+                            fmt=mk, color=col, ms=4, capsize=2)
+            else:
+                ax.plot(r["N"], r["res"], "v", mfc="none", color=col, ms=4)
+        ax.plot([], [], mk + "-", color=col, label=f"$\\mu={mu:g}$, $p={p:.3g}$")
+    ax.set_xscale("log")
+    ax.set_xlabel("$N$")
+    ax.set_ylabel(r"$\tilde\omega^*$ (slip)")
+    ax.set_title("(a) $\\tilde\\omega^*$ against N; dashed: resolution; open: upper limits", fontsize=7, loc="left")
+    ax.legend(fontsize=5, ncol=2)
+    res = [r for r in rows if r["flag"] == 1]
+    unres = [r for r in rows if r["flag"] == 0]
+    ns = sorted({r["N"] for r in rows})
+    for r in res:
+        bx.errorbar(r["dz"], r["w"], xerr=r["dz_se"], yerr=[[max(r["w"] - r["lo"], 0)], [max(r["hi"] - r["w"], 0)]],
+                    fmt=MARKERS[ns.index(r["N"]) % len(MARKERS)], color=f"C{ns.index(r['N'])}", ms=4, capsize=2)
+    for r in unres:
+        bx.plot(r["dz"], r["res"], MARKERS[ns.index(r["N"]) % len(MARKERS)], mfc="none",
+                color=f"C{ns.index(r['N'])}", ms=4)
+    for k, n in enumerate(ns):
+        bx.plot([], [], MARKERS[k % len(MARKERS)], color=f"C{k}", label=f"N = {n}")
+    f = linear_fit([r["dz"] for r in res], [r["w"] for r in res])
+    if np.isfinite(f["slope"]):
+        xx = np.linspace(0, max(r["dz"] for r in rows) * 1.05, 50)
+        bx.plot(xx, f["slope"] * xx + f["intercept"], "k-", lw=1,
+                label=f"fit a = {f['slope']:.3f} [{f['slope_low']:.3f}, {f['slope_high']:.3f}], "
+                      f"b = {f['intercept']:.3f} [{f['intercept_low']:.3f}, {f['intercept_high']:.3f}], "
+                      f"$R^2$ = {f['r2']:.2f}, {f['n_points']} points")
+        bx.fill_between(xx, *fit_band([r["dz"] for r in res], [r["w"] for r in res], xx), color="0.85")
+    bx.set_xlabel("$z - 3 - n_m$")
+    bx.set_ylabel(r"$\tilde\omega^*$")
+    bx.set_title("(b) all N: resolved filled, upper limits open", fontsize=7, loc="left")
+    bx.legend(fontsize=5)
+    _save(fig, outs)
+    return dict(rows=rows, fit=f)
+
+
+def fig_approach(ds, outs):
+    """Mean dz with its standard error against p for each mu, and the fit dz = A p^alpha."""
+    fig, ax = plt.subplots(figsize=(4.4, 3.6))
+    p = ds["p"].values
+    for i, mu in enumerate(ds["mu"].values):
+        m, e = ds["dz_mean"].values[i], ds["dz_se"].values[i]
+        col = f"C{i}"
+        a, lo, hi, amp = (float(ds[k].values[i]) for k in ("alpha", "alpha_low", "alpha_high", "amplitude"))
+        ax.errorbar(p, m, yerr=e, fmt=MARKERS[i % len(MARKERS)], color=col, ms=4, capsize=2,
+                    label=f"$\\mu={mu:g}$: $\\alpha$ = {a:.2f} [{lo:.2f}, {hi:.2f}]")
+        if np.isfinite(a):
+            pp = np.geomspace(p.min(), p.max(), 30)
+            ax.plot(pp, amp * pp**a, "-", color=col, lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("$p$")
+    ax.set_ylabel("$z - 3 - n_m$ (mean over seeds)")
+    ax.set_title(f"N = {ds.attrs.get('n_discs')}; fit dz = A p^alpha (frictionless Hertz: 1/3)",
+                 fontsize=7, loc="left")
+    ax.legend(fontsize=6)
+    ax.text(1.0, 1.01, f"{int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out",
+            transform=ax.transAxes, ha="right", va="bottom", fontsize=6, color="0.4")
+    _save(fig, outs)
+    return dict(alpha=ds["alpha"].values)

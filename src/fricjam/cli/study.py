@@ -9,7 +9,7 @@ import numpy as np
 
 from fricjam.ncio import check_writable, open_checked, open_dataset_checked, write_atomic
 
-FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4")
+FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4", "fig5", "fig_approach")
 
 
 def run_dataset(a):
@@ -29,12 +29,32 @@ def run_dataset(a):
     return 0
 
 
+def run_approach(a):
+    from fricjam.approach import build_approach
+
+    if not a.classes:
+        raise ValueError("approach needs --classes (the classes files of the grid)")
+    check_writable(a.out)
+    write_atomic(build_approach(a.classes), a.out, kind="approach")
+    return 0
+
+
 def run_figure(a):
     from fricjam import figures
 
     outs = a.out
     for o in outs:
         check_writable(o)
+    if a.name == "fig5":
+        if not a.datasets:
+            raise ValueError("fig5 needs --datasets (one study dataset per N)")
+        figures.fig5([open_dataset_checked(d, "dataset") for d in a.datasets], outs)
+        return 0
+    if a.name == "fig_approach":
+        if not a.dataset:
+            raise ValueError("fig_approach needs --dataset (the approach table)")
+        figures.fig_approach(open_dataset_checked(a.dataset, "approach"), outs)
+        return 0
     if a.name == "fig2b":
         figures.fig2b(outs)
         return 0
@@ -68,9 +88,15 @@ def add_commands(sub):
     p.add_argument("--out", required=True)
     p.set_defaults(run=run_dataset)
 
+    p = sub.add_parser("approach", help="dz against p with a power-law fit per mu")
+    p.add_argument("--classes", nargs="*", default=[], help="classes files of the grid")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=run_approach)
+
     p = sub.add_parser("figure", help="draw one of the paper's figures")
     p.add_argument("name", choices=FIGURES)
     p.add_argument("--dataset")
+    p.add_argument("--datasets", nargs="*", default=[], help="fig5: one dataset per N")
     p.add_argument("--packing")
     p.add_argument("--classes")
     p.add_argument("--modes")

@@ -1,0 +1,124 @@
+"""LAMMPS as the peer: the same packing, one step of LAMMPS's granular pair styles, and the
+forces, torques and virial pressure it gives, to compare with fricjam's kernel.
+
+Contract
+--------
+* An optional extra (``pip install -e ".[lammps]"``, the ``lammps[mpi]`` wheel); nothing else in
+  fricjam imports this module. :func:`open_lammps` loads the wheel's MPI library (it sits in
+  ``sys.prefix/lib``, off the loader's path) and starts LAMMPS without log or screen output.
+* :func:`write_data` writes a packing (2D, periodic square box) as a LAMMPS data file
+  (``atom_style sphere``: diameter, areal density 1 so that m = pi R^2, position, velocity,
+  angular velocity about z).
+* :func:`lammps_step` reads it into LAMMPS (``dimension 2``, ``fix nve/sphere disc`` so that
+  I = m R^2 / 2, ``fix enforce2d``), runs one step of ``dt`` with the given pair style from zero
+  tangential history, and returns the state at which LAMMPS evaluated the forces (positions
+  after the drift, half-step velocities recovered from the final ones), the forces, torques
+  and the virial pressure p = sum f_n r / (2 L^2) (LAMMPS's pair virial, trace / 2 over the
+  box area; LAMMPS sums f_ij . r_ij over pairs, which for central forces is f_n r).
+* :func:`pair_styles` gives the two styles, set up to be fricjam's law (SPEC 2):
+  ``gran/hertz/history`` with k_n = 1, k_t = 1, no damping (F_n = sqrt(R_eff) delta^(3/2),
+  F_t increment k_t sqrt(R_eff delta) v_t dt = kappa k_n(delta) v_t dt at nu = 0.5), and
+  ``granular`` with ``hertz/material E nu`` (E = 1.5 (1 - nu^2) so that 4/3 E_eff = 1) and
+  ``mindlin/force`` (k_t = 8 G_eff sqrt(R_eff delta) = kappa k_n(delta)).
+
+Units: fricjam's (mean diameter 1, k_n0 = 1, areal density 1); LAMMPS ``units lj``.
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+import sys
+
+import numpy as np
+
+
+def open_lammps():
+    """A LAMMPS instance (the lammps[mpi] wheel), silent. ImportError if not installed."""
+    lib = os.path.join(sys.prefix, "lib", "libmpi.so.12")
+    if os.path.exists(lib):
+        ctypes.CDLL(lib, mode=ctypes.RTLD_GLOBAL)
+    import lammps
+
+    return lammps.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+
+
+def pair_styles(mu: float, poisson: float = 0.5) -> dict:
+    """The pair_style and pair_coeff lines of the two LAMMPS styles, fricjam's law in each."""
+    E = 1.5 * (1.0 - poisson**2)
+    return {
+        "gran/hertz/history": [f"pair_style gran/hertz/history 1.0 1.0 0.0 0.0 {mu!r} 0",
+                               "pair_coeff * *"],
+        "granular": ["pair_style granular",
+                     f"pair_coeff * * hertz/material {E!r} 0.0 {poisson!r} tangential mindlin/force "
+                     f"NULL 0.0 {mu!r} damping viscoelastic"],
+    }
+
+
+def write_data(path: str, x, y, R, L: float, vx, vy, w) -> None:
+    """A LAMMPS data file (atom_style sphere, 2D) of a packing with velocities."""
+    n = len(x)
+    with open(path, "w") as f:
+        f.write(f"fricjam packing\n\n{n} atoms\n1 atom types\n\n")
+        f.write(f"0.0 {L!r} xlo xhi\n0.0 {L!r} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n")
+        for k in range(n):  # id type diameter density x y z
+            f.write(f"{k + 1} 1 {2 * R[k]!r} 1.0 {x[k]!r} {y[k]!r} 0.0\n")
+        f.write("\nVelocities\n\n")
+        for k in range(n):  # id vx vy vz wx wy wz
+            f.write(f"{k + 1} {vx[k]!r} {vy[k]!r} 0.0 0.0 0.0 {w[k]!r}\n")
+
+
+def lammps_step(data_path: str, style_lines, dt: float, skin: float = 0.3) -> dict:
+    """One step of LAMMPS from a data file; the state and forces of its force evaluation.
+
+    Returns x, y (positions of the force evaluation), vx, vy, w (half-step velocities, from
+    the final ones minus dt/2 F/m), fx, fy, tau (forces and torque about z, per atom in file
+    order), p_virial (pair virial pressure over the box area) and L.
+    """
+    lmp = open_lammps()
+    try:
+        for line in ["units lj", "dimension 2", "boundary p p p", "atom_style sphere",
+                     "atom_modify map array", "comm_modify vel yes", "newton off",
+                     f"read_data {data_path}", f"neighbor {skin!r} bin",
+                     "neigh_modify delay 0 every 1 check yes", *style_lines,
+                     "fix 1 all nve/sphere disc", "fix 2 all enforce2d", f"timestep {dt!r}",
+                     "compute pv all pressure NULL virial", "thermo_style custom step c_pv[1] c_pv[2]",
+                     "run 1"]:
+            lmp.command(line)
+        n = lmp.get_natoms()
+        ids = np.ctypeslib.as_array(lmp.numpy.extract_atom("id")).copy()
+        order = np.argsort(ids)
+        pos = np.array(lmp.numpy.extract_atom("x"))[order]
+        v = np.array(lmp.numpy.extract_atom("v"))[order]
+        om = np.array(lmp.numpy.extract_atom("omega"))[order]
+        f = np.array(lmp.numpy.extract_atom("f"))[order]
+        t = np.array(lmp.numpy.extract_atom("torque"))[order]
+        rad = np.array(lmp.numpy.extract_atom("radius"))[order]
+        mass = np.array(lmp.numpy.extract_atom("rmass"))[order]
+        L = lmp.extract_box()[1][0] - lmp.extract_box()[0][0]
+        pxx = lmp.get_thermo("c_pv[1]")
+        pyy = lmp.get_thermo("c_pv[2]")
+    finally:
+        lmp.close()
+    inertia = 0.5 * mass * rad**2
+    h = 0.5 * dt
+    return dict(n=n, x=pos[:, 0] % L, y=pos[:, 1] % L, R=rad, L=L,
+                vx=v[:, 0] - h * f[:, 0] / mass, vy=v[:, 1] - h * f[:, 1] / mass,
+                w=om[:, 2] - h * t[:, 2] / inertia, fx=f[:, 0], fy=f[:, 1], tau=t[:, 2],
+                p_virial=0.5 * (pxx + pyy))
+
+
+def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, skin: float = 0.3):
+    """fricjam's kernel at a LAMMPS force evaluation's state, from zero tangential history:
+    (fx, fy, tau, p_virial, contacts)."""
+    from fricjam.contacts import pair_forces
+    from fricjam.neighbors import build_pairs
+
+    x, y, R, L = state["x"], state["y"], state["R"], float(state["L"])
+    pi, pj = build_pairs(x, y, R, L, skin)
+    n = len(x)
+    fx, fy, tau = np.zeros(n), np.zeros(n), np.zeros(n)
+    ft = np.zeros(pi.size)
+    vir, nc = pair_forces(x, y, state["vx"], state["vy"], state["w"], R, L, 0.0, pi, pj, ft,
+                          1.0, kappa, mu, 0.0, 0.0, dt, fx, fy, tau, np.zeros(pi.size))
+    return dict(fx=fx, fy=fy, tau=tau, p_virial=vir / (2 * L * L), contacts=nc, ft=ft,
+                pairs=(pi, pj))

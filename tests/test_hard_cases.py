@@ -1,0 +1,173 @@
+"""Hard cases, each ending in a correct flagged result or a clear error: never a crash, a hang
+or an unexplained NaN. Each test says why its case is hard."""
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fricjam.classify import classify
+from fricjam.cli import main
+from fricjam.contactset import build_contact_set
+from fricjam.dos import count_grid
+from fricjam.dynmat import dynamical_matrix
+from fricjam.eigen import METHODS, analyse, spectrum
+from fricjam.ncio import write_atomic
+from fricjam.pack import prepare, to_dataset
+from fricjam.params import ContactParams, ProtocolParams
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", ""))
+
+
+def converged_and_balanced(pk):
+    a = pk.attrs
+    assert a["converged"] == 1, a["stop_reason"]
+    assert abs(a["p_measured"] / a["p_target"] - 1) <= a["tol_p"]
+    assert a["max_force_residual"] <= a["tol_f"] and a["max_torque_residual"] <= a["tol_f"]
+
+
+@pytest.mark.parametrize("p", [1e-7, 1e-2])
+def test_extreme_pressures(p):
+    """p = 1e-7: overlaps ~ 2e-5, stiffness 10x softer than at p_min, so a time step fixed in
+    absolute units would be 3x too large or the run 3x too long; p = 1e-2: overlaps ~ 5 %
+    of a diameter, where the Hertz law is stiff and the barostat could overshoot."""
+    pk = prepare(32, 3, ContactParams(mu=0.3), p, ProtocolParams(), progress=None)
+    converged_and_balanced(pk)
+    assert pk.attrs["p_max_over_target"] < 1.5
+    assert np.all(pk.delta > 0) and np.all(np.isfinite(pk.f_t))
+
+
+@pytest.mark.parametrize("mu", [0.0, 1e-3, 1e3])
+def test_friction_limits(mu):
+    """mu = 0 exactly: every contact at the cap (f_t = 0), rattlers need 3 contacts, and the
+    dynamical matrix has N' exact rotation zero modes; mu = 1e-3: caps of 1e-3 f_n, where a
+    recomputed f_n would move a capped contact off m = 1; mu = 1e3: nothing ever slides."""
+    pk = prepare(48, 5, ContactParams(mu=mu), 1e-4, ProtocolParams(), progress=None)
+    converged_and_balanced(pk)
+    cs = build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
+                           pk.f_t, mu, f_n=pk.f_n)
+    c = classify(cs, 48, mu)
+    assert np.isfinite(c["z"]) and np.isfinite(c["dz"])
+    back = c["backbone"]
+    if mu == 0:
+        assert np.all(pk.f_t == 0) and c["n_m"] == pytest.approx(c["z"] / 2)
+        D = dynamical_matrix(cs, pk.radius, c["rattler"], "slip", 2 / 3)[0]
+        assert spectrum(D)["n_zero"] >= c["n_nonrattlers"]  # every disc spins freely
+    elif mu == 1e-3:
+        capped = np.abs(pk.f_t) >= (1 - 1e-12) * mu * pk.f_n
+        assert np.all(c["mobilization"][capped] == 1.0)
+    else:
+        assert c["n_m"] == 0 and np.median(c["mobilization"][back]) < 1e-3
+
+
+def test_eight_discs():
+    """N = 8: the box is barely larger than twice the contact range (the all-pairs search
+    replaces the cell list, minimum image only just valid)."""
+    pk = prepare(8, 2, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None)
+    assert pk.attrs["stop_reason"] in ("converged", "box smaller than twice the contact range: "
+                                       "minimum image invalid, use larger N")
+    if pk.attrs["converged"]:
+        converged_and_balanced(pk)
+
+
+def test_cannot_jam_within_max_steps_is_flagged(tmp_path):
+    """A preparation cut short: written with converged = 0 and its reason; every later stage
+    refuses it unless told, and then carries the flag."""
+    pk = prepare(24, 1, ContactParams(mu=0.3), 1e-5, ProtocolParams(max_steps=2000), progress=None)
+    assert pk.attrs["converged"] == 0 and pk.attrs["stop_reason"] == "max_steps"
+    write_atomic(to_dataset(pk), str(tmp_path / "pk.nc"), kind="packing")
+    assert main(["classify", str(tmp_path / "pk.nc"), "--out", str(tmp_path / "cl.nc")]) == 3
+    assert main(["classify", str(tmp_path / "pk.nc"), "--allow-unconverged", "--out",
+                 str(tmp_path / "cl.nc")]) == 0
+    assert xr.open_dataset(tmp_path / "cl.nc").attrs["packing_converged"] == 0
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_degenerate_and_zero_modes_every_method(packings, method):
+    """The frictionless matrix of a packing: N' exactly zero rotation modes, negative modes
+    from the pre-stress, and a near-degenerate pair made by a rank-one perturbation of size
+    1e-12: counts, zero and negative modes must not depend on the method."""
+    import scipy.sparse as sp
+
+    pk = packings(n=48, mu=0.3, p=1e-4, seed=4)
+    cs = build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
+                           pk.f_t, 0.3, f_n=pk.f_n)
+    c = classify(cs, 48, 0.3)
+    D = dynamical_matrix(cs, pk.radius, c["rattler"], "frictionless", 2 / 3)[0]
+    lam = spectrum(D)["omega2"]
+    v = np.zeros(D.shape[0])
+    v[:2] = 1 / np.sqrt(2)
+    D = (D + sp.csr_matrix(1e-12 * lam[-1] * np.outer(v, v))).tocsr()
+    grid = count_grid(np.linspace(0, 3, 61), 0.05)
+    ref = analyse(D, 1e-4, grid, "dense")
+    got = analyse(D, 1e-4, grid, method)
+    np.testing.assert_array_equal(got["count_below"], ref["count_below"])
+    assert (got["n_zero"], got["n_negative"]) == (ref["n_zero"], ref["n_negative"])
+    assert ref["n_zero"] >= c["n_nonrattlers"] and ref["n_negative"] > 0
+
+
+def _stage_files(tmp_path, packings):
+    pk = packings(n=24, mu=0.3, p=1e-3, seed=0)
+    f = {k: str(tmp_path / f"{k}.nc") for k in ("packing", "classes", "dynmat", "modes")}
+    write_atomic(to_dataset(pk), f["packing"], kind="packing")
+    assert main(["classify", f["packing"], "--out", f["classes"]]) == 0
+    assert main(["dynmat", f["packing"], "--classes", f["classes"], "--treatment", "slip",
+                 "--out", f["dynmat"]]) == 0
+    assert main(["dos", f["dynmat"], "--out", f["modes"]]) == 0
+    return f
+
+
+@pytest.mark.parametrize("stage", ["classify", "dynmat", "dos", "dataset", "figure"])
+@pytest.mark.parametrize("damage", ["truncated", "foreign"])
+def test_bad_file_at_each_stage_is_named(tmp_path, packings, capsys, stage, damage):
+    """A file cut short by a crash, or a netCDF file that fricjam did not write, at the input
+    of every stage: exit 2 with the file named, and no output written."""
+    f = _stage_files(tmp_path, packings)
+    victim = {"classify": f["packing"], "dynmat": f["classes"], "dos": f["dynmat"],
+              "dataset": f["modes"], "figure": f["modes"]}[stage]
+    if damage == "truncated":
+        data = Path(victim).read_bytes()
+        Path(victim).write_bytes(data[: len(data) // 3])
+    else:
+        xr.Dataset({"a": ("x", np.arange(3.0))}, attrs=dict(title="not fricjam")).to_netcdf(victim)
+    out = str(tmp_path / "out.nc")
+    argv = {"classify": ["classify", f["packing"], "--out", out],
+            "dynmat": ["dynmat", f["packing"], "--classes", f["classes"], "--treatment", "slip", "--out", out],
+            "dos": ["dos", f["dynmat"], "--out", out],
+            "dataset": ["dataset", "--classes", f["classes"], "--modes", f["modes"], "--settings",
+                        '{"mu": [0.3], "p": [0.001], "seeds": 1, "dos_bins": {"w_min": 0, "w_max": 3, '
+                        '"n": 60}, "omega_star_bandwidth": 0.05}', "--out", out],
+            "figure": ["figure", "fig4", "--packing", f["packing"], "--classes", f["classes"],
+                       "--modes", f["modes"], "--out", str(tmp_path / "f.png")]}[stage]
+    assert main(argv) == 2
+    assert os.path.basename(victim) in capsys.readouterr().err
+    assert not os.path.exists(out) and not (tmp_path / "f.png").exists()
+
+
+@pytest.mark.workflow
+def test_frictionless_through_the_whole_workflow(tmp_path):
+    """mu = 0 exactly, the reference case, from packing to figures: the dataset holds finite
+    z, n_m, dz and DOS for it, and NaN only where nothing was computed or w* is unresolved."""
+    d = tmp_path / "mu0"
+    d.mkdir()
+    for name in ("Snakefile", "config.yaml", "rules", "schemas", "envs", "profiles", "report", "src", "tests"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, d / name)
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "--configfile", "tests/config.tiny.yaml",
+                        "--config", "mu=[0,0.3]", "seeds=1"], cwd=d, capture_output=True, text=True, env=ENV)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    ds = xr.open_dataset(d / "results" / "dataset.nc")
+    assert ds.attrs["n_unconverged"] == 0
+    for v in ("z", "n_m", "dz", "z_mean", "dz_mean"):
+        assert np.all(np.isfinite(ds[v].values)), v
+    slip = ds["dos"].sel(treatment="slip").values
+    assert np.all(np.isfinite(slip))
+    w = ds["omega_star"].sel(treatment="slip").values
+    flag = ds["omega_star_resolved"].sel(treatment="slip").values
+    assert np.all(np.isfinite(w) == (flag == 1))
+    assert (d / "results" / "figures" / "fig4.png").stat().st_size > 1000
