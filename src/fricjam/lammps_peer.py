@@ -57,6 +57,8 @@ def pair_styles(mu: float, poisson: float = 0.5) -> dict:
 def write_data(path: str, x, y, R, L: float, vx, vy, w) -> None:
     """A LAMMPS data file (atom_style sphere, 2D) of a packing with velocities."""
     n = len(x)
+    x, y, R, vx, vy, w = (np.asarray(a, float).tolist() for a in (x, y, R, vx, vy, w))
+    L = float(L)
     with open(path, "w") as f:
         f.write(f"fricjam packing\n\n{n} atoms\n1 atom types\n\n")
         f.write(f"0.0 {L!r} xlo xhi\n0.0 {L!r} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n")
@@ -85,18 +87,19 @@ def lammps_step(data_path: str, style_lines, dt: float, skin: float = 0.3) -> di
                      "run 1"]:
             lmp.command(line)
         n = lmp.get_natoms()
-        ids = np.ctypeslib.as_array(lmp.numpy.extract_atom("id")).copy()
-        order = np.argsort(ids)
-        pos = np.array(lmp.numpy.extract_atom("x"))[order]
-        v = np.array(lmp.numpy.extract_atom("v"))[order]
-        om = np.array(lmp.numpy.extract_atom("omega"))[order]
-        f = np.array(lmp.numpy.extract_atom("f"))[order]
-        t = np.array(lmp.numpy.extract_atom("torque"))[order]
-        rad = np.array(lmp.numpy.extract_atom("radius"))[order]
-        mass = np.array(lmp.numpy.extract_atom("rmass"))[order]
+        local = lmp.extract_global("nlocal")
+
+        def atoms(name):  # the local atoms only (ghosts follow them), in file order
+            return np.array(lmp.numpy.extract_atom(name))[:local]
+
+        order = np.argsort(atoms("id"))
+        pos, v, om, f, t, rad, mass = (atoms(k)[order] for k in ("x", "v", "omega", "f", "torque",
+                                                                  "radius", "rmass"))
         L = lmp.extract_box()[1][0] - lmp.extract_box()[0][0]
-        pxx = lmp.get_thermo("c_pv[1]")
-        pyy = lmp.get_thermo("c_pv[2]")
+        from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+
+        pv = np.array(lmp.numpy.extract_compute("pv", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))
+        pxx, pyy = float(pv[0]), float(pv[1])
     finally:
         lmp.close()
     inertia = 0.5 * mass * rad**2
