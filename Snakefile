@@ -37,6 +37,7 @@ include: "rules/dataset.smk"
 include: "rules/figures.smk"
 include: "rules/finite_size.smk"
 include: "rules/approach.smk"
+include: "rules/speed_error.smk"
 
 
 rule all:

@@ -72,11 +72,12 @@ def advance_with(fn, st, nsteps):
 
 
 def timed(fn, st0, steps, n):
+    """(thread CPU time, wall time) per particle-step in us, and the final state."""
     st = copy.deepcopy(st0)
     advance_with(fn, st, 10)
-    t = time.thread_time()
+    t, w = time.thread_time(), time.perf_counter()
     advance_with(fn, st, steps)
-    return (time.thread_time() - t) / (steps * n) * 1e6, st
+    return ((time.thread_time() - t) / (steps * n) * 1e6, (time.perf_counter() - w) / (steps * n) * 1e6), st
 
 
 def main():
@@ -98,11 +99,13 @@ def main():
         if a.baseline:
             kernels[f"baseline {a.baseline}"] = baseline_run_chunk(a.baseline, tmp)
         per = {k: [] for k in kernels}
+        wall = {k: [] for k in kernels}
         ends = {}
         for _ in range(a.repeats):  # alternated, so that machine noise hits all alike
             for k, fn in kernels.items():
-                t, ends[k] = timed(fn, st0, a.steps, a.n)
+                (t, w), ends[k] = timed(fn, st0, a.steps, a.n)
                 per[k].append(t)
+                wall[k].append(w)
     identical = None
     if a.baseline:
         e0, e1 = ends["current"], ends[f"baseline {a.baseline}"]
@@ -117,15 +120,17 @@ def main():
                               st0.pj, st0.ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, st0.dt)
         base.append((time.thread_time() - t) / (20 * a.n) * 1e6)
     med = {k: statistics.median(v) for k, v in per.items()}
+    wmed = {k: statistics.median(v) for k, v in wall.items()}
     bmed = statistics.median(base)
     for k, v in per.items():
         print(f"{k:22s} N={a.n} mu={a.mu} p={a.p} skin={a.skin}: {med[k]:.4f} us/particle-step "
-              f"(median of {a.repeats}; min {min(v):.4f} max {max(v):.4f}); "
+              f"CPU (median of {a.repeats}; min {min(v):.4f} max {max(v):.4f}), {wmed[k]:.4f} wall; "
               f"ratio to current {med[k] / med['current']:.3f}")
     print(f"NumPy forces alone {bmed:.3f} us/particle ({bmed / med['current']:.1f}x the current kernel); "
           f"{st0.pi.size} pairs in list" + ("" if identical is None else f"; trajectories bit-identical: {identical}"))
     res = dict(n=a.n, mu=a.mu, p=a.p, skin=a.skin, steps=a.steps, repeats=a.repeats,
                us_per_particle_step_median=med, us_per_particle_step_all=per,
+               wall_us_per_particle_step_median=wmed, wall_us_per_particle_step_all=wall,
                numpy_forces_only_us_per_particle_median=bmed, pairs_in_list=int(st0.pi.size),
                bit_identical_to_baseline=identical, cpu=os.cpu_count())
     os.makedirs(os.path.dirname(a.out), exist_ok=True)

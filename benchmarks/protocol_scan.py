@@ -41,7 +41,7 @@ def run_one(n, mu, p, seed, overrides, variant=None):
     contact = ContactParams(mu=mu)
     pk = prepare(n, seed, contact, p, ProtocolParams(**overrides), progress=None)
     cs = build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
-                           pk.f_t, mu, kappa=contact.kappa)
+                           pk.f_t, mu, kappa=contact.kappa, f_n=pk.f_n)
     c = classify(cs, n, mu)
     a = pk.attrs
     head = {} if variant is None else dict(variant=variant)

@@ -3,6 +3,7 @@ import ast
 import hashlib
 import json
 import math
+import os
 from pathlib import Path
 
 SRC = Path(workflow.basedir) / "src" / "fricjam"
@@ -31,6 +32,9 @@ P_MIN = fnum(min(config["pressures"]))
 
 
 wildcard_constraints:
+    variant=r"[A-Za-z0-9_=.+-]+",
+    method=r"dense|slice|shift-invert",
+    setting=r"[0-9.]+",
     mu=r"[0-9.e+-]+",
     p=r"[0-9.e+-]+",
     seed=r"\d+",
@@ -142,12 +146,14 @@ def study_targets():
         return finite_size_targets()
     if STUDY == "approach":
         return approach_targets()
+    if STUDY == "speed_error":
+        return se_targets()
     return ["results/dataset.nc"] + all_figures()
 
 
-def protocol_args():
+def protocol_args(overrides=None):
     out = [f"--poisson {config['contact']['poisson']}"]
-    for k, v in config["protocol"].items():
+    for k, v in {**config["protocol"], **(overrides or {})}.items():
         out.append(f"--{k.replace('_', '-')} {v}")
     return " ".join(out)
 
@@ -207,3 +213,58 @@ AP_DIR = "results/approach"
 
 def approach_targets():
     return [f"{AP_DIR}/approach.nc"] + [f"{AP_DIR}/figures/fig_approach.{ext}" for ext in ("pdf", "png")]
+
+
+# --- speed against error (rules/speed_error.smk) ----------------------------------------
+SE = config.get("speed_error", {})
+SE_DIR = "results/speed_error"
+
+
+def _se_points(n, seeds):
+    return [(fnum(mu), fnum(p), s) for mu in SE["mu"] for p in SE["pressures"] for s in range(seeds)]
+
+
+def se_packings():
+    """Every packing of the packer part: the default variant from the main pipeline (its
+    protocol is the configured one), the others from se_pack; default and founding also at
+    defaults_n_discs."""
+    out = []
+    for v in SE.get("variants", {}):
+        pts = [(SE["n_discs"], pt) for pt in _se_points(SE["n_discs"], SE["seeds"])]
+        if v in ("default", "founding") and "defaults_n_discs" in SE:
+            pts += [(SE["defaults_n_discs"], pt) for pt in _se_points(SE["defaults_n_discs"], SE["defaults_seeds"])]
+        for n, (mu, p, s) in pts:
+            out.append(point("packings", mu, p, s, n=n) if v == "default" else
+                       f"{SE_DIR}/packings/{v}/N{n}/mu{mu}/p{p}/seed{s}.nc")
+    return out
+
+
+def se_classes():
+    return [f.replace("packings/", "classes/", 1) for f in se_packings()]
+
+
+def se_spectrum_rows():
+    sp = SE.get("spectrum", {})
+    out = []
+    for n in sp.get("n_discs", []):
+        if n <= sp["dense_max_n"]:
+            out.append(f"{SE_DIR}/spectrum/dense-0/N{n}.json")
+        out += [f"{SE_DIR}/spectrum/slice-{k}/N{n}.json" for k in sp["slice"]]
+        out += [f"{SE_DIR}/spectrum/shift-invert-{k}/N{n}.json" for k in sp["shift_invert"]]
+    return out
+
+
+def se_bootstrap_modes():
+    if not SE:
+        return []
+    return [point("modes", mu, p, s, "slip", n=SE["n_discs"]) for mu, p, s in _se_points(SE["n_discs"], SE["seeds"])]
+
+
+def se_figures():
+    names = [f"pareto_{q}" for q in ("z", "n_m", "dz")] + ["spectrum", "bootstrap"]
+    names += ["lammps"] if SE.get("lammps") else []
+    return [f"{SE_DIR}/figures/{n}.{e}" for n in names for e in ("pdf", "png")]
+
+
+def se_targets():
+    return [f"{SE_DIR}/speed_error.csv", f"{SE_DIR}/packings.csv"] + se_figures()

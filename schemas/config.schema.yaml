@@ -5,8 +5,37 @@ additionalProperties: false
 required: [n_discs, mu, pressures, seeds, contact, protocol, classify, dos]
 properties:
   study:
-    enum: [paper, finite_size, approach]
-    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), or dz against p"
+    enum: [paper, finite_size, approach, speed_error]
+    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, or the speed-against-error report"
+  speed_error:
+    type: object
+    additionalProperties: false
+    required: [n_discs, mu, pressures, seeds, reference, variants, spectrum]
+    properties:
+      n_discs: {type: integer, minimum: 8}
+      mu: {type: array, minItems: 1, items: {type: number, minimum: 0}}
+      pressures: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      seeds: {type: integer, minimum: 2}
+      reference: {type: string, description: "the variant errors are measured against"}
+      variants:
+        type: object
+        description: "name: protocol overrides (keys of protocol); 'default' takes the main pipeline's packings"
+        additionalProperties: {type: object}
+      defaults_n_discs: {type: integer, minimum: 8}
+      defaults_seeds: {type: integer, minimum: 2}
+      spectrum:
+        type: object
+        additionalProperties: false
+        required: [n_discs, mu, p, dense_max_n, slice, shift_invert]
+        properties:
+          n_discs: {type: array, items: {type: integer, minimum: 8}}
+          mu: {type: number, minimum: 0}
+          p: {type: number, exclusiveMinimum: 0}
+          dense_max_n: {type: integer}
+          slice: {type: array, items: {type: integer, minimum: 1}}
+          shift_invert: {type: array, items: {type: integer, minimum: 1}}
+      lammps: {type: boolean}
+      lammps_n_discs: {type: array, items: {type: integer, minimum: 1000}}
   finite_size:
     type: object
     additionalProperties: false

@@ -125,3 +125,107 @@ def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, 
                           1.0, kappa, mu, 0.0, 0.0, dt, fx, fy, tau, np.zeros(pi.size))
     return dict(fx=fx, fy=fy, tau=tau, p_virial=vir / (2 * L * L), contacts=nc, ft=ft,
                 pairs=(pi, pj))
+
+
+# ---------------------------------------------------------------------------------------
+# cost per particle-step, side by side
+# ---------------------------------------------------------------------------------------
+
+
+def jammed_preparation(n: int = 1000, mu: float = 0.3, p: float = 1e-4, seed: int = 1):
+    """A fricjam preparation run until nearly static (p within 1 %, residual 1e-2 <f_n>)."""
+    from fricjam.pack import Preparation
+    from fricjam.params import ContactParams, ProtocolParams
+
+    st = Preparation(n, seed, ContactParams(mu=mu), p, ProtocolParams())
+    while st.steps < 2_000_000:
+        st.advance(2000)
+        s = st.static_state()
+        if abs(s["p"] / p - 1) < 1e-2 and s["f_res"] < 1e-2 * s["mean_fn"]:
+            break
+    return st
+
+
+def tile_preparation(st, k: int):
+    """The state repeated k x k times (a periodic packing of k^2 N discs, velocities zero)."""
+    import copy
+
+    from fricjam.neighbors import build_pairs
+
+    s = copy.deepcopy(st)
+    L = st.L
+    off = [(a, b) for a in range(k) for b in range(k)]
+    s.x = np.concatenate([st.x + a * L for a, b in off])
+    s.y = np.concatenate([st.y + b * L for a, b in off])
+    for v in ("R", "inv_m", "inv_I", "m", "I"):
+        setattr(s, v, np.tile(getattr(st, v), k * k))
+    z = np.zeros(s.x.size)
+    s.th, s.vx, s.vy, s.w, s.fx, s.fy, s.tau = (z.copy() for _ in range(7))
+    s.n = s.x.size
+    s.box = np.array([k * L, 0.0, k * L])
+    s.pi, s.pj = build_pairs(s.x, s.y, s.R, k * L, st.protocol.skin)
+    s.ft = np.zeros(s.pi.size)
+    s.ref = (s.x.copy(), s.y.copy())
+    return s
+
+
+class _Lammps:
+    """A LAMMPS instance holding a packing, advanced by `run` (setup excluded)."""
+
+    def __init__(self, st, style_lines, dt, path):
+        z = np.zeros(st.x.size)
+        write_data(path, st.x, st.y, st.R, st.L, z, z, z)
+        self.lmp = open_lammps()
+        for line in ["units lj", "dimension 2", "boundary p p p", "atom_style sphere",
+                     "atom_modify map array", "comm_modify vel yes", f"read_data {path}",
+                     "neighbor 0.3 bin", "neigh_modify delay 0 every 1 check yes", *style_lines,
+                     "fix 1 all nve/sphere disc", "fix 2 all enforce2d", f"timestep {dt!r}",
+                     "thermo 0", "run 100"]:
+            self.lmp.command(line)
+
+    def run(self, steps):
+        import time
+
+        t = time.perf_counter()
+        self.lmp.command(f"run {steps} pre no post no")
+        return time.perf_counter() - t
+
+
+def benchmark(n_list=(1000, 4000, 16000), repeats: int = 5, steps: int = 2000, tmp: str = "."):
+    """Microseconds per particle-step of fricjam's run_chunk and of both LAMMPS styles, on a
+    jammed N = 1000 packing at p = 1e-4 (mu = 0.3) and its k x k tilings, one core each, runs
+    alternated; median of `repeats`. Returns {N: {us_per_particle_step: {code: median},
+    runs: {code: [...]}, steps, pairs}}."""
+    import copy
+    import statistics
+    import time
+
+    base = jammed_preparation()
+    out = {}
+    for n in n_list:
+        k = int(round(np.sqrt(n / base.x.size)))
+        st = base if k == 1 else tile_preparation(base, k)
+        nsteps = max(200, steps * 1000 // st.x.size)
+        codes = {"fricjam": None}
+        for style, lines in pair_styles(0.3).items():
+            codes[f"LAMMPS {style}"] = _Lammps(st, lines, st.dt, os.path.join(tmp, f"n{st.x.size}.data"))
+        times = {c: [] for c in codes}
+        s = copy.deepcopy(st)
+        s.advance(10)
+        try:
+            for _ in range(repeats):
+                for c, obj in codes.items():
+                    if obj is None:
+                        t = time.perf_counter()
+                        s.advance(nsteps)
+                        dt = time.perf_counter() - t
+                    else:
+                        dt = obj.run(nsteps)
+                    times[c].append(dt / (nsteps * st.x.size) * 1e6)
+        finally:
+            for obj in codes.values():
+                if obj is not None:
+                    obj.lmp.close()
+        out[str(st.x.size)] = dict(us_per_particle_step={c: statistics.median(v) for c, v in times.items()},
+                                   runs=times, steps=nsteps, pairs=int(st.pi.size))
+    return out

@@ -4,7 +4,8 @@ Contract
 --------
 ``python -m fricjam pack|classify|dynmat|dos|dataset|figure ...``, one module per group:
 :mod:`fricjam.cli.pack` (pack), :mod:`fricjam.cli.spectrum` (classify, dynmat, dos) and
-:mod:`fricjam.cli.study` (dataset, figure). Heavy libraries (numba, SciPy, xarray,
+:mod:`fricjam.cli.study` (dataset, figure, approach) and :mod:`fricjam.cli.speed_error`
+(speed-error). Heavy libraries (numba, SciPy, xarray,
 matplotlib) are imported only by the subcommand that needs them, so a light per-packing job
 starts in a fraction of a second. Every subcommand validates
 its arguments (naming the bad one) before any work, reads fricjam files with a clear error
@@ -21,11 +22,12 @@ import sys
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fricjam", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
-    from fricjam.cli import pack, spectrum, study
+    from fricjam.cli import pack, spectrum, speed_error, study
 
     pack.add_commands(sub)
     spectrum.add_commands(sub)
     study.add_commands(sub)
+    speed_error.add_commands(sub)
     return parser
 
 
