@@ -24,20 +24,10 @@ import time
 import numpy as np
 
 from fricjam.contacts import pair_forces_numpy
-from fricjam.pack import Preparation
-from fricjam.params import ContactParams, ProtocolParams
+from fricjam.pack import jammed_preparation
+from fricjam.params import ProtocolParams
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def jammed_state(n, mu, p, seed, skin):
-    st = Preparation(n, seed, ContactParams(mu=mu), p, ProtocolParams(skin=skin))
-    while st.steps < 2_000_000:
-        st.advance(2000)
-        s = st.static_state()
-        if abs(s["p"] / p - 1) < 1e-2 and s["f_res"] < 1e-2 * s["mean_fn"]:
-            break
-    return st
 
 
 def baseline_run_chunk(rev: str, tmp: str):
@@ -93,7 +83,7 @@ def main():
     a = ap.parse_args()
     from fricjam.integrate import run_chunk
 
-    st0 = jammed_state(a.n, a.mu, a.p, 1, a.skin)
+    st0 = jammed_preparation(a.n, a.mu, a.p, 1, skin=a.skin)
     kernels = {"current": run_chunk}
     with tempfile.TemporaryDirectory() as tmp:
         if a.baseline:

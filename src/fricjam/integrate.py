@@ -51,6 +51,30 @@ def wrap(xk, L):
     return xk
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _kick(v, a, gamma, h):
+    """Half kick with explicit drag, v + dt/2 (a - gamma v) (step 1)."""
+    return v + h * (a - gamma * v)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _close(v, f, inv_m, h, c):
+    """Closing half kick with semi-implicit drag, (v + dt/2 f/m) / (1 + gamma dt/2) (step 4)."""
+    return (v + h * f * inv_m) * c
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _drift(x, y, th, k, vxk, vyk, wk, dt, s, L, ref_x, ref_y, s_ref):
+    """Step 2 for particle k (drift, affine rescaling, wrap); returns its squared non-affine
+    displacement since the last neighbour build."""
+    x[k] = wrap((x[k] + vxk * dt) * s, L)
+    y[k] = wrap((y[k] + vyk * dt) * s, L)
+    th[k] += wk * dt
+    ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
+    ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
+    return ddx * ddx + ddy * ddy
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x, ref_y,
                 s_ref):
@@ -59,19 +83,10 @@ def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L,
     h = 0.5 * dt
     dmax2 = 0.0
     for k in range(x.shape[0]):
-        vx[k] += h * (fx[k] * inv_m[k] - gamma * vx[k])
-        vy[k] += h * (fy[k] * inv_m[k] - gamma * vy[k])
-        w[k] += h * (tau[k] * inv_I[k] - gamma * w[k])
-        xk = (x[k] + vx[k] * dt) * s
-        yk = (y[k] + vy[k] * dt) * s
-        x[k] = wrap(xk, L)
-        y[k] = wrap(yk, L)
-        th[k] += w[k] * dt
-        ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
-        ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
-        d2 = ddx * ddx + ddy * ddy
-        if d2 > dmax2:
-            dmax2 = d2
+        vx[k] = _kick(vx[k], fx[k] * inv_m[k], gamma, h)
+        vy[k] = _kick(vy[k], fy[k] * inv_m[k], gamma, h)
+        w[k] = _kick(w[k], tau[k] * inv_I[k], gamma, h)
+        dmax2 = max(dmax2, _drift(x, y, th, k, vx[k], vy[k], w[k], dt, s, L, ref_x, ref_y, s_ref))
     return dmax2
 
 
@@ -81,9 +96,9 @@ def _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt):
     h = 0.5 * dt
     c = 1.0 / (1.0 + h * gamma)
     for k in range(vx.shape[0]):
-        vx[k] = (vx[k] + h * fx[k] * inv_m[k]) * c
-        vy[k] = (vy[k] + h * fy[k] * inv_m[k]) * c
-        w[k] = (w[k] + h * tau[k] * inv_I[k]) * c
+        vx[k] = _close(vx[k], fx[k], inv_m[k], h, c)
+        vy[k] = _close(vy[k], fy[k], inv_m[k], h, c)
+        w[k] = _close(w[k], tau[k], inv_I[k], h, c)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -95,25 +110,10 @@ def _close_kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt,
     c = 1.0 / (1.0 + h * gamma)
     dmax2 = 0.0
     for k in range(x.shape[0]):
-        vxk = (vx[k] + h * fx[k] * inv_m[k]) * c
-        vyk = (vy[k] + h * fy[k] * inv_m[k]) * c
-        wk = (w[k] + h * tau[k] * inv_I[k]) * c
-        vxk += h * (fx[k] * inv_m[k] - gamma * vxk)
-        vyk += h * (fy[k] * inv_m[k] - gamma * vyk)
-        wk += h * (tau[k] * inv_I[k] - gamma * wk)
-        vx[k] = vxk
-        vy[k] = vyk
-        w[k] = wk
-        xk = (x[k] + vxk * dt) * s
-        yk = (y[k] + vyk * dt) * s
-        x[k] = wrap(xk, L)
-        y[k] = wrap(yk, L)
-        th[k] += wk * dt
-        ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
-        ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
-        d2 = ddx * ddx + ddy * ddy
-        if d2 > dmax2:
-            dmax2 = d2
+        vx[k] = vxk = _kick(_close(vx[k], fx[k], inv_m[k], h, c), fx[k] * inv_m[k], gamma, h)
+        vy[k] = vyk = _kick(_close(vy[k], fy[k], inv_m[k], h, c), fy[k] * inv_m[k], gamma, h)
+        w[k] = wk = _kick(_close(w[k], tau[k], inv_I[k], h, c), tau[k] * inv_I[k], gamma, h)
+        dmax2 = max(dmax2, _drift(x, y, th, k, vxk, vyk, wk, dt, s, L, ref_x, ref_y, s_ref))
     return dmax2
 
 

@@ -132,20 +132,6 @@ def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, 
 # ---------------------------------------------------------------------------------------
 
 
-def jammed_preparation(n: int = 1000, mu: float = 0.3, p: float = 1e-4, seed: int = 1):
-    """A fricjam preparation run until nearly static (p within 1 %, residual 1e-2 <f_n>)."""
-    from fricjam.pack import Preparation
-    from fricjam.params import ContactParams, ProtocolParams
-
-    st = Preparation(n, seed, ContactParams(mu=mu), p, ProtocolParams())
-    while st.steps < 2_000_000:
-        st.advance(2000)
-        s = st.static_state()
-        if abs(s["p"] / p - 1) < 1e-2 and s["f_res"] < 1e-2 * s["mean_fn"]:
-            break
-    return st
-
-
 def tile_preparation(st, k: int):
     """The state repeated k x k times (a periodic packing of k^2 N discs, velocities zero)."""
     import copy
@@ -199,6 +185,8 @@ def benchmark(n_list=(1000, 4000, 16000), repeats: int = 5, steps: int = 2000, t
     import copy
     import statistics
     import time
+
+    from fricjam.pack import jammed_preparation
 
     base = jammed_preparation()
     out = {}

@@ -258,6 +258,19 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                    f_t=s["f_t"], attrs=attrs)
 
 
+def jammed_preparation(n: int = 1000, mu: float = 0.3, p: float = 1e-4, seed: int = 1,
+                       **protocol) -> Preparation:
+    """A preparation run until nearly static (p within 1 %, force residual 1e-2 <f_n>): the
+    state the kernel benchmarks time (benchmarks/bench_kernel.py, fricjam.lammps_peer)."""
+    st = Preparation(n, seed, ContactParams(mu=mu), p, ProtocolParams(**protocol))
+    while st.steps < 2_000_000:
+        st.advance(2000)
+        s = st.static_state()
+        if abs(s["p"] / p - 1) < 1e-2 and s["f_res"] < 1e-2 * s["mean_fn"]:
+            break
+    return st
+
+
 def validate_request(n: int, seed: int, p: float) -> None:
     """Reject bad (N, seed, p) with a message naming the parameter."""
     if not (isinstance(n, (int, np.integer)) and n >= 4):

@@ -234,6 +234,13 @@ def _plt():
     return plt
 
 
+def _finish(fig, outs):
+    fig.tight_layout()
+    for o in outs:
+        fig.savefig(o, dpi=150)
+    _plt().close(fig)
+
+
 def pareto_figure(summary, quantity: str, default: str, reference: str, outs):
     """Wall time per packing against the error of the seed mean of one observable, one panel
     per (mu, p), every method a point with its combined standard error; default starred."""
@@ -264,10 +271,7 @@ def pareto_figure(summary, quantity: str, default: str, reference: str, outs):
     n = rows[0]["N"] if rows else 0
     fig.suptitle(f"{quantity}: speed against error, N = {n} (default starred; error bars: combined "
                  "standard error of the two seed means)", fontsize=8)
-    fig.tight_layout()
-    for o in outs:
-        fig.savefig(o, dpi=150)
-    plt.close(fig)
+    _finish(fig, outs)
 
 
 def spectrum_figure(rows, outs):
@@ -288,10 +292,7 @@ def spectrum_figure(rows, outs):
         a.set_ylabel(t)
         a.legend(fontsize=6)
     ax.set_title("spectrum: C(w) on the standard grids (+ K lowest modes)", fontsize=7, loc="left")
-    fig.tight_layout()
-    for o in outs:
-        fig.savefig(o, dpi=150)
-    plt.close(fig)
+    _finish(fig, outs)
 
 
 def bootstrap_figure(rows, need, outs):
@@ -309,10 +310,7 @@ def bootstrap_figure(rows, need, outs):
     ax.set_xlabel("seeds pooled")
     ax.set_ylabel("95 % half-width of $\\tilde\\omega^*$ / $\\tilde\\omega^*$")
     ax.legend(fontsize=5)
-    fig.tight_layout()
-    for o in outs:
-        fig.savefig(o, dpi=150)
-    plt.close(fig)
+    _finish(fig, outs)
 
 
 def lammps_figure(res, outs):
@@ -327,10 +325,7 @@ def lammps_figure(res, outs):
     ax.set_xlabel("N")
     ax.set_ylabel("us per particle-step (one core, median)")
     ax.legend(fontsize=6)
-    fig.tight_layout()
-    for o in outs:
-        fig.savefig(o, dpi=150)
-    plt.close(fig)
+    _finish(fig, outs)
 
 
 def write_table(rows, path):
