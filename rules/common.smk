@@ -86,15 +86,15 @@ def pack_priority(wildcards):
 
 
 def spectrum_method(n):
-    """The method `fricjam dos --method auto` takes (fricjam.eigen.AUTO_SLICE_DOF at ~2.8 dof
-    per disc), or the configured one."""
+    """The method `fricjam dos --method auto` takes (fricjam.eigen.AUTO_SLICE_DOF = 3000 dof, at
+    ~2.8 dof per disc), or the configured one."""
     m = config["dos"].get("method", "auto")
     return m if m != "auto" else ("slice" if 2.8 * n > 3000 else "dense")
 
 
 def dos_runtime(wildcards):
-    """Minutes of one spectrum: dense eigvalsh grows as n^3 (3 s at N = 1000), slicing as about
-    n^1.3 (40 s at N = 16000); 4x that and 2 minutes more."""
+    """Minutes of one spectrum: dense eigvalsh grows as n^3 (2-3 s at N = 1000), slicing as
+    about n^1.3 (40 s at N = 16000); 4x that and 2 minutes more."""
     n = int(wildcards.N)
     s = 3.0 * (n / 1000.0) ** 3 if spectrum_method(n) == "dense" else 40.0 * (n / 16000.0) ** 1.3
     return int(4 * s / 60) + 2

@@ -9,8 +9,12 @@ Contract
 * (mu, p): dz_mean, dz_se (standard error over converged seeds), n_seeds, z_mean, n_m_mean;
 * (mu,): the power law dz = A p^alpha fitted to the means by weighted least squares in
   log dz against log p (weights from the standard errors), with a 95 % bootstrap interval
-  on alpha and A from resampling the seeds of every (mu, p) (alpha_low, alpha_high);
-  NaN where fewer than 3 pressures have a positive mean.
+  on alpha from resampling the seeds of every (mu, p) (alpha_low, alpha_high); NaN where
+  fewer than 3 pressures have a positive mean;
+* (mu,): the same with an offset, dz = dz0 + A' p^alpha' (weighted least squares on the
+  means), and a 95 % bootstrap interval on dz0: an interval above 0 says the packings do not
+  reach the line as p -> 0 at this protocol (dz0, dz0_low, dz0_high; NaN where fewer than 4
+  pressures).
 
 The paper: for gentle preparation, packings approach the line in the limit p -> 0, i.e. dz -> 0;
 frictionless Hertz packings have dz ~ p^(1/3). dz is dimensionless; p in units of k_n0.
@@ -36,6 +40,25 @@ def power_fit(p, mean, se):
     return float(coef[1]), float(np.exp(coef[0]))
 
 
+def offset_fit(p, mean, se):
+    """Weighted least squares of mean = dz0 + A p^alpha: (dz0, A, alpha), NaN if it fails."""
+    from scipy.optimize import curve_fit
+
+    p, mean, se = (np.asarray(a, float) for a in (p, mean, se))
+    ok = np.isfinite(mean) & np.isfinite(se) & (se > 0)
+    if ok.sum() < 4:
+        return np.nan, np.nan, np.nan
+    alpha0, a0 = power_fit(p[ok], mean[ok], se[ok])
+    try:
+        (dz0, a, alpha), _ = curve_fit(lambda x, d, a, al: d + a * x**al, p[ok], mean[ok],
+                                       p0=(0.0, a0 if np.isfinite(a0) else 1.0,
+                                           alpha0 if np.isfinite(alpha0) else 0.3),
+                                       sigma=se[ok], absolute_sigma=True, maxfev=20000)
+    except (RuntimeError, ValueError):
+        return np.nan, np.nan, np.nan
+    return float(dz0), float(a), float(alpha)
+
+
 def _means(d):
     """Mean and standard error over the last axis (seeds), NaN-aware."""
     n = np.sum(np.isfinite(d), axis=-1)
@@ -43,6 +66,16 @@ def _means(d):
         mean = np.nanmean(d, axis=-1)
         se = np.nanstd(d, axis=-1, ddof=1) / np.sqrt(n)
     return mean, np.where(n >= 2, se, np.nan), n
+
+
+def _resample(d, rng):
+    """The seeds of every pressure resampled with replacement (rows: pressures)."""
+    res = np.full_like(d, np.nan)
+    for j in range(d.shape[0]):
+        good = d[j][np.isfinite(d[j])]
+        if good.size:
+            res[j, :good.size] = rng.choice(good, good.size)
+    return res
 
 
 def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
@@ -66,24 +99,21 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
     rng = np.random.default_rng(seed)
     alpha = np.full(len(mus), np.nan)
     amp, lo, hi = alpha.copy(), alpha.copy(), alpha.copy()
+    dz0, dz0_lo, dz0_hi = alpha.copy(), alpha.copy(), alpha.copy()
     for i in range(len(mus)):
         alpha[i], amp[i] = power_fit(ps, mean[i], se[i])
-        if not np.isfinite(alpha[i]):
-            continue
-        boots = []
-        for _ in range(n_boot):
-            d = per["dz"][i]
-            res = np.full_like(d, np.nan)
-            for j in range(len(ps)):
-                good = d[j][np.isfinite(d[j])]
-                if good.size:
-                    res[j, :good.size] = rng.choice(good, good.size)
-            m, e, _ = _means(res)
+        dz0[i] = offset_fit(ps, mean[i], se[i])[0]
+        boots, boots0 = [], []
+        for _ in range(n_boot if np.isfinite(alpha[i]) else 0):
+            m, e, _ = _means(_resample(per["dz"][i], rng))
             boots.append(power_fit(ps, m, e)[0])
-        boots = np.array(boots)
-        boots = boots[np.isfinite(boots)]
-        if boots.size:
-            lo[i], hi[i] = np.percentile(boots, [2.5, 97.5])
+            if np.isfinite(dz0[i]) and len(boots0) < n_boot // 10:
+                boots0.append(offset_fit(ps, m, e)[0])
+        for arr, (a, b) in ((boots, (lo, hi)), (boots0, (dz0_lo, dz0_hi))):
+            arr = np.array(arr, float)
+            arr = arr[np.isfinite(arr)]
+            if arr.size:
+                a[i], b[i] = np.percentile(arr, [2.5, 97.5])
     zm, _, _ = _means(per["z"])
     nmm, _, _ = _means(per["n_m"])
     dims = ("mu", "p", "seed")
@@ -100,6 +130,9 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
         "alpha_low": var(("mu",), lo, "1", "alpha 2.5 % bootstrap bound (seeds resampled)"),
         "alpha_high": var(("mu",), hi, "1", "alpha 97.5 % bootstrap bound (seeds resampled)"),
         "amplitude": var(("mu",), amp, "1", "A of dz = A p^alpha"),
+        "dz0": var(("mu",), dz0, "1", "offset of the fit dz = dz0 + A p^alpha (dz as p -> 0)"),
+        "dz0_low": var(("mu",), dz0_lo, "1", "dz0 2.5 % bootstrap bound (seeds resampled)"),
+        "dz0_high": var(("mu",), dz0_hi, "1", "dz0 97.5 % bootstrap bound (seeds resampled)"),
     }
     coords = dict(mu=("mu", mus, dict(units="1", long_name="friction coefficient")),
                   p=("p", ps, dict(units="1", long_name="target pressure")),

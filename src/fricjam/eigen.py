@@ -29,23 +29,53 @@ def spectrum(D, zero_tol: float = 1e-9) -> dict:
                 n_negative=int(np.sum(lam < -tol)), tol=float(tol))
 
 
-def lowest_modes(D, k: int, n_trivial: int, scale: float):
-    """K lowest eigenpairs above the n_trivial lowest (zero) ones, by shift-invert ARPACK.
+def lowest_modes(D, k: int, above: float, tol: float = 1e-10):
+    """The K lowest eigenpairs with eigenvalue above `above` (the zero-mode tolerance), by
+    shift-invert Lanczos (ARPACK) at sigma = 10 * above.
 
-    scale: a typical eigenvalue (e.g. the mean diagonal of D) to place the shift at
-    -1e-6 scale, just below zero, so that the factorisation is regular.
+    In shift-invert mode ARPACK sees nu = 1 / (lambda - sigma): asking for the largest
+    algebraic nu returns the eigenvalues just above sigma, and the zero and negative modes
+    (nu < 0) never enter the Krylov space, however many there are (a packing at mu = 0.3 has
+    one free spin per hundred discs). The inverse is the symmetric factorisation of the
+    slicing (SuperLU, symmetric mode, no pivoting), checked by its backward error, with
+    ARPACK's own pivoted LU as the fallback. tol: the relative accuracy asked of ARPACK.
     Returns (omega2 (K,), vectors (n_dof, K)).
     """
     n = D.shape[0]
-    want = min(k + n_trivial, n - 1)
-    if want <= 0:
+    k = min(k, n - 2)
+    if k <= 0:
         return np.zeros(0), np.zeros((n, 0))
+    import scipy.sparse as sp
     import scipy.sparse.linalg as spla
 
-    lam, vec = spla.eigsh(D.tocsc(), k=want, sigma=-1e-6 * scale, which="LM")
+    sigma = 10.0 * above
+    A = (D - sigma * sp.identity(n, format="csc")).tocsc()
+    lu = _symmetric_lu(A)
+    opinv = None
+    if lu is not None:
+        b = np.random.default_rng(2).standard_normal(n)
+        x = lu.solve(b)
+        berr = np.abs(b - A @ x).max() / (abs(A).sum(axis=1).max() * np.abs(x).max() + np.abs(b).max())
+        if np.isfinite(berr) and berr < BERR_TOL:
+            opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
+    v0 = np.random.default_rng(3).standard_normal(n)
+    lam, vec = spla.eigsh(D.tocsc(), k=k, sigma=sigma, which="LA", OPinv=opinv, tol=tol, v0=v0)
     order = np.argsort(lam)
-    lam, vec = lam[order], vec[:, order]
-    return lam[n_trivial:n_trivial + k], vec[:, n_trivial:n_trivial + k]
+    keep = lam[order] > above
+    return lam[order][keep], vec[:, order][:, keep]
+
+
+def _symmetric_lu(A):
+    """SuperLU of a symmetric A in symmetric mode without pivoting (A = P L D L^T P^T), or
+    None if it fails or pivots (then the inertia argument and the speed are lost)."""
+    import scipy.sparse.linalg as spla
+
+    try:
+        lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True, "Equil": False})
+    except RuntimeError:
+        return None
+    return lu if np.array_equal(lu.perm_r, lu.perm_c) else None
 
 
 # ---------------------------------------------------------------------------------------
@@ -81,15 +111,9 @@ def _factor_count(A, rng):
     reason). The distance is 1 / |A^-1 x| after INVERSE_ITERATIONS steps of inverse iteration
     from a random x, an upper bound on the smallest |eigenvalue| of A that is tight exactly
     when one eigenvalue is much nearer sigma than the others (the dangerous case)."""
-    import scipy.sparse.linalg as spla
-
-    try:
-        lu = spla.splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                       options={"SymmetricMode": True, "Equil": False})
-    except RuntimeError as exc:  # an exactly singular pivot
-        return None, 0.0, np.inf, f"factorisation failed ({exc})"
-    if not np.array_equal(lu.perm_r, lu.perm_c):
-        return None, 0.0, np.inf, "row pivoting occurred (the inertia argument needs L D L^T)"
+    lu = _symmetric_lu(A)
+    if lu is None:  # an exactly singular pivot, or row pivoting (the inertia needs L D L^T)
+        return None, 0.0, np.inf, "factorisation failed or pivoted"
     d = lu.U.diagonal()
     b = rng.standard_normal(A.shape[0])
     x = lu.solve(b)
@@ -173,7 +197,8 @@ def counts_from_eigenvalues(omega2, tol: float, sigmas) -> np.ndarray:
     return np.searchsorted(lam, np.asarray(sigmas, float), side="left").astype(np.int64)
 
 
-AUTO_SLICE_DOF = 3000  # auto: slice above this many dof (crossover measured in benchmarks/)
+AUTO_SLICE_DOF = 3000  # auto: slice above this many dof (at 2865 dof, N = 1000: slice 1.7 s,
+# dense 2.0 s, a tie; at 11460 dof 10 s against 156 s; benchmarks/RESULTS.md section 12)
 METHODS = ("dense", "slice", "auto")
 
 
@@ -210,9 +235,8 @@ def analyse(D, p: float, w_grid, method: str = "auto", zero_tol: float = 1e-9,
                    max_shift=c["max_shift"], shifted=c["shifted"])
     n_triv = out["n_zero"] + out["n_negative"]
     k = max(n_vectors, n_lowest if method == "slice" else 0)
-    if k and n - n_triv > 0:
-        scale = float(np.mean(D.diagonal())) if n else 1.0
-        lam, vec = lowest_modes(D, min(k, n - n_triv - 1), n_triv, scale)
+    if k and n - n_triv > 1:
+        lam, vec = lowest_modes(D, min(k, n - n_triv - 1), out["tol"])
         if method == "slice":
             out["lowest_omega2"] = lam[:n_lowest]
         if n_vectors:

@@ -411,26 +411,35 @@ def fig5(datasets, outs):
 
 
 def fig_approach(ds, outs):
-    """Mean dz with its standard error against p for each mu, and the fit dz = A p^alpha."""
-    fig, ax = plt.subplots(figsize=(4.4, 3.6))
+    """Mean dz with its standard error against p for each mu, the fit dz = A p^alpha (solid)
+    and, where it exists, dz = dz0 + A' p^alpha' (dashed) with dz0's interval."""
+    from fricjam.approach import offset_fit
+
+    fig, ax = plt.subplots(figsize=(4.6, 3.8))
     p = ds["p"].values
+    pp = np.geomspace(p.min(), p.max(), 40)
     for i, mu in enumerate(ds["mu"].values):
         m, e = ds["dz_mean"].values[i], ds["dz_se"].values[i]
         col = f"C{i}"
         a, lo, hi, amp = (float(ds[k].values[i]) for k in ("alpha", "alpha_low", "alpha_high", "amplitude"))
-        ax.errorbar(p, m, yerr=e, fmt=MARKERS[i % len(MARKERS)], color=col, ms=4, capsize=2,
-                    label=f"$\\mu={mu:g}$: $\\alpha$ = {a:.2f} [{lo:.2f}, {hi:.2f}]")
+        d0, d0l, d0h = (float(ds[k].values[i]) for k in ("dz0", "dz0_low", "dz0_high"))
+        lab = f"$\\mu={mu:g}$: $\\alpha$ = {a:.2f} [{lo:.2f}, {hi:.2f}]"
+        if np.isfinite(d0):
+            lab += f"; $dz_0$ = {d0:.3f} [{d0l:.3f}, {d0h:.3f}]"
+        ax.errorbar(p, m, yerr=e, fmt=MARKERS[i % len(MARKERS)], color=col, ms=4, capsize=2, label=lab)
         if np.isfinite(a):
-            pp = np.geomspace(p.min(), p.max(), 30)
             ax.plot(pp, amp * pp**a, "-", color=col, lw=0.8)
+        if np.isfinite(d0):
+            _, a2, al2 = offset_fit(p, m, e)
+            ax.plot(pp, d0 + a2 * pp**al2, "--", color=col, lw=0.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("$p$")
     ax.set_ylabel("$z - 3 - n_m$ (mean over seeds)")
-    ax.set_title(f"N = {ds.attrs.get('n_discs')}; fit dz = A p^alpha (frictionless Hertz: 1/3)",
-                 fontsize=7, loc="left")
-    ax.legend(fontsize=6)
-    ax.text(1.0, 1.01, f"{int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out",
-            transform=ax.transAxes, ha="right", va="bottom", fontsize=6, color="0.4")
+    ax.set_title(f"N = {ds.attrs.get('n_discs')}, {ds.sizes['seed']} seeds; solid: $A p^\\alpha$, "
+                 "dashed: $dz_0 + A' p^{\\alpha'}$", fontsize=7, loc="left")
+    ax.legend(fontsize=5.5, loc="lower right",
+              title=f"{int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out",
+              title_fontsize=5.5)
     _save(fig, outs)
-    return dict(alpha=ds["alpha"].values)
+    return dict(alpha=ds["alpha"].values, dz0=ds["dz0"].values)

@@ -120,11 +120,8 @@ def spectrum_measure(D, p: float, method: str, setting: float, edges, bandwidth:
         out["n_shifted"] = c["n_shifted"]
         out["coverage_w"] = float("inf")
     elif method == "shift-invert":
-        lam_max = eigen.largest_eigenvalue(D)
-        tol = zero_tol * lam_max
-        lo = eigen.count_below(D, tol, lam_max)["count"]
-        k = int(setting)
-        lam, _ = eigen.lowest_modes(D, min(k, D.shape[0] - lo - 1), lo, float(np.mean(D.diagonal())))
+        tol = zero_tol * eigen.largest_eigenvalue(D)
+        lam, _ = eigen.lowest_modes(D, int(setting), tol)
         w = np.sqrt(np.maximum(lam, 0)) / p ** (1 / 6)
         cov = float(w.max()) if w.size else 0.0
         ce = np.searchsorted(np.sort(w), np.asarray(edges, float)).astype(float)

@@ -9,7 +9,7 @@ import signal
 import subprocess
 import sys
 import time
-from base64 import urlsafe_b64decode
+from base64 import urlsafe_b64encode
 from pathlib import Path
 
 import numpy as np
@@ -91,6 +91,26 @@ def test_slurm_dataset_equals_local(cluster, tmp_path):
     assert_same_dataset(local / "results" / "dataset.nc", remote / "results" / "dataset.nc")
 
 
+def _wait_for_empty_queue(timeout=120):
+    """scancel only signals the jobs: wait until they have left the queue, so that nothing a
+    cancelled job does while it winds down can change the files after we look at them."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        q = subprocess.run(["squeue", "-h", "-u", "root"], capture_output=True, text=True)
+        if q.returncode == 0 and not q.stdout.strip():
+            return
+        time.sleep(0.5)
+    raise AssertionError("cancelled SLURM jobs are still in the queue after %d s" % timeout)
+
+
+def _recorded_finished(d: Path, outputs):
+    """The outputs that Snakemake recorded as finished: a metadata record and no incomplete
+    marker (a job that completed on the cluster after Snakemake was killed has neither)."""
+    key = lambda p: urlsafe_b64encode(str(p.relative_to(d)).encode()).decode()
+    meta, marks = d / ".snakemake" / "metadata", d / ".snakemake" / "incomplete"
+    return [p for p in outputs if (meta / key(p)).is_file() and not (marks / key(p)).exists()]
+
+
 def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     """Kill Snakemake and cancel its jobs once some packings exist; the rerun completes, and
     every output that Snakemake had recorded as finished is left untouched."""
@@ -104,15 +124,13 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)  # first Snakemake (it would delete a failed job's output)
     proc.wait()
     subprocess.run(["scancel", "--user", "root"], check=False)  # then its jobs on the cluster
+    _wait_for_empty_queue()
     before = {p: p.stat().st_mtime_ns for p in (d / "results").rglob("*.nc")}
     assert 3 <= len(list(packs.rglob("seed*.nc"))) < 8, "the cancel should land mid-study"
-    marks = d / ".snakemake" / "incomplete"
-    in_flight = {d / urlsafe_b64decode(m.name).decode() for m in marks.iterdir()
-                 if m.is_file() and m.name != "migration_underway"} if marks.exists() else set()
+    finished = _recorded_finished(d, before)
+    assert finished, "nothing was recorded as finished before the cancel"
     run(d, ["--unlock"] + TINY)
     r = run(d, SLURM)
-    finished = [p for p in before if p not in in_flight]
-    assert finished, "nothing was recorded as finished before the cancel"
     for p in finished:
         assert p.stat().st_mtime_ns == before[p], f"{p} had finished but was redone"
     assert (d / "results" / "dataset.nc").exists()
