@@ -119,16 +119,16 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
                             stderr=subprocess.DEVNULL, start_new_session=True, env=ENV)
     packs = d / "results" / "packings"
     deadline = time.time() + 300
-    while time.time() < deadline and len(list(packs.rglob("seed*.nc"))) < 3:
-        time.sleep(0.5)
+    while time.time() < deadline and len(_recorded_finished(d, packs.rglob("seed*.nc"))) < 2:
+        time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGKILL)  # first Snakemake (it would delete a failed job's output)
     proc.wait()
     subprocess.run(["scancel", "--user", "root"], check=False)  # then its jobs on the cluster
-    _wait_for_empty_queue()
+    _wait_for_empty_queue()  # a cancelled job removes the output it had not reported yet
     before = {p: p.stat().st_mtime_ns for p in (d / "results").rglob("*.nc")}
-    assert 3 <= len(list(packs.rglob("seed*.nc"))) < 8, "the cancel should land mid-study"
+    assert len(list(packs.rglob("seed*.nc"))) < 8, "the cancel should land mid-study"
     finished = _recorded_finished(d, before)
-    assert finished, "nothing was recorded as finished before the cancel"
+    assert len(finished) >= 2, "the packings recorded as finished before the cancel are gone"
     run(d, ["--unlock"] + TINY)
     r = run(d, SLURM)
     for p in finished:
