@@ -1,5 +1,6 @@
 # Path and wildcard helpers, the canonical spelling of floats in paths, code hashes.
 import ast
+import functools
 import hashlib
 import json
 import math
@@ -50,15 +51,21 @@ def code_hash(*modules):
     return h.hexdigest()[:16]
 
 
+@functools.lru_cache(maxsize=None)
+def _figures_source():
+    """figures.py as (name or None, source) per top-level node, parsed once per run."""
+    src = (SRC / "figures.py").read_text()
+    return tuple((node.name if isinstance(node, ast.FunctionDef) else None,
+                  ast.get_source_segment(src, node) or "") for node in ast.parse(src).body)
+
+
 def figure_hash(name):
     """Hash of one figure's function in figures.py plus the module's shared code (helpers
     named _*, imports, constants): editing one figure reruns only that figure."""
-    src = (SRC / "figures.py").read_text()
     h = hashlib.sha256()
-    for node in ast.parse(src).body:
-        is_fn = isinstance(node, ast.FunctionDef)
-        if not is_fn or node.name == name or node.name.startswith("_"):
-            h.update((ast.get_source_segment(src, node) or "").encode())
+    for fn, segment in _figures_source():
+        if fn is None or fn == name or fn.startswith("_"):
+            h.update(segment.encode())
     h.update((SRC / "cli" / "study.py").read_bytes())
     return h.hexdigest()[:16]
 

@@ -41,7 +41,11 @@ def power_fit(p, mean, se):
 
 
 def offset_fit(p, mean, se):
-    """Weighted least squares of mean = dz0 + A p^alpha: (dz0, A, alpha), NaN if it fails."""
+    """Weighted least squares of mean = dz0 + A p^alpha: (dz0, A, alpha), NaN if it fails.
+
+    Bounded to dz0 >= 0, A >= 0, 0 < alpha <= 2: a rigid packing has z >= 3 + n_m (the
+    counting bound behind the generalized isostaticity line), so dz cannot level off below 0.
+    """
     from scipy.optimize import curve_fit
 
     p, mean, se = (np.asarray(a, float) for a in (p, mean, se))
@@ -49,11 +53,13 @@ def offset_fit(p, mean, se):
     if ok.sum() < 4:
         return np.nan, np.nan, np.nan
     alpha0, a0 = power_fit(p[ok], mean[ok], se[ok])
+    start = (0.0, a0 if np.isfinite(a0) and a0 > 0 else 1.0,
+             alpha0 if np.isfinite(alpha0) and 0 < alpha0 <= 2 else 0.3)
     try:
         (dz0, a, alpha), _ = curve_fit(lambda x, d, a, al: d + a * x**al, p[ok], mean[ok],
-                                       p0=(0.0, a0 if np.isfinite(a0) else 1.0,
-                                           alpha0 if np.isfinite(alpha0) else 0.3),
-                                       sigma=se[ok], absolute_sigma=True, maxfev=20000)
+                                       p0=start, sigma=se[ok], absolute_sigma=True,
+                                       bounds=([0.0, 0.0, 1e-3], [np.inf, np.inf, 2.0]),
+                                       max_nfev=20000)
     except (RuntimeError, ValueError):
         return np.nan, np.nan, np.nan
     return float(dz0), float(a), float(alpha)

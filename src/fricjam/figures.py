@@ -379,9 +379,13 @@ def fig5(datasets, outs):
                 ax.plot(r["N"], r["res"], "v", mfc="none", color=col, ms=4)
         ax.plot([], [], mk + "-", color=col, label=f"$\\mu={mu:g}$, $p={p:.3g}$")
     ax.set_xscale("log")
+    ns_all = sorted({r["N"] for r in rows})
+    ax.set_xticks(ns_all, [str(v) for v in ns_all])
+    ax.xaxis.set_minor_locator(plt.NullLocator())
     ax.set_xlabel("$N$")
     ax.set_ylabel(r"$\tilde\omega^*$ (slip)")
-    ax.set_title("(a) $\\tilde\\omega^*$ against N; dashed: resolution; open: upper limits", fontsize=7, loc="left")
+    ax.set_title("(a) $\\tilde\\omega^*$ against N; dashed: resolution max(h, lowest mode); open: upper limits",
+                 fontsize=6, loc="left")
     ax.legend(fontsize=5, ncol=2)
     res = [r for r in rows if r["flag"] == 1]
     unres = [r for r in rows if r["flag"] == 0]
