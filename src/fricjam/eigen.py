@@ -53,9 +53,7 @@ def lowest_modes(D, k: int, above: float, tol: float = 1e-10):
     lu = _symmetric_lu(A)
     opinv = None
     if lu is not None:
-        b = np.random.default_rng(2).standard_normal(n)
-        x = lu.solve(b)
-        berr = np.abs(b - A @ x).max() / (abs(A).sum(axis=1).max() * np.abs(x).max() + np.abs(b).max())
+        _, berr = _check_solve(A, lu, np.random.default_rng(2))
         if np.isfinite(berr) and berr < BERR_TOL:
             opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
     v0 = np.random.default_rng(3).standard_normal(n)
@@ -63,6 +61,15 @@ def lowest_modes(D, k: int, above: float, tol: float = 1e-10):
     order = np.argsort(lam)
     keep = lam[order] > above
     return lam[order][keep], vec[:, order][:, keep]
+
+
+def _check_solve(A, lu, rng):
+    """x = A^-1 b for a random b by the factorisation lu, and its normwise backward error
+    |b - A x|_inf / (|A|_inf |x|_inf + |b|_inf)."""
+    b = rng.standard_normal(A.shape[0])
+    x = lu.solve(b)
+    norm_a = float(abs(A).sum(axis=1).max())
+    return x, float(np.abs(b - A @ x).max() / (norm_a * np.abs(x).max() + np.abs(b).max()))
 
 
 def _symmetric_lu(A):
@@ -115,11 +122,7 @@ def _factor_count(A, rng):
     if lu is None:  # an exactly singular pivot, or row pivoting (the inertia needs L D L^T)
         return None, 0.0, np.inf, "factorisation failed or pivoted"
     d = lu.U.diagonal()
-    b = rng.standard_normal(A.shape[0])
-    x = lu.solve(b)
-    r = b - A @ x
-    norm_a = float(abs(A).sum(axis=1).max())
-    berr = float(np.abs(r).max() / (norm_a * np.abs(x).max() + np.abs(b).max()))
+    x, berr = _check_solve(A, lu, rng)
     y = x / np.linalg.norm(x)
     grow = 0.0
     for _ in range(INVERSE_ITERATIONS):
