@@ -17,4 +17,5 @@ dos:
   zero_tol: 1.0e-9
   bins: {w_min: 0.0, w_max: 3.0, n: 60}
   omega_star_bandwidth: 0.02
+  bandwidth_ref_n: 1000   # h = 0.02 up to N = 1000, then 0.02 sqrt(1000 / N): 0.01 at 4000, 0.005 at 16000
   bootstrap: 200

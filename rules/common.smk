@@ -7,6 +7,8 @@ import math
 import os
 from pathlib import Path
 
+from fricjam.dos import bandwidth_at, count_grid
+
 SRC = Path(workflow.basedir) / "src" / "fricjam"
 TREATMENTS = ("slip", "elastic", "soft", "frictionless")
 
@@ -101,9 +103,15 @@ def spectrum_method(n):
 
 def dos_runtime(wildcards):
     """Minutes of one spectrum: dense eigvalsh grows as n^3 (2-3 s at N = 1000), slicing as
-    about n^1.3 (40 s at N = 16000); 4x that and 2 minutes more."""
+    about n^1.3 times the number of counts (40 s for 160 counts at N = 16000); 4x that and 2
+    minutes more."""
     n = int(wildcards.N)
-    s = 3.0 * (n / 1000.0) ** 3 if spectrum_method(n) == "dense" else 40.0 * (n / 16000.0) ** 1.3
+    if spectrum_method(n) == "dense":
+        s = 3.0 * (n / 1000.0) ** 3
+    else:
+        b = config["dos"]["bins"]
+        edges = [b["w_min"] + (b["w_max"] - b["w_min"]) * k / b["n"] for k in range(b["n"] + 1)]
+        s = 40.0 * (n / 16000.0) ** 1.3 * len(count_grid(edges, bandwidth(n))) / 160.0
     return int(4 * s / 60) + 2
 
 
@@ -165,17 +173,24 @@ def protocol_args(overrides=None):
     return " ".join(out)
 
 
-def spectrum_args():
+def bandwidth(n):
+    """The w* bandwidth at n discs (config dos.omega_star_bandwidth, shrinking as 1/L above
+    dos.bandwidth_ref_n where that is set): fricjam.dos.bandwidth_at."""
+    d = config["dos"]
+    return bandwidth_at(float(d["omega_star_bandwidth"]), int(n), d.get("bandwidth_ref_n"))
+
+
+def spectrum_args(wildcards):
     d = config["dos"]
     b = d["bins"]
     return (f"--method {d.get('method', 'auto')} --bins {b['w_min']},{b['w_max']},{b['n']} "
-            f"--bandwidth {d['omega_star_bandwidth']} --zero-tol {d['zero_tol']}")
+            f"--bandwidth {bandwidth(wildcards.N)} --zero-tol {d['zero_tol']}")
 
 
 def dataset_settings():
     d = config["dos"]
     return json.dumps(dict(mu=config["mu"], p=config["pressures"], seeds=config["seeds"], N=N,
-                           dos_bins=d["bins"], omega_star_bandwidth=d["omega_star_bandwidth"],
+                           dos_bins=d["bins"], omega_star_bandwidth=bandwidth(N),
                            bootstrap=d["bootstrap"], config=config))
 
 
@@ -205,7 +220,7 @@ def fs_files(stage, n, treatment=None):
 def fs_settings(n):
     d = config["dos"]
     return json.dumps(dict(mu=config["mu"], p=fs_pressures(n), seeds=fs_seeds(n), N=n,
-                           dos_bins=d["bins"], omega_star_bandwidth=d["omega_star_bandwidth"],
+                           dos_bins=d["bins"], omega_star_bandwidth=bandwidth(n),
                            bootstrap=d["bootstrap"], config=config))
 
 

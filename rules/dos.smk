@@ -10,7 +10,7 @@ rule dos:
     benchmark:
         "benchmarks/snakemake/dos/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
-        spectrum=spectrum_args(),
+        spectrum=spectrum_args,
         code=code_hash("eigen", "dos", "cli/spectrum"),
     threads: 1
     resources:
@@ -34,7 +34,7 @@ rule vectors:
         "benchmarks/snakemake/vectors/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         k=FIGC["fig4"]["vectors"],
-        spectrum=spectrum_args(),
+        spectrum=spectrum_args,
         code=code_hash("eigen", "dos", "cli/spectrum"),
     threads: 1
     resources:

@@ -101,6 +101,10 @@ properties:
           w_max: {type: number, exclusiveMinimum: 0}
           n: {type: integer, minimum: 2}
       omega_star_bandwidth: {type: number, exclusiveMinimum: 0}
+      bandwidth_ref_n:
+        type: integer
+        minimum: 1
+        description: "above this N the bandwidth shrinks with the box, h sqrt(bandwidth_ref_n / N) (fricjam.dos.bandwidth_at); absent: the same h at every N"
       bootstrap: {type: integer, minimum: 0}
   figures:
     description: "figure choices; fig3c_mu, fig3d_mu and fig4.mu default to the grid value nearest the paper's (0.3, 0.001, 0.001)"

@@ -4,7 +4,7 @@ import pytest
 import xarray as xr
 
 from fricjam.cli import main
-from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, omega_star,
+from fricjam.dos import (bandwidth_at, count_grid, histogram_from_counts, linear_fit, omega_star,
                          omega_star_counts, omega_star_with_errors)
 from fricjam.eigen import spectrum
 from fricjam.ncio import write_atomic
@@ -55,14 +55,30 @@ def test_binned_smoothing_matches_direct_kde(rng):
     np.testing.assert_allclose(smoothed_dos(w, grid, h), direct, rtol=0, atol=1e-3 * direct.max())
 
 
-@pytest.mark.parametrize("h", [0.02, 0.05])
+@pytest.mark.parametrize("h", [0.005, 0.02, 0.05])
 @pytest.mark.parametrize("w0", [0.25, 0.5, 1.0])
 def test_count_estimator_matches_exact_frequencies(rng, h, w0):
     """w* from C(w) on the count grid (all a slice spectrum gives) equals w* from the exact
     frequencies (the kernel density estimate of the paper's method) to 2e-3."""
     w = debye_then_flat(rng, w0, 3.0, 40_000)
     grid = count_grid(EDGES, h)
-    assert omega_star_counts(grid, counts_on(w, grid), h) == pytest.approx(omega_star(w, h), abs=2e-3)
+    assert omega_star_counts(grid, counts_on(w, grid), h) == pytest.approx(omega_star(w, h), abs=min(2e-3, 0.15 * h))
+
+
+@pytest.mark.parametrize("h", [0.005, 0.01])
+@pytest.mark.parametrize("kind", ["debye", "gap"])
+def test_count_estimator_near_the_resolution_limit(rng, h, kind):
+    """w* of a few h, as the large boxes of the finite-size study give (bandwidth shrunk with
+    the box): a Debye onset up to w0 = 0.05, or a gap below w = 0.02 then flat. The count
+    estimator equals the exact-frequency one to 0.15 h, and a gapped DOS puts w* below the gap
+    edge by 0.84 h, the smoothing's bias (a step smoothed by a Gaussian of width h crosses 0.2
+    of its height at Phi^-1(0.2) h = -0.84 h): why a w* of about h or less is unresolved."""
+    w = debye_then_flat(rng, 0.05, 3.0, 40_000) if kind == "debye" else rng.uniform(0.02, 3.0, 40_000)
+    grid = count_grid(EDGES, h)
+    exact = omega_star(w, h)
+    assert omega_star_counts(grid, counts_on(w, grid), h) == pytest.approx(exact, abs=0.15 * h)
+    if kind == "gap":
+        assert exact == pytest.approx(0.02 - 0.8416 * h, abs=0.25 * h)  # 0.25 h: sampling noise
 
 
 def test_histogram_from_counts_is_the_histogram(rng):
@@ -149,3 +165,13 @@ def test_bootstrap_shortcut_equals_recomputation(rng):
     direct = omega_star_counts(grid, 2 * seeds[0] + seeds[2], 0.02)
     via = crossing(g, weights @ smoothed_dos_counts(grid, seeds, 0.02, g))
     assert via == pytest.approx(direct, rel=1e-10)
+
+
+def test_bandwidth_shrinks_with_the_box_above_the_reference_size():
+    assert bandwidth_at(0.02, 4000) == 0.02  # no reference size: the same h at every N
+    assert bandwidth_at(0.02, 256, 1000) == bandwidth_at(0.02, 1000, 1000) == 0.02
+    assert bandwidth_at(0.02, 4000, 1000) == pytest.approx(0.01, rel=1e-12)  # h ~ 1 / L ~ N^(-1/2)
+    assert bandwidth_at(0.02, 16000, 1000) == pytest.approx(0.005, rel=1e-12)
+    assert count_grid(EDGES, bandwidth_at(0.02, 16000, 1000)).size > 4 * count_grid(EDGES, 0.02).size - 4 * EDGES.size
+    with pytest.raises(ValueError, match="bandwidth"):
+        bandwidth_at(0.0, 1000)

@@ -18,7 +18,8 @@ FINITE = """study: finite_size
 mu: [0.3]
 pressures: [1.0e-3]
 finite_size: {n_discs: [24, 32], pooled_discs: 48, low_pressure: 1.0e-4, low_pressure_max_n: 24}
-dos: {method: auto, zero_tol: 1.0e-9, bins: {w_min: 0.0, w_max: 3.0, n: 30}, omega_star_bandwidth: 0.1, bootstrap: 20}
+dos: {method: auto, zero_tol: 1.0e-9, bins: {w_min: 0.0, w_max: 3.0, n: 30}, omega_star_bandwidth: 0.1,
+      bandwidth_ref_n: 24, bootstrap: 20}
 """
 APPROACH = """study: approach
 n_discs: 24
@@ -50,6 +51,7 @@ def test_finite_size_study(workdir):
         ds = xr.open_dataset(fs / f"N{n}" / "dataset.nc")
         assert ds.sizes["seed"] == seeds and ds.sizes["p"] == n_p  # the low pressure only at N = 24
         assert np.all(np.isfinite(ds["dz"].values))
+        assert ds.attrs["omega_star_bandwidth"] == pytest.approx(0.1 * min(1, np.sqrt(24 / n)))  # h ~ 1/L above 24
     assert (fs / "figures" / "fig5.png").stat().st_size > 1000
     assert not (workdir / "results" / "dataset.nc").exists()  # the paper study is not touched
 
@@ -62,5 +64,6 @@ def test_approach_study(workdir):
     assert np.isfinite(float(ds["alpha"].values[0]))
     lo, hi = float(ds["alpha_low"].values[0]), float(ds["alpha_high"].values[0])
     assert lo <= float(ds["alpha"].values[0]) <= hi
+    assert {"dz0", "offset_amplitude", "offset_alpha"} <= set(ds.data_vars)  # the dashed curve's fit
     assert (workdir / "results" / "approach" / "figures" / "fig_approach.png").stat().st_size > 1000
     assert not (workdir / "results" / "dataset.nc").exists()

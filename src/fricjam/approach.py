@@ -106,9 +106,10 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
     alpha = np.full(len(mus), np.nan)
     amp, lo, hi = alpha.copy(), alpha.copy(), alpha.copy()
     dz0, dz0_lo, dz0_hi = alpha.copy(), alpha.copy(), alpha.copy()
+    amp2, alpha2 = alpha.copy(), alpha.copy()
     for i in range(len(mus)):
         alpha[i], amp[i] = power_fit(ps, mean[i], se[i])
-        dz0[i] = offset_fit(ps, mean[i], se[i])[0]
+        dz0[i], amp2[i], alpha2[i] = offset_fit(ps, mean[i], se[i])
         boots, boots0 = [], []
         for _ in range(n_boot if np.isfinite(alpha[i]) else 0):
             m, e, _ = _means(_resample(per["dz"][i], rng))
@@ -139,6 +140,8 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
         "dz0": var(("mu",), dz0, "1", "offset of the fit dz = dz0 + A p^alpha (dz as p -> 0)"),
         "dz0_low": var(("mu",), dz0_lo, "1", "dz0 2.5 % bootstrap bound (seeds resampled)"),
         "dz0_high": var(("mu",), dz0_hi, "1", "dz0 97.5 % bootstrap bound (seeds resampled)"),
+        "offset_amplitude": var(("mu",), amp2, "1", "A' of dz = dz0 + A' p^alpha'"),
+        "offset_alpha": var(("mu",), alpha2, "1", "alpha' of dz = dz0 + A' p^alpha'"),
     }
     coords = dict(mu=("mu", mus, dict(units="1", long_name="friction coefficient")),
                   p=("p", ps, dict(units="1", long_name="target pressure")),

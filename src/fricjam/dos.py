@@ -17,6 +17,10 @@ quantities of the paper:
   D_s(w) / D_s(1) >= 0.2 (linear interpolation on a grid of spacing 0.001).
   :func:`smoothed_dos` / :func:`omega_star` are the same estimator on exact frequencies, the
   reference the count version is tested against.
+* :func:`bandwidth_at`: the bandwidth at N discs. Fixed by default; with a reference size
+  N_ref it shrinks as the box's inverse length above N_ref, h(N) = h sqrt(N_ref / N), so
+  that a bigger box resolves a smaller w* (the smoothing, not the lowest mode, is what limits
+  the resolution from N = 1000 on).
 * :func:`omega_star_with_errors`: w* with a bootstrap over seeds (95 % percentile interval)
   and w* at h/2 and 2h.
 * :func:`linear_fit`: w* = a dz + b by least squares, R^2, bootstrap 95 % intervals.
@@ -87,6 +91,20 @@ def omega_star(w, h: float, w_max: float = 3.0, n_grid: int = 3001) -> float:
     exact frequencies w (the reference estimator; the study uses :func:`omega_star_counts`)."""
     grid = _grid(w_max, n_grid)
     return crossing(grid, smoothed_dos(w, grid, h))
+
+
+def bandwidth_at(h: float, n: int, n_ref: int | None = None) -> float:
+    """The w* bandwidth at n discs: h, or h sqrt(n_ref / n) above n_ref (h ~ 1 / L, L ~ n^(1/2)
+    in 2D), spelled to 12 significant digits so that paths, grids and attributes agree.
+
+    The number of modes within one bandwidth of a given w still grows as n^(1/2), so the
+    smoothed D_s does not get noisier where the box gets bigger.
+    """
+    if not h > 0:
+        raise ValueError(f"bandwidth h = {h!r} must be > 0")
+    if n_ref is None or n <= n_ref:
+        return float(h)
+    return float(f"{h * np.sqrt(n_ref / n):.12g}")
 
 
 def count_grid(edges, h: float) -> np.ndarray:

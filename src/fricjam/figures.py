@@ -348,9 +348,10 @@ def fig5(datasets, outs):
 
     from fricjam.dos import linear_fit
 
-    rows = []
+    rows, h = [], {}
     for ds in datasets:
         n = int(json.loads(ds.attrs["config"])["N"])
+        h[n] = float(ds.attrs["omega_star_bandwidth"])
         t = list(ds["treatment"].values).index("slip")
         for i, mu in enumerate(ds["mu"].values):
             for j, p in enumerate(ds["p"].values):
@@ -384,8 +385,9 @@ def fig5(datasets, outs):
     ax.xaxis.set_minor_locator(plt.NullLocator())
     ax.set_xlabel("$N$")
     ax.set_ylabel(r"$\tilde\omega^*$ (slip)")
-    ax.set_title("(a) $\\tilde\\omega^*$ against N; dashed: resolution max(h, lowest mode); open: upper limits",
-                 fontsize=6, loc="left")
+    hs = ", ".join(f"{h[n]:.3g}" for n in sorted(h))
+    ax.set_title("(a) $\\tilde\\omega^*$ against N; dashed: resolution max(h, lowest mode); open: upper "
+                 f"limits\nbandwidth h = {hs} at N = {', '.join(map(str, sorted(h)))}", fontsize=6, loc="left")
     ax.legend(fontsize=5, ncol=2)
     res = [r for r in rows if r["flag"] == 1]
     unres = [r for r in rows if r["flag"] == 0]
@@ -417,8 +419,6 @@ def fig5(datasets, outs):
 def fig_approach(ds, outs):
     """Mean dz with its standard error against p for each mu, the fit dz = A p^alpha (solid)
     and, where it exists, dz = dz0 + A' p^alpha' (dashed) with dz0's interval."""
-    from fricjam.approach import offset_fit
-
     fig, ax = plt.subplots(figsize=(4.6, 3.8))
     p = ds["p"].values
     pp = np.geomspace(p.min(), p.max(), 40)
@@ -434,7 +434,7 @@ def fig_approach(ds, outs):
         if np.isfinite(a):
             ax.plot(pp, amp * pp**a, "-", color=col, lw=0.8)
         if np.isfinite(d0):
-            _, a2, al2 = offset_fit(p, m, e)
+            a2, al2 = float(ds["offset_amplitude"].values[i]), float(ds["offset_alpha"].values[i])
             ax.plot(pp, d0 + a2 * pp**al2, "--", color=col, lw=0.8)
     ax.set_xscale("log")
     ax.set_yscale("log")

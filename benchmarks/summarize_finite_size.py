@@ -1,0 +1,124 @@
+"""The finite-size study's tables (RESULTS.md section 12), generated from its files alone.
+
+Reads results/finite_size/N*/dataset.nc (written by `snakemake -j2 --configfile
+configs/finite_size.yaml`), and prints Markdown:
+
+1. packings: steps and wall time per (N, p) with convergence (medians per mu);
+2. per (mu, p): mean dz ± SE and slip w* with its 95 % bootstrap interval, or "< x" when
+   unresolved (x = the resolution limit max(h, median lowest mode)), at every N;
+3. z and n_m per N (the preparation decides n_m);
+4. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws it.
+
+    python benchmarks/summarize_finite_size.py [results]
+"""
+import glob
+import json
+import os
+import sys
+
+import numpy as np
+import xarray as xr
+
+
+def datasets(results):
+    out = {}
+    for f in glob.glob(os.path.join(results, "finite_size", "N*", "dataset.nc")):
+        ds = xr.open_dataset(f)
+        out[int(json.loads(ds.attrs["config"])["N"])] = ds
+    return dict(sorted(out.items()))
+
+
+def packing_table(dss):
+    """Steps and wall time of the study's packings (the dataset's per-packing records)."""
+    print("| N | p | packings | median steps (per mu) | median wall s | max wall s | converged |")
+    print("|---|---|---|---|---|---|---|")
+    for n, ds in dss.items():
+        for j in np.argsort(-ds["p"].values):
+            st, wt, cv = (ds[k].values[:, j, :] for k in ("steps", "wall_time_s", "converged"))
+            have = np.isfinite(wt)
+            steps = ", ".join(f"{np.nanmedian(st[i]) / 1e3:.0f} k" for i in range(st.shape[0]))
+            print(f"| {n} | {float(ds['p'].values[j]):.3g} | {int(have.sum())} | {steps} | "
+                  f"{np.nanmedian(wt):.1f} | {np.nanmax(wt):.0f} | {int(np.nansum(cv))}/{int(have.sum())} |")
+
+
+def cell(ds, i, j):
+    t = list(ds["treatment"].values).index("slip")
+    dz, sd, nc = (float(ds[k].values[i, j]) for k in ("dz_mean", "dz_std", "n_converged"))
+    if not np.isfinite(dz):
+        return "-"
+    s = f"{dz:.3f} ± {sd / np.sqrt(max(nc, 1)):.3f}, "
+    flag = int(ds["omega_star_resolved"].values[t, i, j])
+    if flag == 1:
+        w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
+        return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
+    return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
+
+
+def point_table(dss):
+    ns = list(dss)
+    mus = sorted({float(m) for ds in dss.values() for m in ds["mu"].values})
+    ps = sorted({float(p) for ds in dss.values() for p in ds["p"].values}, reverse=True)
+    print("| mu | p | " + " | ".join(f"N = {n} (h = {dss[n].attrs['omega_star_bandwidth']:.3g})" for n in ns) + " |")
+    print("|---|---|" + "---|" * len(ns))
+    for mu in mus:
+        for p in ps:
+            cells = []
+            for n in ns:
+                ds = dss[n]
+                i = [k for k, m in enumerate(ds["mu"].values) if np.isclose(m, mu)]
+                j = [k for k, q in enumerate(ds["p"].values) if np.isclose(q, p)]
+                cells.append(cell(ds, i[0], j[0]) if i and j else "-")
+            print(f"| {mu:g} | {p:.3g} | " + " | ".join(cells) + " |")
+
+
+def zn_table(dss):
+    ns = list(dss)
+    print("| mu | p | " + " | ".join(f"z, n_m at N = {n}" for n in ns) + " |")
+    print("|---|---|" + "---|" * len(ns))
+    ds0 = dss[ns[0]]
+    for i, mu in enumerate(ds0["mu"].values):
+        for p in sorted(ds0["p"].values, reverse=True):
+            cells = []
+            for n in ns:
+                ds = dss[n]
+                j = [k for k, q in enumerate(ds["p"].values) if np.isclose(q, p)]
+                cells.append("-" if not j else f"{float(ds['z_mean'].values[i, j[0]]):.3f}, "
+                             f"{float(ds['n_m_mean'].values[i, j[0]]):.3f}")
+            print(f"| {mu:g} | {p:.3g} | " + " | ".join(cells) + " |")
+
+
+def fits(dss):
+    from fricjam.dos import linear_fit
+
+    pts = []
+    for n, ds in dss.items():
+        t = list(ds["treatment"].values).index("slip")
+        for i in range(ds.sizes["mu"]):
+            for j in range(ds.sizes["p"]):
+                if int(ds["omega_star_resolved"].values[t, i, j]) == 1:
+                    pts.append((n, float(ds["dz_mean"].values[i, j]), float(ds["omega_star"].values[t, i, j])))
+    for label, sel in (("all N", pts), ("N >= 1000", [q for q in pts if q[0] >= 1000])):
+        f = linear_fit([q[1] for q in sel], [q[2] for q in sel])
+        dz = [q[1] for q in sel]
+        print(f"- fit over {label}: {f['n_points']} resolved points (dz {min(dz, default=np.nan):.3f}-"
+              f"{max(dz, default=np.nan):.3f}): a = {f['slope']:.3f} [{f['slope_low']:.3f}, {f['slope_high']:.3f}], "
+              f"b = {f['intercept']:.4f} [{f['intercept_low']:.4f}, {f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
+    print(f"- resolved points with dz <= 0.1: {sum(1 for q in pts if q[1] <= 0.1)}; "
+          f"with dz <= 0.2: {sum(1 for q in pts if q[1] <= 0.2)}")
+
+
+def main(results="results"):
+    dss = datasets(results)
+    if not dss:
+        sys.exit(f"no {results}/finite_size/N*/dataset.nc: run snakemake -j2 --configfile configs/finite_size.yaml")
+    packing_table(dss)
+    print()
+    point_table(dss)
+    print()
+    zn_table(dss)
+    print()
+    fits(dss)
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
