@@ -7,7 +7,8 @@ configs/finite_size.yaml`), and prints Markdown:
 2. per (mu, p): mean dz ± SE and slip w* with its 95 % bootstrap interval, or "< x" when
    unresolved (x = the resolution limit max(h, median lowest mode)), at every N;
 3. z and n_m per N (the preparation decides n_m);
-4. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws it.
+4. w* at h/2, h and 2h at every point (the smoothing's bias);
+5. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws it.
 
     python benchmarks/summarize_finite_size.py [results]
 """
@@ -87,6 +88,20 @@ def zn_table(dss):
             print(f"| {mu:g} | {p:.3g} | " + " | ".join(cells) + " |")
 
 
+def bandwidth_table(dss):
+    """w* at h/2, h, 2h per point: the smoothing moves w* by up to 0.84 h (a step onset)."""
+    print("| N | mu | p | h | w*(h/2) | w*(h) | w*(2h) | resolved |")
+    print("|---|---|---|---|---|---|---|---|")
+    for n, ds in dss.items():
+        t = list(ds["treatment"].values).index("slip")
+        h = float(ds.attrs["omega_star_bandwidth"])
+        for i, mu in enumerate(ds["mu"].values):
+            for j in np.argsort(-ds["p"].values):
+                v = [float(ds[k].values[t, i, j]) for k in ("omega_star_h_half", "omega_star_raw", "omega_star_h_double")]
+                print(f"| {n} | {mu:g} | {float(ds['p'].values[j]):.3g} | {h:.3g} | " + " | ".join(f"{x:.4f}" for x in v)
+                      + f" | {'yes' if int(ds['omega_star_resolved'].values[t, i, j]) == 1 else 'no'} |")
+
+
 def fits(dss):
     from fricjam.dos import linear_fit
 
@@ -116,6 +131,8 @@ def main(results="results"):
     point_table(dss)
     print()
     zn_table(dss)
+    print()
+    bandwidth_table(dss)
     print()
     fits(dss)
 

@@ -365,7 +365,7 @@ def fig5(datasets, outs):
                                  res=float(ds["omega_star_resolution"].values[t, i, j]),
                                  dz=float(ds["dz_mean"].values[i, j]),
                                  dz_se=float(ds["dz_std"].values[i, j] / np.sqrt(max(ds["n_converged"].values[i, j], 1)))))
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8), gridspec_kw=dict(wspace=0.28))
     keys = sorted({(r["mu"], r["p"]) for r in rows})
     for k, (mu, p) in enumerate(keys):
         rr = sorted([r for r in rows if (r["mu"], r["p"]) == (mu, p)], key=lambda r: r["N"])
@@ -388,7 +388,7 @@ def fig5(datasets, outs):
     hs = ", ".join(f"{h[n]:.3g}" for n in sorted(h))
     ax.set_title("(a) $\\tilde\\omega^*$ against N; dashed: resolution max(h, lowest mode); open: upper "
                  f"limits\nbandwidth h = {hs} at N = {', '.join(map(str, sorted(h)))}", fontsize=6, loc="left")
-    ax.legend(fontsize=5, ncol=2)
+    ax.legend(fontsize=5, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     res = [r for r in rows if r["flag"] == 1]
     unres = [r for r in rows if r["flag"] == 0]
     ns = sorted({r["N"] for r in rows})
