@@ -87,6 +87,31 @@ def test_cannot_jam_within_max_steps_is_flagged(tmp_path):
     assert xr.open_dataset(tmp_path / "cl.nc").attrs["packing_converged"] == 0
 
 
+def test_blow_up_is_caught_early():
+    """The one explosion of the default protocol seen in 1500 packings: N = 16000, mu = 1000,
+    p = 1e-5, seed 0 at c_dt = 0.5. Between steps 3200 and 3400 the largest overlap grows from
+    0.005 to 1.1 diameters and the pressure from 0.43 to 2400 p_target; the barostat then held
+    a hot gas at p_target for 57 minutes (never converging, 20 M steps allowed). The packer must
+    stop it as a blow-up at once (10 s here). If a protocol change makes this seed stable, find
+    the new hard case rather than delete the test: the check must still stop the run."""
+    pk = prepare(16000, 0, ContactParams(mu=1000.0), 1e-5, ProtocolParams(max_steps=20000), progress=None)
+    a = pk.attrs
+    assert a["converged"] == 0 and a["stop_reason"].startswith("blow-up"), a["stop_reason"]
+    assert a["steps"] <= 4000 and a["p_max_over_target"] > 10
+
+
+def test_blow_up_check_stops_and_flags(monkeypatch):
+    """The check itself on a small run (threshold lowered below where any run passes): the run
+    stops at the first check above it, unconverged, with the reason; a normal run never
+    approaches the real threshold (p_max <= 1.5 p_t, test_pack.test_barostat_is_gentle)."""
+    import fricjam.pack
+
+    monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.05)
+    pk = prepare(24, 1, ContactParams(mu=0.3), 1e-4, ProtocolParams(), progress=None)
+    assert pk.attrs["converged"] == 0 and "blow-up" in pk.attrs["stop_reason"]
+    assert pk.attrs["p_max_over_target"] > 0.05 and pk.attrs["steps"] < 20000
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_degenerate_and_zero_modes_every_method(packings, method):
     """The frictionless matrix of a packing: N' exactly zero rotation modes, negative modes

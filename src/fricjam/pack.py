@@ -22,6 +22,8 @@ Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks
    measured against the default in benchmarks/RESULTS.md).
    (A weaker drag for the final relaxation was measured and dropped: it unloads contacts
    from the Coulomb cap, n_m 0.92 -> 0.39 at mu = 0.001, for 15-20 % fewer steps.)
+A run stops unconverged, with its reason in ``stop_reason``, at max_steps, on a non-finite
+force, or when the pressure exceeds P_BLOWUP p_t (a numerical blow-up, seen at N = 16000).
 The residual is evaluated from the stored configuration alone (zero velocities, no history
 step), so the file passes the same test when re-read.
 
@@ -46,6 +48,11 @@ from fricjam.neighbors import build_pairs
 from fricjam.params import R_MAX, R_MIN, ContactParams, ProtocolParams, contact_time, delta_scale
 
 FIRE_DT_MAX = 0.75  # FIRE's largest adaptive time step [tau_c]
+# Stop as a blow-up when the pressure ever exceeds this multiple of the target: the barostat
+# approaches p_t from below (p_max / p_t <= 1.003 in all 1487 damped packings of N = 256 ...
+# 16000 run so far), and at c_dt = 0.5 the Verlet step is unstable for contacts stiffer than
+# those at about 5 p_t (k_n ~ p^(1/3)); a run that crossed it was a numerical explosion.
+P_BLOWUP = 10.0
 PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial, static, no kinetic part)"
 
 
@@ -218,6 +225,10 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
     while st.steps < protocol.max_steps:
         if not st.advance(min(protocol.check_every, protocol.max_steps - st.steps)):
             reason = "non-finite force (unstable time step?)"
+            break
+        if st.p_max > P_BLOWUP * p:
+            reason = (f"blow-up: the pressure reached {st.p_max / p:.3g} p_target by step {st.steps}; "
+                      "the time step is unstable here, rerun with a smaller protocol c_dt")
             break
         if st.L < 2.0 * (2.0 * R_MAX):
             reason = "box smaller than twice the contact range: minimum image invalid, use larger N"
