@@ -8,7 +8,9 @@ configs/finite_size.yaml`), and prints Markdown:
    unresolved (x = the resolution limit max(h, median lowest mode)), at every N;
 3. z and n_m per N (the preparation decides n_m);
 4. w* at h/2, h and 2h at every point (the smoothing's bias);
-5. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws it.
+5. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws
+   it, and over single packings at N >= 4000 (each its own w*; the modes files of the study's
+   (mu, p) at that N, wherever they were made).
 
     python benchmarks/summarize_finite_size.py [results]
 """
@@ -122,6 +124,28 @@ def fits(dss):
           f"with dz <= 0.2: {sum(1 for q in pts if q[1] <= 0.2)}")
 
 
+def per_packing_fit(results, ns):
+    """w* of each converged packing (its own C(w), the study's h at its N) against its dz."""
+    import netCDF4
+
+    from fricjam.dos import linear_fit, omega_star_counts
+
+    for n in ns:
+        x, y = [], []
+        for f in sorted(glob.glob(os.path.join(results, "modes", "slip", f"N{n}", "*", "*", "*.nc"))):
+            with netCDF4.Dataset(f) as d:
+                if not int(d.getncattr("packing_converged")):
+                    continue
+                w = omega_star_counts(d["w_grid"][:], d["count_below"][:], float(d.getncattr("bandwidth")))
+            with netCDF4.Dataset(f.replace(os.path.join("modes", "slip"), "classes")) as c:
+                x.append(float(c.getncattr("dz")))
+            y.append(w)
+        f = linear_fit(x, y)
+        print(f"- single packings at N = {n}: {f['n_points']} packings, a = {f['slope']:.3f} "
+              f"[{f['slope_low']:.3f}, {f['slope_high']:.3f}], b = {f['intercept']:.4f} "
+              f"[{f['intercept_low']:.4f}, {f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
+
+
 def main(results="results"):
     dss = datasets(results)
     if not dss:
@@ -135,6 +159,7 @@ def main(results="results"):
     bandwidth_table(dss)
     print()
     fits(dss)
+    per_packing_fit(results, [n for n in dss if n >= 4000])
 
 
 if __name__ == "__main__":
