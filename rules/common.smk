@@ -7,6 +7,8 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
+
 from fricjam.dos import bandwidth_at, count_grid
 
 SRC = Path(workflow.basedir) / "src" / "fricjam"
@@ -110,7 +112,7 @@ def dos_runtime(wildcards):
         s = 3.0 * (n / 1000.0) ** 3
     else:
         b = config["dos"]["bins"]
-        edges = [b["w_min"] + (b["w_max"] - b["w_min"]) * k / b["n"] for k in range(b["n"] + 1)]
+        edges = np.linspace(b["w_min"], b["w_max"], b["n"] + 1)  # as fricjam dos --bins makes them
         s = 40.0 * (n / 16000.0) ** 1.3 * len(count_grid(edges, bandwidth(n))) / 160.0
     return int(4 * s / 60) + 2
 

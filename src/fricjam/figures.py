@@ -380,8 +380,8 @@ def fig5(datasets, outs):
                 ax.plot(r["N"], r["res"], "v", mfc="none", color=col, ms=4)
         ax.plot([], [], mk + "-", color=col, label=f"$\\mu={mu:g}$, $p={p:.3g}$")
     ax.set_xscale("log")
-    ns_all = sorted({r["N"] for r in rows})
-    ax.set_xticks(ns_all, [str(v) for v in ns_all])
+    ns = sorted({r["N"] for r in rows})
+    ax.set_xticks(ns, [str(v) for v in ns])
     ax.xaxis.set_minor_locator(plt.NullLocator())
     ax.set_xlabel("$N$")
     ax.set_ylabel(r"$\tilde\omega^*$ (slip)")
@@ -391,7 +391,6 @@ def fig5(datasets, outs):
     ax.legend(fontsize=5, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     res = [r for r in rows if r["flag"] == 1]
     unres = [r for r in rows if r["flag"] == 0]
-    ns = sorted({r["N"] for r in rows})
     for r in res:
         bx.errorbar(r["dz"], r["w"], xerr=r["dz_se"], yerr=[[max(r["w"] - r["lo"], 0)], [max(r["hi"] - r["w"], 0)]],
                     fmt=MARKERS[ns.index(r["N"]) % len(MARKERS)], color=f"C{ns.index(r['N'])}", ms=4, capsize=2)
