@@ -103,6 +103,12 @@ def _wait_for_empty_queue(timeout=120):
     raise AssertionError("cancelled SLURM jobs are still in the queue after %d s" % timeout)
 
 
+def _queued_jobs():
+    """The ids of the jobs in the SLURM queue (pending or running); [] if squeue fails."""
+    q = subprocess.run(["squeue", "-h", "-u", "root", "-o", "%i"], capture_output=True, text=True)
+    return q.stdout.split() if q.returncode == 0 else []
+
+
 def _recorded_finished(d: Path, outputs):
     """The outputs that Snakemake recorded as finished: a metadata record and no incomplete
     marker (a job that completed on the cluster after Snakemake was killed has neither)."""
@@ -112,21 +118,32 @@ def _recorded_finished(d: Path, outputs):
 
 
 def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
-    """Kill Snakemake and cancel its jobs once some packings exist; the rerun completes, and
-    every output that Snakemake had recorded as finished is left untouched."""
+    """Kill Snakemake and cancel its jobs once some packings are recorded as finished and
+    jobs are still in the queue; the rerun completes, and every output that Snakemake had
+    recorded as finished is left untouched.
+
+    The moment is chosen by state, not by time: on an idle machine all 8 tiny packings can
+    finish before Snakemake's first status check, so "fewer than 8 packings exist" is not a
+    condition one can wait for; "2 recorded and at least one job queued or running" is (the
+    per-point group jobs follow the packings)."""
     d = workdir(tmp_path, "resume")
     proc = subprocess.Popen(SNAKEMAKE + SLURM, cwd=d, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True, env=ENV)
     packs = d / "results" / "packings"
-    deadline = time.time() + 300
-    while time.time() < deadline and len(_recorded_finished(d, packs.rglob("seed*.nc"))) < 2:
+    deadline, live = time.time() + 300, []
+    while time.time() < deadline and proc.poll() is None:
+        if len(_recorded_finished(d, packs.rglob("seed*.nc"))) >= 2:
+            live = _queued_jobs()
+            if live:
+                break
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGKILL)  # first Snakemake (it would delete a failed job's output)
     proc.wait()
     subprocess.run(["scancel", "--user", "root"], check=False)  # then its jobs on the cluster
     _wait_for_empty_queue()  # a cancelled job removes the output it had not reported yet
     before = {p: p.stat().st_mtime_ns for p in (d / "results").rglob("*.nc")}
-    assert len(list(packs.rglob("seed*.nc"))) < 8, "the cancel should land mid-study"
+    assert live, "the cancel should land mid-study: no job was queued when Snakemake was killed"
+    assert not (d / "results" / "dataset.nc").exists(), "the study had finished before the cancel"
     finished = _recorded_finished(d, before)
     assert len(finished) >= 2, "the packings recorded as finished before the cancel are gone"
     run(d, ["--unlock"] + TINY)
@@ -134,5 +151,5 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     for p in finished:
         assert p.stat().st_mtime_ns == before[p], f"{p} had finished but was redone"
     assert (d / "results" / "dataset.nc").exists()
-    assert len(slurm_job_ids(r.stdout + r.stderr)) < 25
+    assert 0 < len(slurm_job_ids(r.stdout + r.stderr)) < 25
     assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"
