@@ -47,6 +47,7 @@ def run_one(n, mu, p, seed, overrides, variant=None):
     head = {} if variant is None else dict(variant=variant)
     return dict(**head, n=n, mu=mu, p=p, seed=seed, converged=a["converged"], steps=a["steps"],
                 wall_time_s=a["wall_time_s"], p_max_over_target=a["p_max_over_target"],
+                dt_halvings=a["dt_halvings"],
                 z=c["z"], n_m=c["n_m"], dz=c["dz"],
                 n_nonrattlers=c["n_nonrattlers"],
                 n_m_eps={str(k): v for k, v in c["n_m_eps"].items()})

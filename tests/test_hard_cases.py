@@ -87,29 +87,52 @@ def test_cannot_jam_within_max_steps_is_flagged(tmp_path):
     assert xr.open_dataset(tmp_path / "cl.nc").attrs["packing_converged"] == 0
 
 
-def test_blow_up_is_caught_early():
+def test_blow_up_is_caught_and_restarted_at_half_the_time_step():
     """The one explosion of the default protocol seen in 1500 packings: N = 16000, mu = 1000,
     p = 1e-5, seed 0 at c_dt = 0.5. Between steps 3200 and 3400 the largest overlap grows from
     0.005 to 1.1 diameters and the pressure from 0.43 to 2400 p_target; the barostat then held
     a hot gas at p_target for 57 minutes (never converging, 20 M steps allowed). The packer must
-    stop it as a blow-up at once (10 s here). If a protocol change makes this seed stable, find
-    the new hard case rather than delete the test: the check must still stop the run."""
-    pk = prepare(16000, 0, ContactParams(mu=1000.0), 1e-5, ProtocolParams(max_steps=20000), progress=None)
+    stop it as a blow-up at once and restart it from the seed at c_dt = 0.25, where the same
+    seed is stable (about 15 s here for 4000 + 8000 steps). If a protocol change makes this
+    seed stable, find the new hard case rather than delete the test."""
+    pk = prepare(16000, 0, ContactParams(mu=1000.0), 1e-5, ProtocolParams(max_steps=8000), progress=None)
     a = pk.attrs
-    assert a["converged"] == 0 and a["stop_reason"].startswith("blow-up"), a["stop_reason"]
-    assert a["steps"] <= 4000 and a["p_max_over_target"] > 10
+    assert a["dt_halvings"] == 1 and a["c_dt_used"] == 0.25 and a["c_dt"] == 0.5
+    assert a["restart_reasons"].startswith("c_dt = 0.5: blow-up"), a["restart_reasons"]
+    assert 3000 <= a["steps_discarded"] <= 4000
+    # the restarted run: stable (pressure from below, as in every other run), its own steps
+    assert a["stop_reason"] == "max_steps" and a["steps"] == a["steps_discarded"] + 8000
+    assert a["p_max_over_target"] < 1.01 and a["dt"] == 0.25 * a["tau_c"]
 
 
 def test_blow_up_check_stops_and_flags(monkeypatch):
     """The check itself on a small run (threshold lowered below where any run passes): the run
-    stops at the first check above it, unconverged, with the reason; a normal run never
-    approaches the real threshold (p_max <= 1.5 p_t, test_pack.test_barostat_is_gentle)."""
+    stops at the first check above it, is restarted once at half the time step, stops there
+    too, and ends unconverged with both reasons; a normal run never approaches the real
+    threshold (p_max <= 1.5 p_t, test_pack.test_barostat_is_gentle)."""
     import fricjam.pack
 
     monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.05)
     pk = prepare(24, 1, ContactParams(mu=0.3), 1e-4, ProtocolParams(), progress=None)
-    assert pk.attrs["converged"] == 0 and "blow-up" in pk.attrs["stop_reason"]
-    assert pk.attrs["p_max_over_target"] > 0.05 and pk.attrs["steps"] < 20000
+    a = pk.attrs
+    assert a["converged"] == 0 and "blow-up" in a["stop_reason"]
+    assert a["dt_halvings"] == 1 and a["c_dt_used"] == 0.5 * a["c_dt"]
+    assert "blow-up" in a["restart_reasons"] and 0 < a["steps_discarded"] < a["steps"] < 40000
+    assert a["p_max_over_target"] > 0.05
+
+
+@pytest.mark.parametrize("setting", [dict(max_halvings=0), dict(integrator="fire")])
+def test_no_restart_when_not_allowed(monkeypatch, setting):
+    """No restart when MAX_DT_HALVINGS is 0, nor for FIRE (its dt adapts up to FIRE_DT_MAX
+    whatever c_dt is): the first blow-up ends the run, as before restarts existed."""
+    import fricjam.pack
+
+    monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.05)
+    monkeypatch.setattr(fricjam.pack, "MAX_DT_HALVINGS", setting.get("max_halvings", 1))
+    proto = ProtocolParams(integrator=setting.get("integrator", "damped"))
+    a = prepare(24, 1, ContactParams(mu=0.3), 1e-4, proto, progress=None).attrs
+    assert a["converged"] == 0 and a["stop_reason"].startswith("blow-up")
+    assert a["dt_halvings"] == 0 and a["steps_discarded"] == 0 and a["restart_reasons"] == "none"
 
 
 @pytest.mark.parametrize("method", METHODS)

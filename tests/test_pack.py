@@ -96,8 +96,10 @@ def test_cli_pack_writes_contract_file(tmp_path):
               "steps", "wall_time_s", "max_force_residual", "max_torque_residual",
               "kinetic_energy", "gamma_g", "gamma_n", "gamma_t", "barostat_rate", "c_dt",
               "tol_p", "tol_f", "tol_k", "max_steps", "phi_init", "poisson",
-              "pressure_convention", "fricjam_version"):
+              "pressure_convention", "fricjam_version", "c_dt_used", "dt_halvings",
+              "steps_discarded", "restart_reasons"):
         assert k in ds.attrs, k
+    assert ds.attrs["dt_halvings"] == 0 and ds.attrs["c_dt_used"] == ds.attrs["c_dt"]
     assert set(ds.sizes) == {"particle", "contact"}
     assert [f for f in os.listdir(out.parent) if f.startswith(".tmp")] == []
 

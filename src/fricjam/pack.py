@@ -24,6 +24,12 @@ Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks
    from the Coulomb cap, n_m 0.92 -> 0.39 at mu = 0.001, for 15-20 % fewer steps.)
 A run stops unconverged, with its reason in ``stop_reason``, at max_steps, on a non-finite
 force, or when the pressure exceeds P_BLOWUP p_t (a numerical blow-up, seen at N = 16000).
+A damped run that blows up (or meets a non-finite force) is restarted from the same seed
+with c_dt halved, at most MAX_DT_HALVINGS times: dt = 0.25 tau_c was shown faithful to
+0.5 tau_c (benchmarks/RESULTS.md 10.3). The restart and the discarded steps are recorded
+(``dt_halvings``, ``c_dt_used``, ``steps_discarded``, ``restart_reasons``; ``steps`` and
+``wall_time_s`` count every attempt, the cost of the packing). FIRE runs are not
+restarted: their dt adapts up to FIRE_DT_MAX whatever c_dt is.
 The residual is evaluated from the stored configuration alone (zero velocities, no history
 step), so the file passes the same test when re-read.
 
@@ -34,7 +40,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numba
 import numpy as np
@@ -53,6 +59,9 @@ FIRE_DT_MAX = 0.75  # FIRE's largest adaptive time step [tau_c]
 # 16000 run so far), and at c_dt = 0.5 the Verlet step is unstable for contacts stiffer than
 # those at about 5 p_t (k_n ~ p^(1/3)); a run that crossed it was a numerical explosion.
 P_BLOWUP = 10.0
+# Restarts at half the time step after a blow-up (damped runs only); 1: 0.5 -> 0.25 tau_c.
+MAX_DT_HALVINGS = 1
+UNSTABLE = ("blow-up", "non-finite force")  # stop reasons that a smaller time step can cure
 PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial, static, no kinetic part)"
 
 
@@ -219,16 +228,55 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
     """
     validate_request(n, seed, p)
     t0 = time.perf_counter()
-    st = Preparation(n, seed, contact, p, protocol)
-    reason, last_print = "max_steps", t0
-    s, scaled = None, None
+    run, restarts, discarded = protocol, [], 0
+    while True:
+        st = Preparation(n, seed, contact, p, run)
+        reason, s, scaled = _relax(st, t0, progress, progress_seconds, trace)
+        if not (reason.startswith(UNSTABLE) and run.integrator == "damped"
+                and len(restarts) < MAX_DT_HALVINGS):
+            break
+        restarts.append(f"c_dt = {run.c_dt:g}: {reason}")
+        discarded += st.steps
+        run = replace(run, c_dt=0.5 * run.c_dt)
+        if progress is not None:
+            print(f"{reason}\nrestart from the seed at c_dt = {run.c_dt:g}", file=progress)
+    wall = time.perf_counter() - t0
+    attrs = dict(n_particles=n, mu=contact.mu, p_target=p, p_measured=float(s["p"]), seed=seed,
+                 converged=int(reason == "converged"), stop_reason=reason,
+                 steps=st.steps + discarded, wall_time_s=wall, max_force_residual=float(scaled["f"]),
+                 max_torque_residual=float(scaled["t"]), kinetic_energy=float(scaled["k"]),
+                 residual_units="force and torque residuals in <f_n>; kinetic energy per "
+                                "non-rattler in <f_n><delta>",
+                 neighbor_rebuilds=st.rebuilds,
+                 p_max_over_target=st.p_max / p,
+                 dt=st.dt, tau_c=st.tau_c, delta_p=st.delta_p, kn0=contact.kn0,
+                 poisson=contact.poisson, kappa=contact.kappa,
+                 pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs(),
+                 c_dt_used=run.c_dt, dt_halvings=len(restarts), steps_discarded=discarded,
+                 restart_reasons="; ".join(restarts) if restarts else "none")
+    if progress is not None:
+        print(f"{reason}: N={n} mu={contact.mu:g} p={p:g} seed={seed} steps={st.steps} "
+              f"wall={wall:.1f}s p/p_t={s['p'] / p:.6f} max|F|/<f_n>={scaled['f']:.2e} "
+              f"contacts={s['ci'].size}", file=progress)
+    return Packing(x=st.x.copy(), y=st.y.copy(), radius=st.R.copy(), box_length=st.L,
+                   contact_i=s["ci"], contact_j=s["cj"], delta=s["delta"], f_n=s["f_n"],
+                   f_t=s["f_t"], attrs=attrs)
+
+
+def _relax(st: Preparation, t0: float, progress, progress_seconds: float,
+           trace: list | None) -> tuple[str, dict, dict]:
+    """Run one preparation to convergence or a stop; returns (stop reason, static state,
+    scaled residuals) of its last configuration."""
+    protocol, p = st.protocol, st.p
+    reason, last_print = "max_steps", time.perf_counter()
+    s = None
     while st.steps < protocol.max_steps:
         if not st.advance(min(protocol.check_every, protocol.max_steps - st.steps)):
             reason = "non-finite force (unstable time step?)"
             break
         if st.p_max > P_BLOWUP * p:
-            reason = (f"blow-up: the pressure reached {st.p_max / p:.3g} p_target by step {st.steps}; "
-                      "the time step is unstable here, rerun with a smaller protocol c_dt")
+            reason = (f"blow-up: the pressure reached {st.p_max / p:.3g} p_target by step "
+                      f"{st.steps}; the time step is unstable here")
             break
         if st.L < 2.0 * (2.0 * R_MAX):
             reason = "box smaller than twice the contact range: minimum image invalid, use larger N"
@@ -238,35 +286,15 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
         if trace is not None:
             trace.append(st.trace_row(s, scaled, time.perf_counter() - t0))
         if ok:
-            reason = "converged"
-            break
+            return "converged", s, scaled
         now = time.perf_counter()
         if progress is not None and now - last_print > progress_seconds:
             last_print = now
             print(f"step {st.steps:>10d}  p/p_t {s['p'] / p:10.6f}  max|F|/<f_n> {scaled['f']:9.2e}"
                   f"  KE/(<f_n><delta>) {scaled['k']:9.2e}  contacts {s['ci'].size}", file=progress)
-    if s is None or reason != "converged":
-        s = st.static_state()
-        _, scaled = st.converged(s)
-    wall = time.perf_counter() - t0
-    attrs = dict(n_particles=n, mu=contact.mu, p_target=p, p_measured=float(s["p"]), seed=seed,
-                 converged=int(reason == "converged"), stop_reason=reason, steps=st.steps,
-                 wall_time_s=wall, max_force_residual=float(scaled["f"]),
-                 max_torque_residual=float(scaled["t"]), kinetic_energy=float(scaled["k"]),
-                 residual_units="force and torque residuals in <f_n>; kinetic energy per "
-                                "non-rattler in <f_n><delta>",
-                 neighbor_rebuilds=st.rebuilds,
-                 p_max_over_target=st.p_max / p,
-                 dt=st.dt, tau_c=st.tau_c, delta_p=st.delta_p, kn0=contact.kn0,
-                 poisson=contact.poisson, kappa=contact.kappa,
-                 pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs())
-    if progress is not None:
-        print(f"{reason}: N={n} mu={contact.mu:g} p={p:g} seed={seed} steps={st.steps} "
-              f"wall={wall:.1f}s p/p_t={s['p'] / p:.6f} max|F|/<f_n>={scaled['f']:.2e} "
-              f"contacts={s['ci'].size}", file=progress)
-    return Packing(x=st.x.copy(), y=st.y.copy(), radius=st.R.copy(), box_length=st.L,
-                   contact_i=s["ci"], contact_j=s["cj"], delta=s["delta"], f_n=s["f_n"],
-                   f_t=s["f_t"], attrs=attrs)
+    s = st.static_state()
+    _, scaled = st.converged(s)
+    return reason, s, scaled
 
 
 def jammed_preparation(n: int = 1000, mu: float = 0.3, p: float = 1e-4, seed: int = 1,

@@ -44,7 +44,8 @@ def packer_rows(pairs, method: str, setting: str):
         rows.append(dict(kind="packer", method=method, setting=setting, N=int(a["n_particles"]),
                          mu=float(a["mu"]), p=float(a["p_target"]), seed=int(a["seed"]),
                          converged=int(a["converged"]), wall_time_s=float(a["wall_time_s"]),
-                         steps=int(a["steps"]), z=float(c["z"]), n_m=float(c["n_m"]),
+                         steps=int(a["steps"]), dt_halvings=int(a.get("dt_halvings", 0)),
+                         z=float(c["z"]), n_m=float(c["n_m"]),
                          dz=float(c["dz"])))
     return rows
 
@@ -69,7 +70,8 @@ def packer_summary(rows, reference: str):
                    n_seeds=len(rr), wall_time_s=float(np.median([r["wall_time_s"] for r in rr])),
                    steps=float(np.median([r["steps"] for r in rr])),
                    n_unconverged=sum(1 for r in rows if (r["method"], r["N"], r["mu"], r["p"]) == (m, n, mu, p)
-                                     and not r["converged"]))
+                                     and not r["converged"]),
+                   n_restarted=sum(1 for r in rr if r.get("dt_halvings", 0)))
         for q in QUANTITIES:
             x = [r[q] for r in rr]
             row[f"{q}_mean"], row[f"{q}_se"] = _mean_se(x)
