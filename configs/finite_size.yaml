@@ -1,7 +1,7 @@
 # The finite-size study: does w* converge with N once resolved, and does the w*(dz) line hold
 # near the isostaticity line (dz <= 0.1)? Slip spectra (by slicing above N = 1000) and the
 # classification at N = 256, 1000, 4000, 16000; seeds so that each (mu, p) pools >= 16000
-# discs (63, 16, 4, 2); p = 1.41e-6 up to N = 1000. Writes results/finite_size/ only (per-N
+# discs (63, 16, 4, 2); p = 1.41e-6 up to N = 4000. Writes results/finite_size/ only (per-N
 # datasets and fig5); the per-packing files are shared with the other studies.
 #   snakemake -j2 --configfile configs/finite_size.yaml
 study: finite_size
@@ -11,7 +11,7 @@ finite_size:
   n_discs: [256, 1000, 4000, 16000]
   pooled_discs: 16000
   low_pressure: 1.41e-6
-  low_pressure_max_n: 1000
+  low_pressure_max_n: 4000
 dos:
   method: auto
   zero_tol: 1.0e-9
