@@ -9,8 +9,9 @@ configs/finite_size.yaml`), and prints Markdown:
 3. z and n_m per N (the preparation decides n_m);
 4. w* at h/2, h and 2h at every point (the smoothing's bias);
 5. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws
-   it, and over single packings at N >= 4000 (each its own w*; the modes files of the study's
-   (mu, p) at that N, wherever they were made).
+   it, and over single packings at N >= 4000 (each its own w*, resolved ones only; the modes
+   files of the study's (mu, p) at that N, wherever they were made); each unresolved point
+   with dz <= 0.1 (an upper limit) beside the fitted line's value and 95 % band at its dz.
 
     python benchmarks/summarize_finite_size.py [results]
 """
@@ -104,6 +105,34 @@ def bandwidth_table(dss):
                       + f" | {'yes' if int(ds['omega_star_resolved'].values[t, i, j]) == 1 else 'no'} |")
 
 
+def unresolved_near_line(dss, max_dz=0.1):
+    """(N, mu, p, dz, upper limit) of the unresolved points with dz <= max_dz."""
+    out = []
+    for n, ds in dss.items():
+        t = list(ds["treatment"].values).index("slip")
+        for i in range(ds.sizes["mu"]):
+            for j in range(ds.sizes["p"]):
+                dz = float(ds["dz_mean"].values[i, j])
+                if int(ds["omega_star_resolved"].values[t, i, j]) == 0 and dz <= max_dz:
+                    out.append((n, float(ds["mu"].values[i]), float(ds["p"].values[j]), dz,
+                                float(ds["omega_star_resolution"].values[t, i, j])))
+    return out
+
+
+def limits_against_line(x, y, limits, label):
+    """Each upper limit (w* < limit at dz) beside the fitted line's value and 95 % band there:
+    a limit below the band excludes the line at that dz."""
+    from fricjam.dos import fit_band, linear_fit
+
+    f = linear_fit(x, y)
+    for n, mu, p, dz, lim in limits:
+        lo, hi = fit_band(x, y, [dz])
+        line = f["slope"] * dz + f["intercept"]
+        where = "below the band" if lim < lo[0] else "inside the band" if lim <= hi[0] else "above the band"
+        print(f"  - N = {n}, mu = {mu:g}, p = {p:.3g}, dz = {dz:.3f}: w* < {lim:.4f}; the line "
+              f"({label}) there {line:.4f} [{lo[0]:.4f}, {hi[0]:.4f}]: the limit is {where}")
+
+
 def fits(dss):
     from fricjam.dos import linear_fit
 
@@ -122,28 +151,44 @@ def fits(dss):
               f"b = {f['intercept']:.4f} [{f['intercept_low']:.4f}, {f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
     print(f"- resolved points with dz <= 0.1: {sum(1 for q in pts if q[1] <= 0.1)}; "
           f"with dz <= 0.2: {sum(1 for q in pts if q[1] <= 0.2)}")
+    limits = [q for q in unresolved_near_line(dss) if q[0] >= 1000]
+    if limits:
+        print("- unresolved points with dz <= 0.1 (N >= 1000) against the fit over all N:")
+        limits_against_line([q[1] for q in pts], [q[2] for q in pts], limits, "all N")
+    return limits
 
 
-def per_packing_fit(results, ns):
-    """w* of each converged packing (its own C(w), the study's h at its N) against its dz."""
+def per_packing_fit(results, ns, limits=()):
+    """w* of each converged packing (its own C(w), the study's h at its N) against its dz,
+    over the packings whose w* is resolved (above max(h, its lowest mode), the dataset's test
+    for one packing); the upper limits of the unresolved points of that N beside the line."""
     import netCDF4
 
+    from fricjam.dataset import resolution
     from fricjam.dos import linear_fit, omega_star_counts
 
     for n in ns:
-        x, y = [], []
+        x, y, unresolved = [], [], 0
         for f in sorted(glob.glob(os.path.join(results, "modes", "slip", f"N{n}", "*", "*", "*.nc"))):
             with netCDF4.Dataset(f) as d:
                 if not int(d.getncattr("packing_converged")):
                     continue
-                w = omega_star_counts(d["w_grid"][:], d["count_below"][:], float(d.getncattr("bandwidth")))
+                h = float(d.getncattr("bandwidth"))
+                w = omega_star_counts(d["w_grid"][:], d["count_below"][:], h)
+                low = np.asarray(d["lowest_omega2"][:], float)
+                lowest = np.sqrt(low[0]) / float(d.getncattr("p_target")) ** (1 / 6) if low.size else np.nan
+            if not w > resolution([lowest], h):
+                unresolved += 1
+                continue
             with netCDF4.Dataset(f.replace(os.path.join("modes", "slip"), "classes")) as c:
                 x.append(float(c.getncattr("dz")))
             y.append(w)
         f = linear_fit(x, y)
-        print(f"- single packings at N = {n}: {f['n_points']} packings, a = {f['slope']:.3f} "
-              f"[{f['slope_low']:.3f}, {f['slope_high']:.3f}], b = {f['intercept']:.4f} "
+        print(f"- single packings at N = {n}: {f['n_points']} resolved packings ({unresolved} "
+              f"unresolved left out), dz {min(x, default=np.nan):.3f}-{max(x, default=np.nan):.3f}: "
+              f"a = {f['slope']:.3f} [{f['slope_low']:.3f}, {f['slope_high']:.3f}], b = {f['intercept']:.4f} "
               f"[{f['intercept_low']:.4f}, {f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
+        limits_against_line(x, y, [q for q in limits if q[0] == n], f"single packings, N = {n}")
 
 
 def main(results="results"):
@@ -158,8 +203,8 @@ def main(results="results"):
     print()
     bandwidth_table(dss)
     print()
-    fits(dss)
-    per_packing_fit(results, [n for n in dss if n >= 4000])
+    limits = fits(dss)
+    per_packing_fit(results, [n for n in dss if n >= 4000], limits)
 
 
 if __name__ == "__main__":
