@@ -25,10 +25,10 @@ import numpy as np
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from summarize_finite_size import cell, datasets  # noqa: E402
+from summarize_finite_size import cell, datasets, line_at, resolved_points  # noqa: E402
 
 from fricjam.dataset import build_dataset  # noqa: E402
-from fricjam.dos import bandwidth_at, fit_band, linear_fit  # noqa: E402
+from fricjam.dos import bandwidth_at  # noqa: E402
 
 
 def fnum(x: float) -> str:
@@ -57,16 +57,6 @@ def measure(cfg, results, n, mu, p):
     return build_dataset(classes, modes, [mu], [p], seeds, edges, h, n_boot=d["bootstrap"]), h
 
 
-def study_points(results):
-    x, y = [], []
-    for ds in datasets(results).values():
-        t = list(ds["treatment"].values).index("slip")
-        ok = ds["omega_star_resolved"].values[t] == 1
-        x += list(ds["dz_mean"].values[ok])
-        y += list(ds["omega_star"].values[t][ok])
-    return x, y
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, required=True)
@@ -85,16 +75,17 @@ def main(argv=None):
     print(f"N = {a.n}, mu = {a.mu:g}, p = {a.p:.3g}, h = {h:.3g}, {int(ds['n_converged'].values[0, 0])} "
           f"packings: dz, w* = {cell(ds, 0, 0)} (raw estimate {float(ds['omega_star_raw'].values[t, 0, 0]):.4f}, "
           f"resolution {float(ds['omega_star_resolution'].values[t, 0, 0]):.4f})")
-    x, y = study_points(a.results)
-    f = linear_fit(x, y)
-    lo, hi = fit_band(x, y, [dz])
-    where = "below" if value < lo[0] else "inside" if value <= hi[0] else "above"
-    line = f["slope"] * dz + f["intercept"]
-    scatter = np.sqrt(np.sum((np.asarray(y) - f["slope"] * np.asarray(x) - f["intercept"]) ** 2) / (len(x) - 2))
+    pts = resolved_points(datasets(a.results))
+    x, y = np.array([q[1] for q in pts]), np.array([q[2] for q in pts])
+    r = line_at(x, y, dz, value)
+    f = r["fit"]
+    scatter = np.sqrt(np.sum((y - f["slope"] * x - f["intercept"]) ** 2) / (x.size - 2))
     print(f"the study's line ({f['n_points']} resolved points, a = {f['slope']:.3f}, "
-          f"b = {f['intercept']:.4f}) at dz = {dz:.3f}: {line:.4f} [{lo[0]:.4f}, {hi[0]:.4f}] (95 % band "
-          f"of the line); this point's {'w*' if resolved else 'upper limit'} is {where} the band, "
-          f"{value - line:+.4f} from the line (the study's points scatter about it by {scatter:.4f} rms)")
+          f"b = {f['intercept']:.4f}) at dz = {dz:.3f}: {r['line']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}] "
+          f"(95 % band of the line); this point's {'w*' if resolved else 'upper limit'} is {r['where']} "
+          f"the band, {value - r['line']:+.4f} from the line (the study's points scatter about it by "
+          f"{scatter:.4f} rms)")
+
 
 if __name__ == "__main__":
     main()

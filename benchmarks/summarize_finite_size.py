@@ -119,23 +119,28 @@ def unresolved_near_line(dss, max_dz=0.1):
     return out
 
 
-def limits_against_line(x, y, limits, label):
-    """Each upper limit (w* < limit at dz) beside the fitted line's value and 95 % band there:
-    a limit below the band excludes the line at that dz."""
+def line_at(x, y, dz, value):
+    """The line fitted to (x, y) at dz: its value, its 95 % bootstrap band (lo, hi), and where
+    ``value`` lies against the band ("below", "inside", "above")."""
     from fricjam.dos import fit_band, linear_fit
 
     f = linear_fit(x, y)
+    lo, hi = (float(b[0]) for b in fit_band(x, y, [dz]))
+    where = "below" if value < lo else "inside" if value <= hi else "above"
+    return dict(fit=f, line=f["slope"] * dz + f["intercept"], lo=lo, hi=hi, where=where)
+
+
+def limits_against_line(x, y, limits, label):
+    """Each upper limit (w* < limit at dz) beside the fitted line's value and 95 % band there:
+    a limit below the band excludes the line at that dz."""
     for n, mu, p, dz, lim in limits:
-        lo, hi = fit_band(x, y, [dz])
-        line = f["slope"] * dz + f["intercept"]
-        where = "below the band" if lim < lo[0] else "inside the band" if lim <= hi[0] else "above the band"
+        r = line_at(x, y, dz, lim)
         print(f"  - N = {n}, mu = {mu:g}, p = {p:.3g}, dz = {dz:.3f}: w* < {lim:.4f}; the line "
-              f"({label}) there {line:.4f} [{lo[0]:.4f}, {hi[0]:.4f}]: the limit is {where}")
+              f"({label}) there {r['line']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]: the limit is {r['where']} the band")
 
 
-def fits(dss):
-    from fricjam.dos import linear_fit
-
+def resolved_points(dss):
+    """(N, mean dz, slip w*) of every resolved (mu, p, N) point: what fig5 (b) fits."""
     pts = []
     for n, ds in dss.items():
         t = list(ds["treatment"].values).index("slip")
@@ -143,6 +148,13 @@ def fits(dss):
             for j in range(ds.sizes["p"]):
                 if int(ds["omega_star_resolved"].values[t, i, j]) == 1:
                     pts.append((n, float(ds["dz_mean"].values[i, j]), float(ds["omega_star"].values[t, i, j])))
+    return pts
+
+
+def fits(dss):
+    from fricjam.dos import linear_fit
+
+    pts = resolved_points(dss)
     for label, sel in (("all N", pts), ("N >= 1000", [q for q in pts if q[0] >= 1000])):
         f = linear_fit([q[1] for q in sel], [q[2] for q in sel])
         dz = [q[1] for q in sel]
