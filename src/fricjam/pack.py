@@ -240,10 +240,10 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
         run = replace(run, c_dt=0.5 * run.c_dt)
         if progress is not None:
             print(f"{reason}\nrestart from the seed at c_dt = {run.c_dt:g}", file=progress)
-    wall = time.perf_counter() - t0
+    wall, steps = time.perf_counter() - t0, st.steps + discarded
     attrs = dict(n_particles=n, mu=contact.mu, p_target=p, p_measured=float(s["p"]), seed=seed,
                  converged=int(reason == "converged"), stop_reason=reason,
-                 steps=st.steps + discarded, wall_time_s=wall, max_force_residual=float(scaled["f"]),
+                 steps=steps, wall_time_s=wall, max_force_residual=float(scaled["f"]),
                  max_torque_residual=float(scaled["t"]), kinetic_energy=float(scaled["k"]),
                  residual_units="force and torque residuals in <f_n>; kinetic energy per "
                                 "non-rattler in <f_n><delta>",
@@ -255,7 +255,7 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                  c_dt_used=run.c_dt, dt_halvings=len(restarts), steps_discarded=discarded,
                  restart_reasons="; ".join(restarts) if restarts else "none")
     if progress is not None:
-        print(f"{reason}: N={n} mu={contact.mu:g} p={p:g} seed={seed} steps={st.steps} "
+        print(f"{reason}: N={n} mu={contact.mu:g} p={p:g} seed={seed} steps={steps} "
               f"wall={wall:.1f}s p/p_t={s['p'] / p:.6f} max|F|/<f_n>={scaled['f']:.2e} "
               f"contacts={s['ci'].size}", file=progress)
     return Packing(x=st.x.copy(), y=st.y.copy(), radius=st.R.copy(), box_length=st.L,
@@ -269,7 +269,6 @@ def _relax(st: Preparation, t0: float, progress, progress_seconds: float,
     scaled residuals) of its last configuration."""
     protocol, p = st.protocol, st.p
     reason, last_print = "max_steps", time.perf_counter()
-    s = None
     while st.steps < protocol.max_steps:
         if not st.advance(min(protocol.check_every, protocol.max_steps - st.steps)):
             reason = "non-finite force (unstable time step?)"
