@@ -32,6 +32,8 @@ protocol:
 # --- classification (SPEC 4) ------------------------------------------------------------
 classify:
   eps_m: 1.0e-6            # fully mobilized if |f_t| / (mu f_n) >= 1 - eps_m
+  eps_f: 1.0e-5            # a contact with f_n < eps_f <f_n> is no contact: 10 x tol_f (README "Model"); 0 keeps every overlap
+  rattler_rule: degree     # rattlers: degree (< 2 contacts) or stability (< 3 constraints)
 
 # --- spectrum (SPEC 5-6) ----------------------------------------------------------------
 dos:

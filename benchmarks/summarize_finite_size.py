@@ -8,10 +8,10 @@ configs/finite_size.yaml`), and prints Markdown:
    unresolved (x = the resolution limit max(h, median lowest mode)), at every N;
 3. z and n_m per N (the preparation decides n_m);
 4. w* at h/2, h and 2h at every point (the smoothing's bias);
-5. the linear fit w* = a dz + b over the resolved points (all N, and N >= 1000), as fig5 draws
-   it, and over single packings at N >= 4000 (each its own w*, resolved ones only; the modes
-   files of the study's (mu, p) at that N, wherever they were made); each unresolved point
-   with dz <= 0.1 (an upper limit) beside the fitted line's value and 95 % band at its dz.
+5. least squares w* = a dz + b over the resolved pooled points (all N, and N >= 1000), a
+   description, with each unresolved point with dz <= 0.1 (an upper limit) beside that
+   line's value and 95 % band at its dz; then the test: the censored per-packing fit
+   (fricjam.linearity, what the datasets and fig5 report) over all N, N >= 1000 and each N.
 
     python benchmarks/summarize_finite_size.py [results]
 """
@@ -170,37 +170,24 @@ def fits(dss):
     return limits
 
 
-def per_packing_fit(results, ns, limits=()):
-    """w* of each converged packing (its own C(w), the study's h at its N) against its dz,
-    over the packings whose w* is resolved (above max(h, its lowest mode), the dataset's test
-    for one packing); the upper limits of the unresolved points of that N beside the line."""
-    import netCDF4
+def censored_fits(dss):
+    """The censored per-packing fit (fricjam.linearity, as the datasets and fig5 make it) over
+    all N, over N >= 1000 and at each N: one point per packing, upper limits kept."""
+    from fricjam.dataset import fit_points, packing_points
 
-    from fricjam.dataset import resolution
-    from fricjam.dos import linear_fit, omega_star_counts
-
-    for n in ns:
-        x, y, unresolved = [], [], 0
-        for f in sorted(glob.glob(os.path.join(results, "modes", "slip", f"N{n}", "*", "*", "*.nc"))):
-            with netCDF4.Dataset(f) as d:
-                if not int(d.getncattr("packing_converged")):
-                    continue
-                h = float(d.getncattr("bandwidth"))
-                w = omega_star_counts(d["w_grid"][:], d["count_below"][:], h)
-                low = np.asarray(d["lowest_omega2"][:], float)
-                lowest = np.sqrt(low[0]) / float(d.getncattr("p_target")) ** (1 / 6) if low.size else np.nan
-            if not w > resolution([lowest], h):
-                unresolved += 1
-                continue
-            with netCDF4.Dataset(f.replace(os.path.join("modes", "slip"), "classes")) as c:
-                x.append(float(c.getncattr("dz")))
-            y.append(w)
-        f = linear_fit(x, y)
-        print(f"- single packings at N = {n}: {f['n_points']} resolved packings ({unresolved} "
-              f"unresolved left out), dz {min(x, default=np.nan):.3f}-{max(x, default=np.nan):.3f}: "
-              f"a = {f['slope']:.3f} [{f['slope_low']:.3f}, {f['slope_high']:.3f}], b = {f['intercept']:.4f} "
-              f"[{f['intercept_low']:.4f}, {f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
-        limits_against_line(x, y, [q for q in limits if q[0] == n], f"single packings, N = {n}")
+    groups = [("all N", list(dss.values()))]
+    groups += [("N >= 1000", [ds for n, ds in dss.items() if n >= 1000])] if len(dss) > 1 else []
+    groups += [(f"N = {n}", [ds]) for n, ds in dss.items()]
+    for label, group in groups:
+        if not group:
+            continue
+        f = fit_points(packing_points(group))
+        iv = lambda k, d=3: f"{f[k]:.{d}f} [{f[k + '_low']:.{d}f}, {f[k + '_high']:.{d}f}]"  # noqa: E731
+        print(f"- censored per-packing fit, {label}: {f['n_resolved']} resolved + {f['n_upper_limits']} "
+              f"upper limits: a = {iv('slope')}, b = {iv('intercept', 4)}, p(b = 0) = "
+              f"{f['intercept_zero_pvalue']:.2g}, sigma_int = {iv('intrinsic_scatter', 4)}, chi2/dof "
+              f"(measurement errors) = {f['chi2_reduced']:.1f}, quadratic c = {iv('quadratic')}, "
+              f"mu-slope = {iv('mu_slope', 4)}, p-slope = {iv('p_slope', 4)}, R^2 = {f['r2']:.2f}")
 
 
 def main(results="results"):
@@ -215,8 +202,8 @@ def main(results="results"):
     print()
     bandwidth_table(dss)
     print()
-    limits = fits(dss)
-    per_packing_fit(results, [n for n in dss if n >= 4000], limits)
+    fits(dss)
+    censored_fits(dss)
 
 
 if __name__ == "__main__":

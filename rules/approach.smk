@@ -11,7 +11,7 @@ rule approach_table:
     benchmark:
         "benchmarks/snakemake/approach/table.tsv"
     params:
-        code=code_hash("approach"),
+        version=STAGES["approach"],
     threads: 1
     resources:
         mem_mb=1000,

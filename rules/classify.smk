@@ -10,7 +10,9 @@ rule classify:
         "benchmarks/snakemake/classify/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
-        code=code_hash("contactset", "classify", "cli/spectrum"),
+        eps_f=config["classify"].get("eps_f", 0.0),
+        rule=config["classify"].get("rattler_rule", "degree"),
+        version=STAGES["classify"],
     threads: 1
     resources:
         mem_mb=1000,  # 0.3 s and 150 MB at N = 1000; a few seconds at N = 64000
@@ -19,5 +21,6 @@ rule classify:
     conda:
         "../envs/fricjam.yaml"
     shell:
-        "python -m fricjam classify {input} --eps-m {params.eps_m} --allow-unconverged "
+        "python -m fricjam classify {input} --eps-m {params.eps_m} --eps-f {params.eps_f} "
+        "--rattler-rule {params.rule} --allow-unconverged "
         "--out {output} 2> {log}"

@@ -1,4 +1,4 @@
-# Path and wildcard helpers, the canonical spelling of floats in paths, code hashes.
+# Path and wildcard helpers, the canonical spelling of floats in paths, stage versions.
 import ast
 import functools
 import hashlib
@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from fricjam.dos import bandwidth_at, count_grid
+from fricjam.dynmat import TREATMENTS
+from fricjam.versions import STAGES  # each rule's params: what its stage computes
 
 SRC = Path(workflow.basedir) / "src" / "fricjam"
-TREATMENTS = ("slip", "elastic", "soft", "frictionless")
 
 
 def fnum(x):
@@ -45,14 +46,6 @@ wildcard_constraints:
     seed=r"\d+",
     N=r"\d+",
     treatment="|".join(TREATMENTS),
-
-
-def code_hash(*modules):
-    """Hash of the fricjam modules a step uses: a params entry, so editing them reruns it."""
-    h = hashlib.sha256()
-    for m in modules:
-        h.update((SRC / f"{m}.py").read_bytes())
-    return h.hexdigest()[:16]
 
 
 @functools.lru_cache(maxsize=None)

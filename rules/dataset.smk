@@ -11,7 +11,7 @@ rule dataset:
         "benchmarks/snakemake/dataset.tsv"
     params:
         settings=dataset_settings(),
-        code=code_hash("dataset", "dos", "classify"),
+        version=STAGES["dataset"],
     threads: 1
     resources:
         mem_mb=4000,

@@ -11,7 +11,7 @@ rule dos:
         "benchmarks/snakemake/dos/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         spectrum=spectrum_args,
-        code=code_hash("eigen", "dos", "cli/spectrum"),
+        version=STAGES["dos"],
     threads: 1
     resources:
         mem_mb=dos_mem_mb,
@@ -35,7 +35,7 @@ rule vectors:
     params:
         k=FIGC["fig4"]["vectors"],
         spectrum=spectrum_args,
-        code=code_hash("eigen", "dos", "cli/spectrum"),
+        version=STAGES["dos"],
     threads: 1
     resources:
         mem_mb=dos_mem_mb,

@@ -13,7 +13,7 @@ rule dynmat:
     params:
         eps_m=config["classify"]["eps_m"],
         soft=FIGC["soft_scale"],
-        code=code_hash("contactset", "classify", "dynmat", "cli/spectrum"),
+        version=STAGES["dynmat"],
     threads: 1
     resources:
         mem_mb=2000,  # 0.3 s at N = 1000; the COO assembly of N = 64000 needs about 1 GB

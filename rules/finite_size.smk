@@ -13,7 +13,7 @@ rule dataset_at_n:
         "benchmarks/snakemake/finite_size/N{N}/dataset.tsv"
     params:
         settings=lambda wc: fs_settings(int(wc.N)),
-        code=code_hash("dataset", "dos", "classify"),
+        version=STAGES["dataset"],
     threads: 1
     resources:
         mem_mb=4000,

@@ -8,7 +8,7 @@ rule pack:
         "benchmarks/snakemake/pack/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         protocol=protocol_args(),
-        code=code_hash("params", "contacts", "contactset", "neighbors", "integrate", "pack", "classify"),
+        version=STAGES["pack"],
     threads: 1
     priority: pack_priority
     resources:

@@ -12,7 +12,9 @@ rule se_pack:
     params:
         protocol=lambda wc: protocol_args(SE["variants"][wc.variant]),
         eps_m=config["classify"]["eps_m"],
-        code=code_hash("params", "contacts", "contactset", "neighbors", "integrate", "pack", "classify"),
+        eps_f=config["classify"].get("eps_f", 0.0),
+        rule=config["classify"].get("rattler_rule", "degree"),
+        version=(STAGES["pack"], STAGES["classify"]),
     threads: 1
     priority: pack_priority
     resources:
@@ -24,7 +26,8 @@ rule se_pack:
     shell:
         "python -m fricjam pack --n {wildcards.N} --mu {wildcards.mu} --p {wildcards.p} "
         "--seed {wildcards.seed} {params.protocol} --out {output.packing} 2> {log} && "
-        "python -m fricjam classify {output.packing} --eps-m {params.eps_m} --allow-unconverged "
+        "python -m fricjam classify {output.packing} --eps-m {params.eps_m} --eps-f {params.eps_f} "
+        "--rattler-rule {params.rule} --allow-unconverged "
         "--out {output.classes} 2>> {log}"
 
 
@@ -41,7 +44,7 @@ rule se_packer:
     params:
         settings=json.dumps(SE.get("variants", {})),
         reference=SE.get("reference", "strict"),
-        code=code_hash("speed_error"),
+        version=STAGES["speed_error"],
     threads: 1
     resources:
         mem_mb=2000,
@@ -66,7 +69,7 @@ rule se_spectrum:
     params:
         spectrum=lambda wc: f"--bins {config['dos']['bins']['w_min']},{config['dos']['bins']['w_max']},"
         f"{config['dos']['bins']['n']} --bandwidth {config['dos']['omega_star_bandwidth']}",
-        code=code_hash("speed_error", "eigen", "dos"),
+        version=(STAGES["speed_error"], STAGES["dos"]),
     threads: 1
     resources:
         mem_mb=lambda wc: 300 + (2 * 8 * (3 * int(wc.N)) ** 2 // 10**6 if wc.method == "dense" else int(wc.N) // 10),
@@ -90,7 +93,7 @@ rule se_bootstrap:
     params:
         spectrum=f"--bins {config['dos']['bins']['w_min']},{config['dos']['bins']['w_max']},"
         f"{config['dos']['bins']['n']} --bandwidth {config['dos']['omega_star_bandwidth']}",
-        code=code_hash("speed_error", "dos"),
+        version=(STAGES["speed_error"], STAGES["dos"]),
     threads: 1
     resources:
         mem_mb=2000,
@@ -110,7 +113,7 @@ rule se_lammps:
         "benchmarks/snakemake/speed_error/lammps.tsv"
     params:
         n=" ".join(str(n) for n in SE.get("lammps_n_discs", [1000, 4000, 16000])),
-        code=code_hash("lammps_peer", "contacts", "integrate"),
+        version=STAGES["lammps"],
     threads: workflow.cores  # alone on the machine: the timings are side by side, not shared
     resources:
         mem_mb=2000,
@@ -140,7 +143,7 @@ rule se_report:
         lammps=lambda wc, input: f"--lammps {input.lammps[0]}" if input.lammps else "",
         bins=f"{config['dos']['bins']['w_min']},{config['dos']['bins']['w_max']},{config['dos']['bins']['n']}",
         outdir=lambda wc, output: os.path.dirname(output.table),
-        code=code_hash("speed_error"),
+        version=STAGES["speed_error"],
     threads: 1
     resources:
         mem_mb=2000,

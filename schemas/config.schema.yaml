@@ -85,6 +85,8 @@ properties:
     additionalProperties: false
     properties:
       eps_m: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      eps_f: {type: number, minimum: 0, exclusiveMaximum: 1, description: "a contact with f_n < eps_f <f_n> (mean over every contact of the packing) is no contact; 0 keeps every overlap"}
+      rattler_rule: {enum: [degree, stability], description: "rattlers: fewer than 2 contacts (degree, SPEC 4) or fewer than 3 constraints, mobilized 1, sticking 2 (stability)"}
   dos:
     type: object
     additionalProperties: false

@@ -71,28 +71,44 @@ def test_dataset_and_figures(study):
     for f in ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4"):
         for ext in ("pdf", "png"):
             assert (study / "results" / "figures" / f"{f}.{ext}").stat().st_size > 1000
+    # the contact rule and the per-packing fit (SPEC 4, 6)
+    assert ds.attrs["eps_f"] == 1e-5 and ds.attrs["rattler_rule"] == "degree"
+    assert ds["dz_eps_f"].dims == ("mu", "p", "seed", "rattler_rule", "eps_f")
+    k0 = list(ds["eps_f"].values).index(0.0)
+    for name in ("z", "n_m", "dz"):  # the scan at eps_f = 1e-5 is the classification used
+        np.testing.assert_array_equal(ds[f"{name}_eps_f"].sel(rattler_rule="degree", eps_f=1e-5).values,
+                                      ds[name].values)
+    assert np.all(ds["n_dropped"].values >= 0) and ds["z_eps_f"].values[..., 0, k0].size == 8
+    flag = ds["omega_star_packing_resolved"].values
+    assert set(np.unique(flag)) <= {0, 1} and int(ds["fit_n_packings"]) == ok.sum()
+    assert np.all(np.isnan(ds["omega_star_packing"].values[flag == 0]))
+    assert np.all(ds["omega_star_packing_resolution"].values[ok] >= 0.1)  # the tiny bandwidth
+    for v in ("fit_slope", "fit_chi2_reduced", "fit_quadratic_low", "fit_mu_slope_high",
+              "fit_p_slope", "fit_intercept_zero_pvalue", "pooled_fit_slope"):
+        assert v in ds, v
     with open(study / "results" / "dataset.nc", "rb"):
         import netCDF4
 
         netCDF4.Dataset(study / "results" / "dataset.nc").close()
 
 
-def test_fig2a_fit_through_its_points(study, tmp_path):
+def test_fig2a_draws_the_dataset_fit(study, tmp_path):
     from fricjam import figures
-    from fricjam.dos import linear_fit
 
     ds = xr.open_dataset(study / "results" / "dataset.nc")
     d = figures.fig2a(ds, [str(tmp_path / "f.png")])
-    f = linear_fit(d["dz"], d["omega_star"])  # the drawn line is the fit of the drawn filled points
-    if d["dz"].size >= 3:
-        assert f["slope"] == pytest.approx(d["slope"]) and f["intercept"] == pytest.approx(d["intercept"])
-    else:  # fewer than 3 resolved points: no line is drawn and the fit is NaN, not invented
-        assert np.isnan(d["slope"]) and np.isnan(f["slope"])
+    if int(ds["fit_n_resolved"]) >= 3:  # the drawn line is the dataset's censored fit
+        assert d["slope"] == float(ds["fit_slope"]) and d["intercept"] == float(ds["fit_intercept"])
+    else:  # fewer than 3 resolved packings: no line is drawn and the fit is NaN, not invented
+        assert np.isnan(d["slope"]) and np.isnan(float(ds["fit_slope"]))
+    assert "no fit" in figures.verdict_text(ds) or "censored fit" in figures.verdict_text(ds)
     res = ds["omega_star_resolved"].sel(treatment="slip").values == 1
     w = ds["omega_star"].sel(treatment="slip").values
     r = ds["omega_star_resolution"].sel(treatment="slip").values
     assert np.all(w[res] > r[res]) and np.all(~(w[~res] > r[~res]))
-    assert d["dz"].size == int(res.sum()) and int(ds["fit_n_points"]) == int(res.sum())
+    assert d["dz"].size == int(res.sum()) and int(ds["pooled_fit_n_points"]) == int(res.sum())
+    pk = ds["omega_star_packing_resolved"].values
+    assert d["packing_dz"].size == int((pk == 1).sum()) and d["packing_dz_limits"].size == int((pk == 0).sum())
 
 
 def test_nothing_to_do_after_full_run(study):
@@ -110,14 +126,25 @@ def test_added_seed_runs_only_new_points(study):
     assert jobs["pack"] == 4 and jobs["classify"] == 4  # 2 mu x 2 p, one new seed
 
 
-def test_contact_law_edit_reruns_packings_figure_edit_only_that_figure(study):
+def test_reruns_follow_stage_versions_not_source_text(study):
+    """A comment in the integrator reruns nothing; a stage's version bump reruns that stage
+    and what depends on it (fricjam.versions); a figure edit only that figure."""
     src = study / "src" / "fricjam"
-    original = (src / "contacts.py").read_text()
+    original = (src / "integrate.py").read_text()
     try:
-        (src / "contacts.py").write_text(original + "\n# edited\n")
-        assert planned(study)["pack"] == 8
+        (src / "integrate.py").write_text(original + "\n# a comment: no number changes\n")
+        assert planned(study) == {}
     finally:
-        (src / "contacts.py").write_text(original)
+        (src / "integrate.py").write_text(original)
+    original = (src / "versions.py").read_text()
+    try:
+        (src / "versions.py").write_text(original.replace("PACK_VERSION = 1", "PACK_VERSION = 99"))
+        assert planned(study)["pack"] == 8
+        (src / "versions.py").write_text(original.replace("DYNMAT_VERSION = 2", "DYNMAT_VERSION = 99"))
+        jobs = planned(study)
+        assert "pack" not in jobs and "classify" not in jobs and jobs["dynmat"] == jobs["dos"] > 0
+    finally:
+        (src / "versions.py").write_text(original)
     original = (src / "figures.py").read_text()
     try:  # an edit inside fig1's function reruns fig1 and nothing else
         (src / "figures.py").write_text(original.replace('    """z against n_m for every converged',

@@ -23,6 +23,8 @@ never import numba).
 from __future__ import annotations
 
 import numba
+
+import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
 import numpy as np
 
 from fricjam.contactset import separations

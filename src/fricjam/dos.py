@@ -67,12 +67,12 @@ def smoothed_dos(w, grid, h: float):
     return conv[centre:centre + grid.size] / (w.size * h * np.sqrt(2 * np.pi))
 
 
-def crossing(grid, Ds) -> float:
-    """Smallest w on grid with Ds(w) / Ds(1) >= 0.2, linearly interpolated (NaN if none)."""
+def crossing(grid, Ds, level: float = THRESHOLD) -> float:
+    """Smallest w on grid with Ds(w) / Ds(1) >= level (0.2), linearly interpolated (NaN if none)."""
     ref = np.interp(W_REF, grid, Ds)
     if not ref > 0:
         return float("nan")
-    r = Ds / ref - THRESHOLD
+    r = Ds / ref - level
     above = np.flatnonzero(r >= 0)
     if above.size == 0:
         return float("nan")
@@ -150,10 +150,32 @@ def _eval_grid():
     return np.linspace(0.0, W_REF, 1001)
 
 
-def omega_star_counts(w_grid, counts, h: float) -> float:
-    """w* (the smallest w with D_s(w) / D_s(1) >= 0.2) from an integrated DOS on w_grid."""
+def omega_star_counts(w_grid, counts, h: float, level: float = THRESHOLD) -> float:
+    """w* (the smallest w with D_s(w) / D_s(1) >= level, 0.2) from an integrated DOS on w_grid."""
     g = _eval_grid()
-    return crossing(g, smoothed_dos_counts(w_grid, counts, h, g))
+    return crossing(g, smoothed_dos_counts(w_grid, counts, h, g), level)
+
+
+def lowest_w(lowest_omega2, p: float) -> float:
+    """w = omega / p^(1/6) of a spectrum's lowest non-trivial mode (NaN if none stored)."""
+    low = np.asarray(lowest_omega2, float)
+    return float(rescaled_frequencies(low[:1], 0.0, p)[0]) if low.size and low[0] > 0 else float("nan")
+
+
+def omega_star_counting_error(w_grid, counts, h: float, n_boot: int = 100, seed: int = 0) -> float:
+    """Standard deviation of one spectrum's w* under Poisson resampling of its mode counts in
+    each bin of w_grid: the measurement noise of a w* from a finite number of modes (NaN if
+    w* is undefined in most resamples). D_s is linear in the counts, so each resample costs
+    one matrix product."""
+    g = _eval_grid()
+    n = _bins(w_grid, counts)[2]
+    rng = np.random.default_rng(seed)
+    draws = rng.poisson(np.clip(n, 0, None), size=(n_boot, n.size)).astype(float)
+    cum = np.concatenate([np.zeros((n_boot, 1)), np.cumsum(draws, axis=1)], axis=1)
+    curves = smoothed_dos_counts(w_grid, cum, h, g)
+    ws = np.array([crossing(g, c) for c in curves])
+    ws = ws[np.isfinite(ws)]
+    return float(np.std(ws, ddof=1)) if ws.size > n_boot // 2 else float("nan")
 
 
 def omega_star_with_errors(counts_per_seed, w_grid, h: float, n_boot: int = 200,

@@ -19,7 +19,6 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
 from fricjam.contactset import separations  # noqa: E402
-from fricjam.dos import fit_band  # noqa: E402
 
 MARKERS = "osD^v<>ph*"
 
@@ -66,44 +65,75 @@ def fig1(ds, outs):
     return dict(z=pts[:, 0], n_m=pts[:, 1], line=np.array([[3, 0], [4, 1]]))
 
 
+def _fit_value(ds, key, fmt=".3f"):
+    """'v [lo, hi]' of a fit_* variable and its 95 % interval."""
+    v, lo, hi = (float(ds[f"fit_{key}{e}"]) for e in ("", "_low", "_high"))
+    return f"{v:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+
+
+def verdict_text(ds) -> str:
+    """The numbers of the censored per-packing fit (fricjam.linearity), as written on fig2a."""
+    if not np.isfinite(float(ds["fit_slope"])):
+        return (f"no fit: {int(ds['fit_n_resolved'])} resolved packing(s), 3 needed; "
+                f"{int(ds['fit_n_upper_limits'])} upper limits")
+    return "\n".join([
+        f"censored fit, one point per packing ({int(ds['fit_n_resolved'])} resolved, "
+        f"{int(ds['fit_n_upper_limits'])} upper limits):",
+        f"a = {_fit_value(ds, 'slope')}, b = {_fit_value(ds, 'intercept', '.4f')}, "
+        f"p(b = 0) = {float(ds['fit_intercept_zero_pvalue']):.2g}",
+        f"scatter $\\sigma_{{int}}$ = {_fit_value(ds, 'intrinsic_scatter', '.4f')}, "
+        f"$\\chi^2$/dof (meas. errors) = {float(ds['fit_chi2_reduced']):.1f}",
+        f"quadratic c = {_fit_value(ds, 'quadratic')}",
+        f"residual vs log$_{{10}}\\mu$: {_fit_value(ds, 'mu_slope', '.4f')}, "
+        f"vs log$_{{10}}p$: {_fit_value(ds, 'p_slope', '.4f')}",
+        f"$R^2$ = {float(ds['fit_r2']):.2f} (description only)"])
+
+
 def fig2a(ds, outs):
-    """w* (slip) against mean dz per (mu, p), with the linear fit over the resolved points and
-    its 95 % band; unresolved w* (upper limits) drawn open and left out of the fit."""
+    """w* (slip) against dz: every packing faint (resolved dots, upper limits open), the pooled
+    w* per (mu, p) with its bootstrap interval against mean dz, the censored per-packing fit
+    with its 95 % band, and the verdict's numbers written on the figure."""
     t = list(ds["treatment"].values).index("slip")
     x = ds["dz_mean"].values.ravel()
     xe = ds["dz_std"].values.ravel()
     y = ds["omega_star"].values[t].ravel()
     flag = ds["omega_star_resolved"].values[t].ravel()
-    res = flag == 1
     lo, hi = ds["omega_star_low"].values[t].ravel(), ds["omega_star_high"].values[t].ravel()
     ok = np.isfinite(x) & (flag >= 0)
-    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    pk_flag = ds["omega_star_packing_resolved"].values.ravel()
+    pk_dz = ds["dz"].values.ravel()
+    pk_w = ds["omega_star_packing"].values.ravel()
+    pk_lim = ds["omega_star_packing_resolution"].values.ravel()
+    fig, ax = plt.subplots(figsize=(5.2, 4.4))
+    r1, r0 = pk_flag == 1, pk_flag == 0
+    ax.plot(pk_dz[r1], pk_w[r1], ".", color="C0", alpha=0.25, ms=4, label="one packing (resolved)")
+    ax.plot(pk_dz[r0], pk_lim[r0], "v", mfc="none", color="C0", alpha=0.25, ms=3,
+            label="one packing: upper limit")
     yerr = np.vstack([np.clip(y - lo, 0, None), np.clip(hi - y, 0, None)])
     yerr = np.where(np.isfinite(yerr), yerr, 0)
-    sel = ok & res
-    ax.errorbar(x[sel], y[sel], xerr=xe[sel], yerr=yerr[:, sel], fmt="o", ms=4, capsize=2,
-                label="resolved $\\tilde\\omega^*$ (mean over seeds)")
-    up = ok & ~res
-    ax.plot(x[up], ds["omega_star_resolution"].values[t].ravel()[up], "v", mfc="none", color="0.5",
-            ms=4, label="unresolved: below resolution (upper limit)")
+    sel = ok & (flag == 1)
+    ax.errorbar(x[sel], y[sel], xerr=xe[sel], yerr=yerr[:, sel], fmt="o", color="k", ms=4, capsize=2,
+                label="pooled over seeds per ($\\mu$, p), 95 % bootstrap")
+    up = ok & (flag == 0)
+    ax.plot(x[up], ds["omega_star_resolution"].values[t].ravel()[up], "v", mfc="none", color="k",
+            ms=5, label="pooled: upper limit (below resolution)")
     a, b = float(ds["fit_slope"]), float(ds["fit_intercept"])
-    xx = np.linspace(0, np.nanmax(x[ok]) * 1.05 if ok.any() else 1, 50)
+    xx = ds["fit_dz"].values
     if np.isfinite(a):
-        lo, hi = float(ds["fit_slope_low"]), float(ds["fit_slope_high"])
-        ax.plot(xx, a * xx + b, "k-", label=f"fit $a={a:.3f}$ (95 %: [{lo:.3f}, {hi:.3f}]), "
-                f"$b={b:.3f}$, $R^2={float(ds['fit_r2']):.2f}$, {int(sel.sum())} points")
-        ax.fill_between(xx, *fit_band(x[sel], y[sel], xx), color="0.8", alpha=0.6,
-                        label="95 % bootstrap band of the line")
-    else:
-        ax.text(0.02, 0.02, f"no fit: {int(sel.sum())} resolved point(s), 3 needed;\n"
-                "w* is below the lowest mode in small boxes (resolvable at N = 1000)",
-                transform=ax.transAxes, fontsize=6, va="bottom", color="C3")
+        ax.plot(xx, a * xx + b, "C3-", lw=1.2, label="censored per-packing fit $a\\,dz + b$")
+        ax.fill_between(xx, ds["fit_band_low"].values, ds["fit_band_high"].values, color="C3",
+                        alpha=0.2, label="95 % band (bootstrap over packings)")
+    ax.text(0.02, 0.98, verdict_text(ds), transform=ax.transAxes, fontsize=5.5, va="top",
+            color="C3" if not np.isfinite(a) else "0.1")
     ax.set_xlabel("$z - 3 - n_m$")
     ax.set_ylabel(r"$\tilde\omega^* = \omega^*/p^{1/6}$")
-    ax.legend(fontsize=6)
+    ax.set_title(f"contact rule: $\\epsilon_f$ = {ds.attrs.get('eps_f', float('nan')):g}, "
+                 f"rattlers by {ds.attrs.get('rattler_rule', '?')}", fontsize=7, loc="left")
+    ax.legend(fontsize=5.5, loc="lower right")
     _note(ax, ds)
     _save(fig, outs)
-    return dict(dz=x[sel], omega_star=y[sel], dz_unresolved=x[up], slope=a, intercept=b)
+    return dict(dz=x[sel], omega_star=y[sel], dz_unresolved=x[up], slope=a, intercept=b,
+                packing_dz=pk_dz[r1], packing_omega_star=pk_w[r1], packing_dz_limits=pk_dz[r0])
 
 
 def fig2b(outs):
@@ -346,7 +376,7 @@ def fig5(datasets, outs):
     dataset per N (attribute config with N)."""
     import json
 
-    from fricjam.dos import linear_fit
+    from fricjam.dataset import fit_points, packing_points
 
     rows, h = [], {}
     for ds in datasets:
@@ -399,14 +429,21 @@ def fig5(datasets, outs):
                 color=f"C{ns.index(r['N'])}", ms=4)
     for k, n in enumerate(ns):
         bx.plot([], [], MARKERS[k % len(MARKERS)], color=f"C{k}", label=f"N = {n}")
-    f = linear_fit([r["dz"] for r in res], [r["w"] for r in res])
+    pts = packing_points(datasets)
+    xx = np.linspace(0, 1.05 * max([r["dz"] for r in rows] + [0.1]), 41)
+    f = fit_points(pts, band_at=xx)
+    r1, r0 = pts["resolved"] == 1, pts["resolved"] == 0
+    bx.plot(pts["dz"][r1], pts["w"][r1], ".", color="0.5", alpha=0.2, ms=3, zorder=0)
+    bx.plot(pts["dz"][r0], pts["limit"][r0], "v", mfc="none", color="0.5", alpha=0.2, ms=2.5, zorder=0)
     if np.isfinite(f["slope"]):
-        xx = np.linspace(0, max(r["dz"] for r in rows) * 1.05, 50)
         bx.plot(xx, f["slope"] * xx + f["intercept"], "k-", lw=1,
-                label=f"fit a = {f['slope']:.3f} [{f['slope_low']:.3f}, {f['slope_high']:.3f}], "
-                      f"b = {f['intercept']:.3f} [{f['intercept_low']:.3f}, {f['intercept_high']:.3f}], "
-                      f"$R^2$ = {f['r2']:.2f}, {f['n_points']} points")
-        bx.fill_between(xx, *fit_band([r["dz"] for r in res], [r["w"] for r in res], xx), color="0.85")
+                label=f"censored per-packing fit: a = {f['slope']:.3f} [{f['slope_low']:.3f}, "
+                      f"{f['slope_high']:.3f}], b = {f['intercept']:.4f} [{f['intercept_low']:.4f}, "
+                      f"{f['intercept_high']:.4f}]\n{f['n_resolved']} resolved + {f['n_upper_limits']} "
+                      f"upper limits (faint: packings); quadratic c = {f['quadratic']:.3f} "
+                      f"[{f['quadratic_low']:.3f}, {f['quadratic_high']:.3f}]; p(b = 0) = "
+                      f"{f['intercept_zero_pvalue']:.2g}")
+        bx.fill_between(xx, f["band_low"], f["band_high"], color="0.85")
     bx.set_xlabel("$z - 3 - n_m$")
     bx.set_ylabel(r"$\tilde\omega^*$")
     bx.set_title("(b) all N: resolved filled, upper limits open", fontsize=7, loc="left")

@@ -31,6 +31,8 @@ Units: as in :mod:`fricjam.contacts`; gamma_g and rate in 1/time (already divide
 from __future__ import annotations
 
 import numba
+
+import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
 import numpy as np
 
 from fricjam.contacts import minimum_image, pair_forces, pair_reff

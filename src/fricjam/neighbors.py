@@ -15,6 +15,8 @@ Units: lengths in mean diameters. All functions are ``numba.njit``.
 from __future__ import annotations
 
 import numba
+
+import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
 import numpy as np
 
 from fricjam.contacts import minimum_image

@@ -43,6 +43,8 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numba
+
+import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
 import numpy as np
 
 from fricjam.classify import find_rattlers

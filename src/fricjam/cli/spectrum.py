@@ -11,8 +11,8 @@ import time
 
 import numpy as np
 
-from fricjam.classify import classify, eps_label
-from fricjam.contactset import build_contact_set
+from fricjam.classify import EPS_F_LIST, RATTLER_RULES, classify, eps_label, scan
+from fricjam.contactset import from_packing
 from fricjam.dynmat import TREATMENTS
 from fricjam.ncio import PACKING_VARS, NcData, check_writable, open_checked, var, write_atomic
 
@@ -30,18 +30,14 @@ def load_packing(path: str, allow_unconverged: bool):
 
 
 def contact_set_of(ds: NcData, eps_m: float):
-    """The ContactSet of a packing dataset (geometry recomputed from positions)."""
-    a = ds.attrs
-    return build_contact_set(ds["x"].values, ds["y"].values, ds["radius"].values,
-                             float(ds["box_length"]), ds["contact_i"].values,
-                             ds["contact_j"].values, ds["f_t"].values, float(a["mu"]),
-                             kn0=float(a.get("kn0", 1.0)), kappa=float(a.get("kappa", 2 / 3)),
-                             eps_m=eps_m, f_n=ds["f_n"].values)
+    """The ContactSet of a packing dataset (fricjam.contactset.from_packing)."""
+    return from_packing(ds, eps_m)
 
 
 def classes_of(path: str, packing_path: str, ds: NcData, cs, eps_m: float):
     """The classification of a classes file, checked to belong to the packing ds: returns
-    (ContactSet with its fully_mobilized flags, dict with rattler, z, n_m, dz, n_nonrattlers)."""
+    (ContactSet of the contacts that carry force, with their fully_mobilized flags; dict with
+    rattler, z, n_m, dz, n_nonrattlers, eps_f, rattler_rule, n_dropped)."""
     import dataclasses
 
     cl = open_checked(path, "classes", ("rattler", "fully_mobilized"))
@@ -52,8 +48,13 @@ def classes_of(path: str, packing_path: str, ds: NcData, cs, eps_m: float):
         raise ValueError(f"{path}: its contacts and particles are not those of {packing_path}")
     if abs(float(cl.attrs["eps_m"]) - eps_m) > 1e-15 * eps_m:
         raise ValueError(f"parameter 'eps_m' = {eps_m} differs from {path}'s ({cl.attrs['eps_m']})")
+    if "carries_force" not in cl or "eps_f" not in cl.attrs:
+        raise ValueError(f"{path}: made before the force rule (no carries_force, eps_f); rerun "
+                         "its classify step")
     cs = dataclasses.replace(cs, mobilized=cl["fully_mobilized"].values.astype(bool))
-    c = {k: cl.attrs[k] for k in ("z", "n_m", "dz", "n_nonrattlers")}
+    cs = cs.subset(cl["carries_force"].values.astype(bool))
+    c = {k: cl.attrs[k] for k in ("z", "n_m", "dz", "n_nonrattlers", "eps_f", "rattler_rule",
+                                  "n_dropped")}
     c["rattler"] = cl["rattler"].values.astype(bool)
     return cs, c
 
@@ -66,20 +67,44 @@ def _carry(ds: NcData) -> dict:
     return out
 
 
-def _check_eps(eps):
+def _check_eps(eps, eps_f=0.0, rule="degree"):
     if not 0 < eps < 1:
         raise ValueError(f"parameter 'eps_m' = {eps!r} must be in (0, 1)")
+    if eps_f is not None and not 0 <= eps_f < 1:
+        raise ValueError(f"parameter 'eps_f' = {eps_f!r} must be in [0, 1)")
+    if rule is not None and rule not in RATTLER_RULES:
+        raise ValueError(f"parameter 'rattler_rule' = {rule!r} is not one of {RATTLER_RULES}")
 
 
 # ------------------------------------------------------------------------------ classify
+def _scan_vars(sc) -> dict:
+    """The classes file's scan over (rattler_rule, eps_f) (fricjam.classify.scan)."""
+    dims = ("rattler_rule", "eps_f")
+    out = {
+        "eps_f": var("eps_f", np.array(EPS_F_LIST), "1",
+                     "force threshold: contacts with f_n < eps_f <f_n> dropped"),
+        "rattler_rule": var("rattler_rule", np.array(RATTLER_RULES, dtype=object), "",
+                            "rattler rule: degree (< 2 contacts) or stability (< 3 constraints, "
+                            "mobilized 1, sticking 2)")}
+    names = dict(z=("contact number z at each (rattler_rule, eps_f)", "z_eps_f"),
+                 n_m=("n_m at each (rattler_rule, eps_f)", "n_m_eps_f"),
+                 dz=("z - 3 - n_m at each (rattler_rule, eps_f)", "dz_eps_f"),
+                 n_nonrattlers=("non-rattlers N' at each (rattler_rule, eps_f)", "n_nonrattlers_eps_f"),
+                 n_dropped=("contacts with f_n < eps_f <f_n> (dropped)", "n_dropped_eps_f"))
+    for k, (long_name, name) in names.items():
+        out[name] = var(dims, sc[k], "1", long_name)
+    return out
+
+
 def run_classify(a):
-    _check_eps(a.eps_m)
+    _check_eps(a.eps_m, a.eps_f, a.rattler_rule)
     check_writable(a.out)
     ds = load_packing(a.packing, a.allow_unconverged)
     if ds is None:
         return REFUSED
     cs = contact_set_of(ds, a.eps_m)
-    c = classify(cs, ds.sizes["particle"], float(ds.attrs["mu"]), a.eps_m)
+    n, mu = ds.sizes["particle"], float(ds.attrs["mu"])
+    c = classify(cs, n, mu, a.eps_m, eps_f=a.eps_f, rattler_rule=a.rattler_rule)
     attrs = dict(_carry(ds), z=c["z"], n_m=c["n_m"], dz=c["dz"],
                  n_nonrattlers=c["n_nonrattlers"], n_contacts_backbone=c["n_contacts_backbone"],
                  eps_m=a.eps_m, flag=c["flag"], source=a.packing,
@@ -87,15 +112,23 @@ def run_classify(a):
                              "dz = z - 3 - n_m; m = |f_t| / (mu f_n)")
     for e, v in c["n_m_eps"].items():
         attrs[f"n_m_eps_{eps_label(e)}"] = v
+    attrs.update(eps_f=a.eps_f, rattler_rule=a.rattler_rule, n_dropped=c["n_dropped"],
+                 f_n_mean=c["f_n_mean"],
+                 contact_rule="a contact with f_n < eps_f <f_n> (<f_n> over every contact of the "
+                              "packing file) is no contact for rattlers, z, n_m, dz, D")
     out = NcData({
         "rattler": var("particle", c["rattler"].astype(np.int8), "1", "rattler flag (iterative removal)"),
         "mobilization": var("contact", c["mobilization"], "1", "mobilization |f_t| / (mu f_n)"),
         "fully_mobilized": var("contact", c["fully_mobilized"].astype(np.int8), "1",
                                "fully mobilized, m >= 1 - eps_m"),
         "backbone": var("contact", c["backbone"].astype(np.int8), "1",
-                        "contact between two non-rattlers")}, attrs=attrs)
+                        "contact that carries force between two non-rattlers"),
+        "carries_force": var("contact", c["carries_force"].astype(np.int8), "1",
+                             "f_n >= eps_f <f_n>: a contact for the classification and D"),
+        **_scan_vars(scan(cs, n, mu, a.eps_m))}, attrs=attrs)
     write_atomic(out, a.out, kind="classes")
-    print(f"z={c['z']:.4f} n_m={c['n_m']:.4f} dz={c['dz']:.4f} N'={c['n_nonrattlers']} {c['flag']}",
+    print(f"z={c['z']:.4f} n_m={c['n_m']:.4f} dz={c['dz']:.4f} N'={c['n_nonrattlers']} "
+          f"dropped={c['n_dropped']} (eps_f={a.eps_f:g}, {a.rattler_rule}) {c['flag']}",
           file=sys.stderr)
     return 0
 
@@ -104,7 +137,7 @@ def run_classify(a):
 def run_dynmat(a):
     from fricjam.dynmat import dynamical_matrix
 
-    _check_eps(a.eps_m)
+    _check_eps(a.eps_m, a.eps_f, a.rattler_rule)
     if not a.soft_scale > 0:
         raise ValueError(f"parameter 'soft_scale' = {a.soft_scale!r} must be > 0")
     check_writable(a.out)
@@ -116,8 +149,16 @@ def run_dynmat(a):
     mu = float(ds.attrs["mu"])
     if a.classes:
         cs, c = classes_of(a.classes, a.packing, ds, cs, a.eps_m)
+        for k in ("eps_f", "rattler_rule"):
+            if getattr(a, k) is not None and getattr(a, k) != c[k]:
+                raise ValueError(f"parameter '{k}' = {getattr(a, k)!r} differs from "
+                                 f"{a.classes}'s ({c[k]!r})")
     else:
-        c = classify(cs, ds.sizes["particle"], mu, a.eps_m)
+        eps_f = 0.0 if a.eps_f is None else a.eps_f
+        rule = a.rattler_rule or "degree"
+        c = classify(cs, ds.sizes["particle"], mu, a.eps_m, eps_f=eps_f, rattler_rule=rule)
+        cs = cs.subset(c["carries_force"])
+        c.update(eps_f=eps_f, rattler_rule=rule)
     D, mass, dof_particle, n_free = dynamical_matrix(cs, ds["radius"].values, c["rattler"], a.treatment,
                                              float(ds.attrs.get("kappa", 2 / 3)), a.soft_scale)
     coo = D.tocoo()
@@ -134,6 +175,7 @@ def run_dynmat(a):
         attrs=dict(_carry(ds), treatment=a.treatment, soft_scale=a.soft_scale, eps_m=a.eps_m,
                    n_nonrattlers=c["n_nonrattlers"], n_dof=int(mass.size), z=c["z"], n_m=c["n_m"],
                    dz=c["dz"], assembly_time_s=t_asm, source=a.packing, n_free_rotations=n_free,
+                   eps_f=c["eps_f"], rattler_rule=c["rattler_rule"], n_dropped=c["n_dropped"],
                    n_free_rotations_note="non-rattlers with no contact keeping k_t > 0: each "
                                          "adds an exact zero mode (a free spin)",
                    model="paper eq. (2), non-potential O(f_t) term neglected"))
@@ -213,6 +255,10 @@ def add_commands(sub):
     p.add_argument("packing")
     p.add_argument("--eps-m", dest="eps_m", type=float, default=1e-6,
                    help="mobilization threshold: fully mobilized if m >= 1 - eps_m")
+    p.add_argument("--eps-f", dest="eps_f", type=float, default=0.0,
+                   help="force threshold: a contact with f_n < eps_f <f_n> is no contact")
+    p.add_argument("--rattler-rule", dest="rattler_rule", choices=RATTLER_RULES, default="degree",
+                   help="rattlers: degree (< 2 contacts) or stability (< 3 constraints)")
     p.add_argument("--allow-unconverged", action="store_true")
     p.add_argument("--out", required=True)
     p.set_defaults(run=run_classify)
@@ -225,6 +271,10 @@ def add_commands(sub):
     p.add_argument("--soft-scale", dest="soft_scale", type=float, default=0.04,
                    help="s of the soft treatment, k_t = s^2 k_n")
     p.add_argument("--eps-m", dest="eps_m", type=float, default=1e-6)
+    p.add_argument("--eps-f", dest="eps_f", type=float, default=None,
+                   help="force threshold without --classes (default 0); with it, must match")
+    p.add_argument("--rattler-rule", dest="rattler_rule", choices=RATTLER_RULES, default=None,
+                   help="rattler rule without --classes (default degree); with it, must match")
     p.add_argument("--allow-unconverged", action="store_true")
     p.add_argument("--out", required=True)
     p.set_defaults(run=run_dynmat)

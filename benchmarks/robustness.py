@@ -1,0 +1,98 @@
+"""The robustness table of the w* = a dz + b verdict (issue: contacts that carry no force).
+
+For every packing of a study (results/packings/N{N}/...), every contact rule (eps_f of the
+scan x rattler rule), bandwidth h/2, h, 2h and level 0.15, 0.2, 0.3: the censored per-packing
+fit (fricjam.robustness, fricjam.linearity). Writes the per-packing rows and the fits as CSV
+and prints the table.
+
+    python benchmarks/robustness.py --n 1000 --mu 0.001 0.01 0.1 0.3 1 10 1000 \
+        --p 1.41e-6 1e-5 1e-4 1e-3 --seeds 3 --h 0.02 --processes 2 \
+        --out benchmarks/results/robustness_default
+
+(the default study; the finite-size study: --n 256 or 1000, its mu, p and seeds, its h).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import sys
+import time
+from multiprocessing import Pool
+
+import numpy as np
+
+from fricjam.robustness import fit_rows, packing_rows
+
+COLS = ("eps_f", "rattler_rule", "h_factor", "level", "n_resolved", "n_upper_limits", "slope",
+        "slope_low", "slope_high", "intercept", "intercept_low", "intercept_high",
+        "intercept_zero_pvalue", "intrinsic_scatter", "chi2_reduced", "quadratic", "quadratic_low",
+        "quadratic_high", "mu_slope", "mu_slope_low", "mu_slope_high", "p_slope", "p_slope_low",
+        "p_slope_high", "r2", "dz_mean", "n_zero_median")
+
+
+def _paths(a):
+    out = []
+    for mu in a.mu:
+        for p in a.p:
+            for s in range(a.seeds):
+                path = os.path.join(a.results, "packings", f"N{a.n}", f"mu{mu:.12g}", f"p{p:.12g}", f"seed{s}.nc")
+                if os.path.exists(path):
+                    out.append(path)
+    return out
+
+
+def _rows(args):
+    path, edges, h = args
+    return packing_rows([path], edges, h)
+
+
+def write_csv(path, rows, cols):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--results", default="results")
+    ap.add_argument("--n", type=int, required=True)
+    ap.add_argument("--mu", type=float, nargs="+", required=True)
+    ap.add_argument("--p", type=float, nargs="+", required=True)
+    ap.add_argument("--seeds", type=int, required=True)
+    ap.add_argument("--h", type=float, default=0.02, help="the study's w* bandwidth at this N")
+    ap.add_argument("--bins", default="0,3,60")
+    ap.add_argument("--boot", type=int, default=100)
+    ap.add_argument("--processes", type=int, default=1)
+    ap.add_argument("--out", required=True, help="prefix: OUT_packings.csv and OUT_fits.csv")
+    a = ap.parse_args(argv)
+    lo, hi, nb = a.bins.split(",")
+    edges = np.linspace(float(lo), float(hi), int(nb) + 1)
+    paths = _paths(a)
+    if not paths:
+        sys.exit(f"no packing files under {a.results}/packings/N{a.n} for this grid")
+    t0 = time.perf_counter()
+    with Pool(a.processes) as pool:
+        rows = [r for rr in pool.imap(_rows, [(p, edges, a.h) for p in paths]) for r in rr]
+    t1 = time.perf_counter()
+    fits = fit_rows(rows, n_boot=a.boot)
+    t2 = time.perf_counter()
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+    write_csv(a.out + "_packings.csv", rows, list(rows[0]))
+    write_csv(a.out + "_fits.csv", fits, COLS)
+    print(f"{len(paths)} packings, N = {a.n}; spectra {t1 - t0:.0f} s on {a.processes} processes, "
+          f"fits {t2 - t1:.0f} s")
+    print(f"{'eps_f':>7} {'rule':>9} {'h':>4} {'lev':>4} {'res/lim':>7} {'a [95 %]':>22} "
+          f"{'b [95 %]':>25} {'p(b=0)':>7} {'chi2r':>6} {'c quadratic [95 %]':>25} "
+          f"{'mu-slope [95 %]':>26} {'p-slope [95 %]':>26} {'R2':>5} {'n_zero':>6}")
+    for f in fits:
+        iv = lambda k, d=3: f"{f[k]:.{d}f} [{f[k + '_low']:.{d}f}, {f[k + '_high']:.{d}f}]"  # noqa: E731
+        print(f"{f['eps_f']:7.0e} {f['rattler_rule']:>9} {f['h_factor']:4.1f} {f['level']:4.2f} "
+              f"{f['n_resolved']:3d}/{f['n_upper_limits']:<3d} {iv('slope'):>22} {iv('intercept', 4):>25} "
+              f"{f['intercept_zero_pvalue']:7.2g} {f['chi2_reduced']:6.1f} {iv('quadratic'):>25} "
+              f"{iv('mu_slope', 4):>26} {iv('p_slope', 4):>26} {f['r2']:5.2f} {f['n_zero_median']:6.0f}")
+
+
+if __name__ == "__main__":
+    main()

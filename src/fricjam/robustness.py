@@ -1,0 +1,114 @@
+"""Does the verdict on w* = a dz + b hang on one setting? The fit over a grid of settings.
+
+Contract
+--------
+:func:`packing_rows` takes the packing files of a study and, for every contact-rule setting
+(eps_f, rattler rule), classifies each converged packing (:func:`fricjam.classify.classify`),
+builds its slip dynamical matrix on the contacts that carry force
+(:func:`fricjam.dynmat.dynamical_matrix`) and counts its spectrum on the study's grid
+(:func:`fricjam.eigen.analyse`, dense up to 3000 dof, slicing above); a setting whose
+backbone and mobilized contacts are those of a setting already done reuses its spectrum
+(the matrix would be the same). From each spectrum it measures the packing's w* at the
+bandwidths h/2, h, 2h and the levels 0.15, 0.2, 0.3 with its resolution and counting error.
+
+:func:`fit_rows` fits every (eps_f, rule, h, level) with
+:func:`fricjam.linearity.linearity_report`: one row per setting with a, b, the intrinsic
+scatter, chi2_reduced, the quadratic term, the residual slopes, p(b = 0) and their 95 %
+intervals. dz and w* are dimensionless; the bandwidth h in units of w.
+"""
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+
+from fricjam.classify import EPS_F_LIST, RATTLER_RULES, classify
+from fricjam.contactset import from_packing
+from fricjam.dos import count_grid, lowest_w, omega_star_counting_error, omega_star_counts
+from fricjam.linearity import linearity_report
+from fricjam.ncio import PACKING_VARS, open_checked
+
+H_FACTORS = (0.5, 1.0, 2.0)
+LEVELS = (0.15, 0.2, 0.3)
+
+
+def _key(c) -> str:
+    """Digest of what the slip matrix depends on: backbone contacts, their mobilization, rattlers."""
+    h = hashlib.sha256()
+    for a in (c["backbone"], c["fully_mobilized"] & c["backbone"], c["rattler"]):
+        h.update(np.packbits(a).tobytes())
+    return h.hexdigest()
+
+
+def _spectrum(ds, cs, c, w_grid, zero_tol):
+    from fricjam.dynmat import dynamical_matrix
+    from fricjam.eigen import analyse
+
+    kept = cs.subset(c["carries_force"])
+    D = dynamical_matrix(kept, ds["radius"].values, c["rattler"], "slip",
+                         float(ds.attrs.get("kappa", 2 / 3)))[0]
+    r = analyse(D, float(ds.attrs["p_target"]), w_grid, "auto", zero_tol)
+    return r["count_below"], lowest_w(r["lowest_omega2"], float(ds.attrs["p_target"])), r["n_zero"]
+
+
+def _measure(counts, low, w_grid, h):
+    """Per-packing w*, resolution and counting error at each (h factor, level)."""
+    out = {}
+    for f in H_FACTORS:
+        res = max(f * h, low) if np.isfinite(low) else np.nan
+        err = omega_star_counting_error(w_grid, counts, f * h)
+        for lev in LEVELS:
+            out[(f, lev)] = (omega_star_counts(w_grid, counts, f * h, lev), res, err)
+    return out
+
+
+def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 1e-9,
+                 eps_f_list=EPS_F_LIST, rules=RATTLER_RULES, progress=None) -> list:
+    """One row per (packing, eps_f, rule, h factor, level): mu, p, seed, N, dz, dz_error,
+    w, resolution, resolved, error, n_zero, n_dropped. Unconverged packings are skipped."""
+    w_grid = count_grid(edges, h)
+    rows = []
+    for k, path in enumerate(paths):
+        ds = open_checked(path, "packing", PACKING_VARS)
+        if not int(ds.attrs.get("converged", 0)):
+            continue
+        cs = from_packing(ds, eps_m)
+        n, mu = ds.sizes["particle"], float(ds.attrs["mu"])
+        done = {}
+        for rule in rules:
+            for eps_f in eps_f_list:
+                c = classify(cs, n, mu, eps_m, eps_f=eps_f, rattler_rule=rule)
+                key = _key(c)
+                if key not in done:
+                    counts, low, n_zero = _spectrum(ds, cs, c, w_grid, zero_tol)
+                    done[key] = (_measure(counts, low, w_grid, h), n_zero)
+                meas, n_zero = done[key]
+                spread = 0.5 * abs(c["n_m_eps"][1e-4] - c["n_m_eps"][1e-8])
+                base = dict(path=path, mu=mu, p=float(ds.attrs["p_target"]), seed=int(ds.attrs["seed"]),
+                            N=n, eps_f=eps_f, rattler_rule=rule, dz=c["dz"],
+                            dz_error=float(np.hypot(0.5 / max(c["n_nonrattlers"], 1), spread)),
+                            n_zero=int(n_zero), n_dropped=c["n_dropped"], spectra=len(done))
+                for (f, lev), (w, res, err) in meas.items():
+                    rows.append(dict(base, h_factor=f, level=lev, w=w, resolution=res, error=err,
+                                     resolved=int(w > res) if np.isfinite(w) else -1))
+        if progress:
+            progress(f"{k + 1}/{len(paths)} {path}: {len(done)} distinct spectra")
+    return rows
+
+
+def fit_rows(rows, n_boot: int = 100) -> list:
+    """The censored fit for every (eps_f, rule, h factor, level) of :func:`packing_rows`."""
+    groups = {}
+    for r in rows:
+        if r["resolved"] >= 0:
+            groups.setdefault((r["eps_f"], r["rattler_rule"], r["h_factor"], r["level"]), []).append(r)
+    out = []
+    for (eps_f, rule, f, lev), rr in sorted(groups.items()):
+        col = {k: np.array([r[k] for r in rr], float) for k in
+               ("dz", "w", "resolved", "resolution", "dz_error", "error", "mu", "p")}
+        rep = linearity_report(col["dz"], col["w"], col["resolved"], col["resolution"],
+                               col["dz_error"], col["error"], col["mu"], col["p"], n_boot=n_boot)
+        out.append(dict(eps_f=eps_f, rattler_rule=rule, h_factor=f, level=lev,
+                        dz_mean=float(np.mean(col["dz"])),
+                        n_zero_median=float(np.median([r["n_zero"] for r in rr])), **rep))
+    return out

@@ -1,0 +1,34 @@
+"""What each stage computes, as a version number: reruns follow the physics, not the text.
+
+Contract
+--------
+Every Snakemake rule carries the version of the stage it runs as a parameter (never a hash
+of the source), so a refactor that changes no number reruns nothing, and a change of what a
+stage computes reruns exactly the outputs that depend on it. The rule for developers:
+
+* bump a stage's version whenever its output for the same input and settings changes (a
+  number, a variable, an attribute); a bump reruns that stage and everything downstream;
+* never bump it for a change that leaves every output identical (a rename, a comment, a
+  faster kernel with the same trajectories).
+
+The golden tests (``tests/test_golden.py``, digests in ``tests/golden/``) run a tiny packing
+through every stage and fail when a stage's output differs from its digest while its version
+is the one the digest was made with: a change of physics cannot slip through unnoticed.
+After a deliberate change, bump the version here and regenerate the digests with
+``python tests/golden/make_golden.py``.
+
+No imports: the Snakefile reads this module at every start.
+"""
+
+PACK_VERSION = 1  # preparation: the contact law, integrator, barostat, convergence (fricjam.pack)
+CLASSIFY_VERSION = 2  # 2: contacts carrying f_n < eps_f <f_n> dropped (SPEC 4), the eps_f scan
+DYNMAT_VERSION = 2  # 2: the dynamical matrix is built on the contacts that carry force
+DOS_VERSION = 1  # spectrum: counts on the grid, lowest modes (fricjam.eigen, fricjam.dos)
+DATASET_VERSION = 2  # 2: per-packing w*, the censored fit, the eps_f scan and rattler rules
+APPROACH_VERSION = 1  # the approach table (fricjam.approach)
+SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
+LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
+
+STAGES = dict(pack=PACK_VERSION, classify=CLASSIFY_VERSION, dynmat=DYNMAT_VERSION,
+              dos=DOS_VERSION, dataset=DATASET_VERSION, approach=APPROACH_VERSION,
+              speed_error=SPEED_ERROR_VERSION, lammps=LAMMPS_VERSION)
