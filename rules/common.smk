@@ -11,7 +11,7 @@ import numpy as np
 
 from fricjam.dos import bandwidth_at, count_grid
 from fricjam.dynmat import TREATMENTS
-from fricjam.versions import STAGES  # each rule's params: what its stage computes
+from fricjam.versions import STAGES, pack_version  # each rule's params: what its stage computes
 
 SRC = Path(workflow.basedir) / "src" / "fricjam"
 

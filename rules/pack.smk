@@ -8,7 +8,7 @@ rule pack:
         "benchmarks/snakemake/pack/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         protocol=protocol_args(),
-        version=STAGES["pack"],
+        version=pack_version(config["protocol"]),
     threads: 1
     priority: pack_priority
     resources:

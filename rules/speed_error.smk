@@ -14,7 +14,7 @@ rule se_pack:
         eps_m=config["classify"]["eps_m"],
         eps_f=config["classify"].get("eps_f", 0.0),
         rule=config["classify"].get("rattler_rule", "degree"),
-        version=(STAGES["pack"], STAGES["classify"]),
+        version=lambda wc: (pack_version({**config["protocol"], **SE["variants"][wc.variant]}), STAGES["classify"]),
     threads: 1
     priority: pack_priority
     resources:

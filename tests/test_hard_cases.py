@@ -219,3 +219,37 @@ def test_frictionless_through_the_whole_workflow(tmp_path):
     flag = ds["omega_star_resolved"].sel(treatment="slip").values
     assert np.all(np.isfinite(w) == (flag == 1))
     assert (d / "results" / "figures" / "fig4.png").stat().st_size > 1000
+
+
+def test_strong_tangential_dashpot_is_stable(monkeypatch):
+    """A tangential dashpot gamma_t = 0.5 acts on R w with R^2 / I = 2 / m: at dt = 0.5 tau_c
+    its explicit update is unstable (lambda dt > 2; the packing never settles, half its contacts
+    open). pack.dashpot_dt caps dt by the Gershgorin bound of the damping rates; with the cap
+    the same run relaxes, without it it does not (issue: dashpots as a preparation)."""
+    import math
+
+    from fricjam import pack
+
+    def run():
+        pk = pack.prepare(64, 0, ContactParams(mu=0.001), 1e-3,
+                          ProtocolParams(gamma_t=0.5, max_steps=40000), progress=None)
+        return pack.to_dataset(pk).attrs
+
+    capped = run()
+    # gamma_t = 0.5 sqrt(m_min k_n) = 0.5 m_min / tau_c: dt = m_min / (8 Z_MAX gamma_t) = tau_c / 28
+    assert capped["dt"] == pytest.approx(capped["tau_c"] / (4 * pack.Z_MAX), rel=1e-9)
+    assert abs(capped["p_measured"] / 1e-3 - 1) < 0.01 and capped["max_force_residual"] < 0.2
+    monkeypatch.setattr(pack, "dashpot_dt", lambda gamma_n, gamma_t: math.inf)
+    free = run()
+    assert free["dt"] == pytest.approx(0.5 * free["tau_c"])
+    assert free["max_force_residual"] > 1.0 or abs(free["p_measured"] / 1e-3 - 1) > 0.1
+
+
+def test_dashpot_time_step_bound():
+    """dt from the damping bound: no cap without dashpots, inverse in the rates otherwise."""
+    from fricjam import pack
+
+    assert pack.dashpot_dt(0.0, 0.0) == float("inf")
+    m_min = pack.math.pi * pack.R_MIN**2
+    assert pack.dashpot_dt(0.0, 1.0) == pytest.approx(m_min / (8 * pack.Z_MAX))
+    assert pack.dashpot_dt(1.0, 0.0) == pytest.approx(m_min / (2 * 2**0.5 * pack.Z_MAX))

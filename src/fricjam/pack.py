@@ -64,6 +64,13 @@ P_BLOWUP = 10.0
 # Restarts at half the time step after a blow-up (damped runs only); 1: 0.5 -> 0.25 tau_c.
 MAX_DT_HALVINGS = 1
 UNSTABLE = ("blow-up", "non-finite force")  # stop reasons that a smaller time step can cure
+# The contact dashpots are integrated explicitly, which is stable only while lambda dt < 2 for
+# every rate lambda of the damping matrix M^(-1/2) C M^(-1/2). Its Gershgorin bound, with at
+# most Z_MAX contacts on a disc (6 touching discs of radius >= 0.4 around one of 0.4, one more
+# overlapping) and per contact row sums <= (2 sqrt 2 gamma_n + 8 gamma_t) / m_min (the
+# tangential dashpot acts on R w, and R^2 / I = 2 / m), caps dt at DASHPOT_LAMBDA_DT / bound.
+Z_MAX = 7
+DASHPOT_LAMBDA_DT = 1.0  # half the explicit limit 2
 PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial, static, no kinetic part)"
 
 
@@ -111,6 +118,14 @@ def remove_overlaps(x, y, R, L, target, max_sweeps):
     return max_sweeps + 1
 
 
+def dashpot_dt(gamma_n: float, gamma_t: float) -> float:
+    """Largest time step at which the explicit contact dashpots (gamma_n, gamma_t in force per
+    velocity) are stable with margin 2 (module constants Z_MAX, DASHPOT_LAMBDA_DT)."""
+    m_min = math.pi * R_MIN**2
+    bound = Z_MAX * (2.0 * math.sqrt(2.0) * gamma_n + 8.0 * gamma_t) / m_min
+    return DASHPOT_LAMBDA_DT / bound if bound > 0 else math.inf
+
+
 class Preparation:
     """The mutable state of one preparation run (arrays in compiled-code layout)."""
 
@@ -125,8 +140,13 @@ class Preparation:
         self.inv_m, self.inv_I = 1.0 / m, 1.0 / (0.5 * m * self.R**2)
         self.m, self.I = m, 0.5 * m * self.R**2
         self.tau_c = contact_time(p, contact.kn0)
-        self.dt = protocol.c_dt * self.tau_c
         self.delta_p = delta_scale(p, contact.kn0)
+        damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
+        self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
+        fire = protocol.integrator == "fire"
+        self.dt = protocol.c_dt * self.tau_c
+        if not fire and (self.gamma_n > 0 or self.gamma_t > 0):
+            self.dt = min(self.dt, dashpot_dt(self.gamma_n, self.gamma_t))
         sweeps = remove_overlaps(self.x, self.y, self.R, L, 0.1 * self.delta_p, 100000)
         if sweeps > 100000:
             raise RuntimeError("initial overlaps could not be removed; lower phi_init")
@@ -137,12 +157,9 @@ class Preparation:
         self.pi, self.pj = build_pairs(self.x, self.y, self.R, L, protocol.skin)
         self.ft = np.zeros(self.pi.shape[0])
         self.ref = (self.x.copy(), self.y.copy())
-        fire = protocol.integrator == "fire"
         self.gamma_g = 0.0 if fire else protocol.gamma_g / self.tau_c
         dt_max = FIRE_DT_MAX * self.tau_c  # as when FIRE was measured (3 x dt at c_dt = 0.25)
         self.fire_state = np.array([self.dt, 0.1, 0.0, max(dt_max, self.dt)]) if fire else np.zeros(0)
-        damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
-        self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
         self.steps, self.rebuilds = 0, 0
         self.p_max = 0.0
 

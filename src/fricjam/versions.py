@@ -9,7 +9,9 @@ stage computes reruns exactly the outputs that depend on it. The rule for develo
 * bump a stage's version whenever its output for the same input and settings changes (a
   number, a variable, an attribute); a bump reruns that stage and everything downstream;
 * never bump it for a change that leaves every output identical (a rename, a comment, a
-  faster kernel with the same trajectories).
+  faster kernel with the same trajectories);
+* a change that touches one option only gets a version of its own, carried only by the
+  outputs that use the option (:func:`pack_version`: the dashpots).
 
 The golden tests (``tests/test_golden.py``, digests in ``tests/golden/``) run a tiny packing
 through every stage and fail when a stage's output differs from its digest while its version
@@ -28,6 +30,17 @@ DATASET_VERSION = 2  # 2: per-packing w*, the censored fit, the eps_f scan and r
 APPROACH_VERSION = 1  # the approach table (fricjam.approach)
 SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
 LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
+
+DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)
+
+
+def pack_version(protocol: dict):
+    """The pack stage's version for a protocol: a change that only touches runs with contact
+    dashpots (gamma_n or gamma_t > 0) reruns only those packings."""
+    if float(protocol.get("gamma_n", 0)) > 0 or float(protocol.get("gamma_t", 0)) > 0:
+        return f"{PACK_VERSION}.dashpot{DASHPOT_VERSION}"
+    return PACK_VERSION
+
 
 STAGES = dict(pack=PACK_VERSION, classify=CLASSIFY_VERSION, dynmat=DYNMAT_VERSION,
               dos=DOS_VERSION, dataset=DATASET_VERSION, approach=APPROACH_VERSION,
