@@ -10,6 +10,11 @@ and prints the table.
         --out benchmarks/results/robustness_default
 
 (the default study; the finite-size study: --n 256 or 1000, its mu, p and seeds, its h).
+
+    python benchmarks/robustness.py --render benchmarks/results/robustness_default_fits.csv
+
+prints the Markdown table of RESULTS section 15 from a fits file (and the zero modes from the
+packings file beside it).
 """
 from __future__ import annotations
 
@@ -22,7 +27,8 @@ from multiprocessing import Pool
 
 import numpy as np
 
-from fricjam.robustness import fit_rows, packing_rows
+from fricjam.classify import EPS_F_LIST
+from fricjam.robustness import all_settings, fit_rows, packing_rows
 
 COLS = ("eps_f", "rattler_rule", "h_factor", "level", "n_resolved", "n_upper_limits", "slope",
         "slope_low", "slope_high", "intercept", "intercept_low", "intercept_high",
@@ -43,8 +49,8 @@ def _paths(a):
 
 
 def _rows(args):
-    path, edges, h = args
-    return packing_rows([path], edges, h)
+    path, edges, h, settings = args
+    return packing_rows([path], edges, h, settings=settings)
 
 
 def write_csv(path, rows, cols):
@@ -54,8 +60,41 @@ def write_csv(path, rows, cols):
         w.writerows(rows)
 
 
+def render(fits_csv):
+    """Markdown tables from a fits CSV (and the zero modes from the packings CSV beside it)."""
+    with open(fits_csv) as f:
+        fits = list(csv.DictReader(f))
+    iv = lambda r, k, d=3: (f"{float(r[k]):.{d}f} [{float(r[k + '_low']):.{d}f}, "  # noqa: E731
+                            f"{float(r[k + '_high']):.{d}f}]")
+    print("| eps_f | rattlers | h | level | resolved + limits | a | b | p(b = 0) | quadratic c | "
+          "mu-slope | p-slope | chi2/dof | R^2 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in fits:
+        print(f"| {float(r['eps_f']):.0e} | {r['rattler_rule']} | {float(r['h_factor']):g} h | "
+              f"{float(r['level']):g} | {r['n_resolved']} + {r['n_upper_limits']} | {iv(r, 'slope')} | "
+              f"{iv(r, 'intercept', 4)} | {float(r['intercept_zero_pvalue']):.2g} | {iv(r, 'quadratic')} | "
+              f"{iv(r, 'mu_slope', 4)} | {iv(r, 'p_slope', 4)} | {float(r['chi2_reduced']):.2f} | "
+              f"{float(r['r2']):.2f} |")
+    packings = fits_csv.replace("_fits.csv", "_packings.csv")
+    if os.path.exists(packings):
+        with open(packings) as f:
+            rows = [r for r in csv.DictReader(f) if float(r["h_factor"]) == 1 and float(r["level"]) == 0.2]
+        print("\n| eps_f | rattlers | zero modes a packing: median, max | packings with > 2 | "
+              "dropped contacts (median) | mean dz |")
+        print("|---|---|---|---|---|---|")
+        keys = sorted({(float(r["eps_f"]), r["rattler_rule"]) for r in rows}, key=lambda k: (k[1], k[0]))
+        for e, rule in keys:
+            rr = [r for r in rows if float(r["eps_f"]) == e and r["rattler_rule"] == rule]
+            nz = np.array([int(r["n_zero"]) for r in rr])
+            print(f"| {e:.0e} | {rule} | {np.median(nz):.0f}, {nz.max()} | {int((nz > 2).sum())} of {nz.size} | "
+                  f"{np.median([float(r['n_dropped']) for r in rr]):.0f} | "
+                  f"{np.mean([float(r['dz']) for r in rr]):.4f} |")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    if argv is None and len(sys.argv) == 3 and sys.argv[1] == "--render":
+        return render(sys.argv[2])
     ap.add_argument("--results", default="results")
     ap.add_argument("--n", type=int, required=True)
     ap.add_argument("--mu", type=float, nargs="+", required=True)
@@ -64,6 +103,10 @@ def main(argv=None):
     ap.add_argument("--h", type=float, default=0.02, help="the study's w* bandwidth at this N")
     ap.add_argument("--bins", default="0,3,60")
     ap.add_argument("--boot", type=int, default=100)
+    ap.add_argument("--eps-f", dest="eps_f", type=float, default=1e-5, help="the study's force threshold")
+    ap.add_argument("--rattler-rule", dest="rattler_rule", default="degree", help="the study's rattler rule")
+    ap.add_argument("--stability-eps-f", dest="stability_eps_f", type=float, nargs="+", default=None,
+                    help="eps_f values of the stability rule (default: the whole scan, as for degree)")
     ap.add_argument("--processes", type=int, default=1)
     ap.add_argument("--out", required=True, help="prefix: OUT_packings.csv and OUT_fits.csv")
     a = ap.parse_args(argv)
@@ -72,14 +115,19 @@ def main(argv=None):
     paths = _paths(a)
     if not paths:
         sys.exit(f"no packing files under {a.results}/packings/N{a.n} for this grid")
+    settings = all_settings(EPS_F_LIST, ("degree",))
+    settings += all_settings(a.stability_eps_f or EPS_F_LIST, ("stability",))
     t0 = time.perf_counter()
+    rows = []
     with Pool(a.processes) as pool:
-        rows = [r for rr in pool.imap(_rows, [(p, edges, a.h) for p in paths]) for r in rr]
+        for k, rr in enumerate(pool.imap(_rows, [(p, edges, a.h, settings) for p in paths])):
+            rows += rr
+            print(f"{k + 1}/{len(paths)} packings, {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
     t1 = time.perf_counter()
-    fits = fit_rows(rows, n_boot=a.boot)
-    t2 = time.perf_counter()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
-    write_csv(a.out + "_packings.csv", rows, list(rows[0]))
+    write_csv(a.out + "_packings.csv", rows, list(rows[0]))  # before the fits: nothing lost
+    fits = fit_rows(rows, n_boot=a.boot, eps_f=a.eps_f, rule=a.rattler_rule)
+    t2 = time.perf_counter()
     write_csv(a.out + "_fits.csv", fits, COLS)
     print(f"{len(paths)} packings, N = {a.n}; spectra {t1 - t0:.0f} s on {a.processes} processes, "
           f"fits {t2 - t1:.0f} s")

@@ -125,7 +125,7 @@ def point(stage, mu, p, seed, treatment=None, n=None):
 
 
 def modes_needed():
-    """(treatment, mu, p) whose eigenvalues the figures need (SPEC 7), nothing else."""
+    """(treatment, mu, p) whose eigenvalues the figures need (model §7), nothing else."""
     need = {("slip", mu, p) for mu in MUS for p in PS}  # fig2a, fig3a, fig3c
     need |= {("elastic", mu, P_MIN) for mu in MUS}  # fig3b
     need |= {("soft", fnum(FIGC["fig3d_mu"]), p) for p in PS}  # fig3d

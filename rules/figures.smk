@@ -1,4 +1,4 @@
-# Stage 6: the paper's figures, each from only what it shows (SPEC 7).
+# Stage 6: the paper's figures, each from only what it shows (model §7).
 from shlex import quote
 
 FIG_ARGS = {

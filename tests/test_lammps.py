@@ -71,7 +71,7 @@ def test_gran_hertz_history_is_our_law(step):
 def test_granular_differs_only_by_the_torque_lever_arm(step):
     """pair_style granular (hertz/material with E = 1.5 (1 - nu^2), mindlin/force) gives the
     same forces; its torques use the distance from the centre to the contact point,
-    R_i - delta/2, as lever arm, where fricjam (SPEC 2) and gran/hertz/history use R_i. That
+    R_i - delta/2, as lever arm, where fricjam (model §2) and gran/hertz/history use R_i. That
     one convention accounts for the whole difference (to 1e-12)."""
     mu, dt, runs = step
     st = runs["granular"]

@@ -65,7 +65,7 @@ def test_finished_packing_balanced_from_file(packings, mu, integrator, tmp_path)
 
 @pytest.mark.parametrize("p", [1e-3, 1e-5, 1e-7])
 def test_barostat_is_gentle(packings, p):
-    """The pressure never overshoots far above the target on the way in (SPEC 3)."""
+    """The pressure never overshoots far above the target on the way in (model §3)."""
     pk = packings(n=24, mu=0.3, p=p, seed=3)
     assert pk.attrs["converged"] == 1
     assert 1 - pk.attrs["tol_p"] <= pk.attrs["p_max_over_target"] < 1.5, pk.attrs["p_max_over_target"]

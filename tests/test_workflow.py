@@ -71,7 +71,7 @@ def test_dataset_and_figures(study):
     for f in ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4"):
         for ext in ("pdf", "png"):
             assert (study / "results" / "figures" / f"{f}.{ext}").stat().st_size > 1000
-    # the contact rule and the per-packing fit (SPEC 4, 6)
+    # the contact rule and the per-packing fit (model §4, 6)
     assert ds.attrs["eps_f"] == 1e-5 and ds.attrs["rattler_rule"] == "degree"
     assert ds["dz_eps_f"].dims == ("mu", "p", "seed", "rattler_rule", "eps_f")
     k0 = list(ds["eps_f"].values).index(0.0)

@@ -1,4 +1,4 @@
-"""Contact classification of a static packing (SPEC 4): force-carrying contacts, rattlers, z,
+"""Contact classification of a static packing (model §4): force-carrying contacts, rattlers, z,
 mobilization, n_m, dz.
 
 Contract
@@ -13,7 +13,7 @@ Contract
 * Rattlers, by one of two rules (config ``classify.rattler_rule``), on the kept contacts,
   iterated until none is left (a disc that loses contacts because a neighbour was removed is
   tested again):
-  - ``degree`` (SPEC 4): fewer than 2 contacts (mu > 0) or fewer than 3 (mu = 0 exactly);
+  - ``degree`` (model §4): fewer than 2 contacts (mu > 0) or fewer than 3 (mu = 0 exactly);
   - ``stability``: fewer than 3 constraints on the disc's 3 degrees of freedom (x, y,
     theta), a fully mobilized contact counting 1 (its normal force only) and a sticking one
     2 (normal and tangential). At mu = 0 every contact slides and the two rules agree.
@@ -59,7 +59,7 @@ def carries_force(f_n, eps_f: float) -> np.ndarray:
 def find_rattlers(n_particles: int, ci, cj, mu: float, weight=None) -> np.ndarray:
     """Boolean (N,) mask of rattlers by iterative removal. ci, cj: (C,) contact ends.
 
-    Without ``weight`` the degree rule of SPEC 4 (fewer than 2 contacts, 3 at mu = 0); with
+    Without ``weight`` the degree rule of model §4 (fewer than 2 contacts, 3 at mu = 0); with
     ``weight`` (C,) constraints per contact, the stability rule (fewer than 3 constraints).
     """
     ci = np.asarray(ci, np.int64)

@@ -1,4 +1,4 @@
-"""The Hertz–Mindlin–Coulomb contact law (SPEC 2) and the one contact structure.
+"""The Hertz–Mindlin–Coulomb contact law (model §2) and the one contact structure.
 
 Contract
 --------
@@ -8,7 +8,7 @@ pair in :func:`pair_forces`:
     geometry -> normal (Hertz) -> damping (dashpots) -> Coulomb limit -> tangential
     (incremental Mindlin) -> force and torque.
 
-Conventions (SPEC 2): for a pair (i, j), r_ij = r_j - r_i (minimum image), n = r_ij/|r_ij|,
+Conventions (model §2): for a pair (i, j), r_ij = r_j - r_i (minimum image), n = r_ij/|r_ij|,
 t = (-n_y, n_x), delta = R_i + R_j - |r_ij|. Forces on j are +f_n n + f_t t, on i the
 opposite; torques are -R_i f_t on i and -R_j f_t on j. Relative tangential velocity of the
 contact point (j relative to i): v_t = (v_j - v_i).t - (R_i w_i + R_j w_j).
@@ -30,7 +30,7 @@ import numpy as np
 from fricjam.contactset import separations
 
 # ---------------------------------------------------------------------------------------
-# scalar kernels (each one equation of SPEC 2)
+# scalar kernels (each one equation of model §2)
 # ---------------------------------------------------------------------------------------
 
 
@@ -56,7 +56,7 @@ def geometry(dx, dy, Ri, Rj):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def hertz_normal(delta, R_eff, kn0):
-    """Hertz force f_n = kn0 sqrt(R_eff) delta^(3/2) and stiffness k_n = df_n/ddelta (SPEC 2)."""
+    """Hertz force f_n = kn0 sqrt(R_eff) delta^(3/2) and stiffness k_n = df_n/ddelta (model §2)."""
     s = kn0 * np.sqrt(R_eff * delta)
     return s * delta, 1.5 * s
 
@@ -69,7 +69,7 @@ def dashpot(gamma, v):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def mindlin_increment(f_t, k_t, v_t, dt):
-    """Incremental Mindlin spring, force-history form: f_t <- f_t - k_t v_t dt (SPEC 2)."""
+    """Incremental Mindlin spring, force-history form: f_t <- f_t - k_t v_t dt (model §2)."""
     return f_t - k_t * v_t * dt
 
 

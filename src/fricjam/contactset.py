@@ -1,4 +1,4 @@
-"""The one contact structure of a static packing (SPEC 2, 4): flat arrays over its contacts.
+"""The one contact structure of a static packing (model §2, 4): flat arrays over its contacts.
 
 Contract
 --------
@@ -62,7 +62,7 @@ class ContactSet:
 
 
 def mobilization(f_t, f_n, mu):
-    """m = |f_t| / (mu f_n) (SPEC 4); defined as 1 when mu == 0 (the contact cannot stick)."""
+    """m = |f_t| / (mu f_n) (model §4); defined as 1 when mu == 0 (the contact cannot stick)."""
     f_t, f_n = np.asarray(f_t, float), np.asarray(f_n, float)
     if mu == 0:
         return np.ones_like(f_t)
@@ -78,7 +78,7 @@ def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps
     Geometry and k_n are recomputed from the stored positions. Pass the stored f_n (the value
     the packer's Coulomb cap used at these positions) so that the mobilization of a contact
     at the cap is exactly 1; recomputing f_n would differ by rounding, by up to 1e-9 relative
-    for a barely touching contact, and move m off 1 (SPEC 3's consistency trap).
+    for a barely touching contact, and move m off 1 (model §3's consistency trap).
     """
     ci = np.asarray(ci, np.int64)
     cj = np.asarray(cj, np.int64)

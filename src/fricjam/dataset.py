@@ -1,4 +1,4 @@
-"""Collect classification and spectra of the whole grid into one dataset (SPEC 4, 6-7).
+"""Collect classification and spectra of the whole grid into one dataset (model §4, 6-7).
 
 Contract
 --------

@@ -1,4 +1,4 @@
-"""Density of states and the crossover frequency omega* (SPEC 6), from a spectrum.
+"""Density of states and the crossover frequency omega* (model §6), from a spectrum.
 
 Contract
 --------

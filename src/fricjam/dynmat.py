@@ -1,4 +1,4 @@
-"""The frictional dynamical matrix of paper eq. (2) (SPEC 5).
+"""The frictional dynamical matrix of paper eq. (2) (model §5).
 
 Contract
 --------
@@ -12,7 +12,7 @@ g_a on the 6 local dofs (normal, pre-stress, tangential). H = d^2 V/dq dq is ass
 sum_c sum_a s_a g_a g_a^T (COO, 36 entries a contact, symmetric by construction) and
 mass-weighted, D = M^(-1/2) H M^(-1/2), M = diag(m_i, m_i, I_i), m = pi R^2, I = m R^2 / 2.
 
-Treatments of k_t (SPEC 5): ``slip`` kappa k_n at non-mobilized, 0 at fully mobilized
+Treatments of k_t (model §5): ``slip`` kappa k_n at non-mobilized, 0 at fully mobilized
 contacts (the paper); ``elastic`` kappa k_n everywhere; ``soft`` s^2 k_n at non-mobilized, 0
 at mobilized; ``frictionless`` 0 everywhere.
 

@@ -1,4 +1,4 @@
-"""Eigen-solvers of the dynamical matrix (SPEC 5): dense spectra and the lowest modes.
+"""Eigen-solvers of the dynamical matrix (model §5): dense spectra and the lowest modes.
 
 Contract
 --------

@@ -1,4 +1,4 @@
-"""The paper's figures ("scenes"), each drawn from exactly the data it needs (SPEC 7).
+"""The paper's figures ("scenes"), each drawn from exactly the data it needs (model §7).
 
 Contract
 --------

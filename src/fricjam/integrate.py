@@ -1,4 +1,4 @@
-"""Damped Newtonian dynamics of discs in a barostatted periodic box (SPEC 3).
+"""Damped Newtonian dynamics of discs in a barostatted periodic box (model §3).
 
 Contract
 --------
@@ -20,7 +20,7 @@ carrying the tangential history across rebuilds. Per step:
    (the fluid is compressed at the largest rate) and grows only slowly above the target.
 
 Velocities are peculiar (relative to the affine flow edot * r); the drag acts on them, as
-SPEC 2 requires. For isotropic rescaling the affine flow has no tangential component, so it
+model §2 requires. For isotropic rescaling the affine flow has no tangential component, so it
 enters only the normal dashpot. The barostat is first order and rate-limited: the box strain
 rate never exceeds ``rate`` and falls to zero at the target, and its gain is scaled with the
 overlap so that one step never strains the box by more than a small fraction of delta_p

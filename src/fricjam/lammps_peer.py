@@ -15,7 +15,7 @@ Contract
   after the drift, half-step velocities recovered from the final ones), the forces, torques
   and the virial pressure p = sum f_n r / (2 L^2) (LAMMPS's pair virial, trace / 2 over the
   box area; LAMMPS sums f_ij . r_ij over pairs, which for central forces is f_n r).
-* :func:`pair_styles` gives the two styles, set up to be fricjam's law (SPEC 2):
+* :func:`pair_styles` gives the two styles, set up to be fricjam's law (model §2):
   ``gran/hertz/history`` with k_n = 1, k_t = 1, no damping (F_n = sqrt(R_eff) delta^(3/2),
   F_t increment k_t sqrt(R_eff delta) v_t dt = kappa k_n(delta) v_t dt at nu = 0.5), and
   ``granular`` with ``hertz/material E nu`` (E = 1.5 (1 - nu^2) so that 4/3 E_eff = 1) and

@@ -1,4 +1,4 @@
-"""The test of the paper's claim w* = a dz + b (SPEC 6): a censored fit, one point per packing.
+"""The test of the paper's claim w* = a dz + b (model §6): a censored fit, one point per packing.
 
 Contract
 --------

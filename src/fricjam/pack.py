@@ -1,4 +1,4 @@
-"""Preparation of static frictional packings at fixed mu, p and damping (SPEC 1-3).
+"""Preparation of static frictional packings at fixed mu, p and damping (model §1-3).
 
 Contract
 --------
@@ -7,14 +7,14 @@ Contract
 included) with its elastic f_n and f_t, and the run's diagnostics. :func:`to_dataset` turns it
 into the packing file (netCDF, names fixed by the packer issue).
 
-Protocol (the default is the "faithful" one, SPEC 2 lead, verified in benchmarks/):
+Protocol (the default is the "faithful" one, model §2, verified in benchmarks/):
 1. radii ~ U[0.4, 0.6] and positions ~ U[0, L)^2 at packing fraction phi_init from
    ``numpy.random.default_rng(seed)`` (the only randomness);
 2. overlaps removed by a deterministic projection (no dynamics, no history) until every
    overlap is below delta_p / 10, so the first step is stable;
 3. damped Newtonian dynamics (:mod:`fricjam.integrate`) with viscous drag gamma_g on
    translations and rotations, optional dashpots, and the rate-limited first-order barostat,
-   until the SPEC 3 criteria hold on the non-rattlers:
+   until the model §3 criteria hold on the non-rattlers:
    |p - p_t|/p_t <= tol_p; max|F_i| and max|tau_i|/R_i <= tol_f <f_n>;
    kinetic energy per non-rattler <= tol_k <f_n><delta>.
    ``integrator = "fire"`` replaces the drag by FIRE relaxation (Bitzek et al. 2006) in
@@ -225,7 +225,7 @@ class Preparation:
                     n_m=at_cap.sum() / n_keep)
 
     def converged(self, s: dict) -> tuple[bool, dict]:
-        """SPEC 3 convergence test on a static_state(); returns (ok, scaled residuals)."""
+        """model §3 convergence test on a static_state(); returns (ok, scaled residuals)."""
         pr = self.protocol
         fn, dl = s["mean_fn"], s["mean_delta"]
         scaled = dict(dp=abs(s["p"] - self.p) / self.p,

@@ -2,8 +2,8 @@
 
 Contract
 --------
-* :class:`ContactParams` holds the constants of the Hertz–Mindlin–Coulomb law (SPEC 2).
-* :class:`ProtocolParams` holds the preparation protocol (SPEC 3): drag, dashpots, barostat,
+* :class:`ContactParams` holds the constants of the Hertz–Mindlin–Coulomb law (model §2).
+* :class:`ProtocolParams` holds the preparation protocol (model §3): drag, dashpots, barostat,
   time-step factor, tolerances, limits.
 * ``PROTOCOL_DEFAULTS`` is the single source of default values; the command line and
   ``config.yaml`` use the same numbers (a test checks ``config.yaml`` against it).
@@ -19,13 +19,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-R_MIN, R_MAX = 0.4, 0.6  # radii drawn uniformly from [R_MIN, R_MAX] (SPEC 1)
+R_MIN, R_MAX = 0.4, 0.6  # radii drawn uniformly from [R_MIN, R_MAX] (model §1)
 R_EFF_TYPICAL = 0.25  # R_eff of two mean discs, used for the overlap scale delta_p
 
 
 @dataclass(frozen=True)
 class ContactParams:
-    """Constants of the contact law (SPEC 2).
+    """Constants of the contact law (model §2).
 
     mu : Coulomb friction coefficient (>= 0).
     kn0 : Hertz prefactor, f_n = kn0 sqrt(R_eff) delta^(3/2) (1 in our units).
@@ -76,7 +76,7 @@ PROTOCOL_PRESETS = {
 
 @dataclass(frozen=True)
 class ProtocolParams:
-    """Preparation protocol (SPEC 3). See ``PROTOCOL_DEFAULTS`` for meanings and units."""
+    """Preparation protocol (model §3). See ``PROTOCOL_DEFAULTS`` for meanings and units."""
 
     integrator: str = PROTOCOL_DEFAULTS["integrator"]
     gamma_g: float = PROTOCOL_DEFAULTS["gamma_g"]
@@ -126,7 +126,7 @@ def delta_scale(p: float, kn0: float = 1.0) -> float:
 
 
 def contact_time(p: float, kn0: float = 1.0) -> float:
-    """tau_c = sqrt(m_min / k_n(delta_p)), k_n = 1.5 kn0 sqrt(R_eff delta_p) (SPEC 3)."""
+    """tau_c = sqrt(m_min / k_n(delta_p)), k_n = 1.5 kn0 sqrt(R_eff delta_p) (model §3)."""
     m_min = math.pi * R_MIN**2
     k_n = 1.5 * kn0 * math.sqrt(R_EFF_TYPICAL * delta_scale(p, kn0))
     return math.sqrt(m_min / k_n)

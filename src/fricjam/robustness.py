@@ -11,7 +11,8 @@ backbone and mobilized contacts are those of a setting already done reuses its s
 (the matrix would be the same). From each spectrum it measures the packing's w* at the
 bandwidths h/2, h, 2h and the levels 0.15, 0.2, 0.3 with its resolution and counting error.
 
-:func:`fit_rows` fits every (eps_f, rule, h, level) with
+:func:`fit_rows` fits every (eps_f, rule) at (h, level 0.2), and at the study's rule the
+bandwidths h/2, 2h and the levels 0.15, 0.3 (:func:`fit_settings`), with
 :func:`fricjam.linearity.linearity_report`: one row per setting with a, b, the intrinsic
 scatter, chi2_reduced, the quadratic term, the residual slopes, p(b = 0) and their 95 %
 intervals. dz and w* are dimensionless; the bandwidth h in units of w.
@@ -62,10 +63,17 @@ def _measure(counts, low, w_grid, h):
     return out
 
 
+def all_settings(eps_f_list=EPS_F_LIST, rules=RATTLER_RULES):
+    """Every (eps_f, rattler rule) of the scan."""
+    return [(e, r) for r in rules for e in eps_f_list]
+
+
 def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 1e-9,
-                 eps_f_list=EPS_F_LIST, rules=RATTLER_RULES, progress=None) -> list:
-    """One row per (packing, eps_f, rule, h factor, level): mu, p, seed, N, dz, dz_error,
-    w, resolution, resolved, error, n_zero, n_dropped. Unconverged packings are skipped."""
+                 settings=None, progress=None) -> list:
+    """One row per (packing, (eps_f, rule) of ``settings`` (default :func:`all_settings`), h
+    factor, level): mu, p, seed, N, dz, dz_error, w, resolution, resolved, error, n_zero,
+    n_dropped. Unconverged packings are skipped."""
+    settings = all_settings() if settings is None else settings
     w_grid = count_grid(edges, h)
     rows = []
     for k, path in enumerate(paths):
@@ -75,33 +83,42 @@ def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 
         cs = from_packing(ds, eps_m)
         n, mu = ds.sizes["particle"], float(ds.attrs["mu"])
         done = {}
-        for rule in rules:
-            for eps_f in eps_f_list:
-                c = classify(cs, n, mu, eps_m, eps_f=eps_f, rattler_rule=rule)
-                key = _key(c)
-                if key not in done:
-                    counts, low, n_zero = _spectrum(ds, cs, c, w_grid, zero_tol)
-                    done[key] = (_measure(counts, low, w_grid, h), n_zero)
-                meas, n_zero = done[key]
-                spread = 0.5 * abs(c["n_m_eps"][1e-4] - c["n_m_eps"][1e-8])
-                base = dict(path=path, mu=mu, p=float(ds.attrs["p_target"]), seed=int(ds.attrs["seed"]),
-                            N=n, eps_f=eps_f, rattler_rule=rule, dz=c["dz"],
-                            dz_error=float(np.hypot(0.5 / max(c["n_nonrattlers"], 1), spread)),
-                            n_zero=int(n_zero), n_dropped=c["n_dropped"], spectra=len(done))
-                for (f, lev), (w, res, err) in meas.items():
-                    rows.append(dict(base, h_factor=f, level=lev, w=w, resolution=res, error=err,
-                                     resolved=int(w > res) if np.isfinite(w) else -1))
+        for eps_f, rule in settings:
+            c = classify(cs, n, mu, eps_m, eps_f=eps_f, rattler_rule=rule)
+            key = _key(c)
+            if key not in done:
+                counts, low, n_zero = _spectrum(ds, cs, c, w_grid, zero_tol)
+                done[key] = (_measure(counts, low, w_grid, h), n_zero)
+            meas, n_zero = done[key]
+            spread = 0.5 * abs(c["n_m_eps"][1e-4] - c["n_m_eps"][1e-8])
+            base = dict(path=path, mu=mu, p=float(ds.attrs["p_target"]), seed=int(ds.attrs["seed"]),
+                        N=n, eps_f=eps_f, rattler_rule=rule, dz=c["dz"],
+                        dz_error=float(np.hypot(0.5 / max(c["n_nonrattlers"], 1), spread)),
+                        n_zero=int(n_zero), n_dropped=c["n_dropped"], spectra=len(done))
+            for (f, lev), (w, res, err) in meas.items():
+                rows.append(dict(base, h_factor=f, level=lev, w=w, resolution=res, error=err,
+                                 resolved=int(w > res) if np.isfinite(w) else -1))
         if progress:
             progress(f"{k + 1}/{len(paths)} {path}: {len(done)} distinct spectra")
     return rows
 
 
-def fit_rows(rows, n_boot: int = 100) -> list:
-    """The censored fit for every (eps_f, rule, h factor, level) of :func:`packing_rows`."""
+def fit_settings(rows, eps_f: float, rule: str) -> set:
+    """The settings the robustness table fits: every (eps_f, rule) of the rows at (h, 0.2), and
+    at the study's rule (eps_f, rule) the bandwidths h/2, 2h and the levels 0.15, 0.3."""
+    out = {(e, r, 1.0, 0.2) for e, r in {(row["eps_f"], row["rattler_rule"]) for row in rows}}
+    out |= {(eps_f, rule, f, 0.2) for f in H_FACTORS} | {(eps_f, rule, 1.0, lev) for lev in LEVELS}
+    return out
+
+
+def fit_rows(rows, n_boot: int = 100, eps_f: float = 1e-5, rule: str = "degree") -> list:
+    """The censored fit at every setting of :func:`fit_settings` from :func:`packing_rows`."""
+    wanted = fit_settings(rows, eps_f, rule)
     groups = {}
     for r in rows:
-        if r["resolved"] >= 0:
-            groups.setdefault((r["eps_f"], r["rattler_rule"], r["h_factor"], r["level"]), []).append(r)
+        key = (r["eps_f"], r["rattler_rule"], r["h_factor"], r["level"])
+        if r["resolved"] >= 0 and key in wanted:
+            groups.setdefault(key, []).append(r)
     out = []
     for (eps_f, rule, f, lev), rr in sorted(groups.items()):
         col = {k: np.array([r[k] for r in rr], float) for k in

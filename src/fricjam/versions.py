@@ -23,7 +23,7 @@ No imports: the Snakefile reads this module at every start.
 """
 
 PACK_VERSION = 1  # preparation: the contact law, integrator, barostat, convergence (fricjam.pack)
-CLASSIFY_VERSION = 2  # 2: contacts carrying f_n < eps_f <f_n> dropped (SPEC 4), the eps_f scan
+CLASSIFY_VERSION = 2  # 2: contacts carrying f_n < eps_f <f_n> dropped (model §4), the eps_f scan
 DYNMAT_VERSION = 2  # 2: the dynamical matrix is built on the contacts that carry force
 DOS_VERSION = 1  # spectrum: counts on the grid, lowest modes (fricjam.eigen, fricjam.dos)
 DATASET_VERSION = 2  # 2: per-packing w*, the censored fit, the eps_f scan and rattler rules

@@ -1,4 +1,4 @@
-"""Subcommand ``pack``: prepare one static packing at fixed mu and p (SPEC 1-3)."""
+"""Subcommand ``pack``: prepare one static packing at fixed mu and p (model §1-3)."""
 from __future__ import annotations
 
 from fricjam.params import PROTOCOL_DEFAULTS
