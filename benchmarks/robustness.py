@@ -14,7 +14,13 @@ and prints the table.
     python benchmarks/robustness.py --render benchmarks/results/robustness_default_fits.csv
 
 prints the Markdown table of RESULTS section 15 from a fits file (and the zero modes from the
-packings file beside it).
+packings file beside it);
+
+    python benchmarks/robustness.py --refit benchmarks/results/robustness_default_packings.csv \
+        --mu 0.001 0.3 1000 --p 1.41e-6 1e-5 1e-4
+
+refits a subset of the stored per-packing rows (here the finite-size study's (mu, p) at
+N = 1000) at every contact rule, h and level 0.2, and prints the table.
 """
 from __future__ import annotations
 
@@ -91,10 +97,34 @@ def render(fits_csv):
                   f"{np.mean([float(r['dz']) for r in rr]):.4f} |")
 
 
+def refit(argv):
+    """Fits of a (mu, p) subset of a packings CSV (module docstring), printed as Markdown."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--refit", required=True)
+    ap.add_argument("--mu", type=float, nargs="+", required=True)
+    ap.add_argument("--p", type=float, nargs="+", required=True)
+    ap.add_argument("--boot", type=int, default=100)
+    a = ap.parse_args(argv)
+    with open(a.refit) as f:
+        rows = []
+        for r in csv.DictReader(f):
+            r = {k: (v if k in ("path", "rattler_rule") else float(v)) for k, v in r.items()}
+            r["resolved"] = int(r["resolved"])
+            if any(np.isclose(r["mu"], m) for m in a.mu) and any(np.isclose(r["p"], p) for p in a.p):
+                rows.append(r)
+    fits = [f for f in fit_rows(rows, n_boot=a.boot) if f["level"] == 0.2]
+    out = a.refit.replace("_packings.csv", "_subset_fits.csv")
+    write_csv(out, fits, COLS)
+    print(f"{len(rows) // 9} (packing, rule) rows of mu {a.mu}, p {a.p}; fits in {out}")
+    render(out)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     if argv is None and len(sys.argv) == 3 and sys.argv[1] == "--render":
         return render(sys.argv[2])
+    if argv is None and len(sys.argv) > 1 and sys.argv[1] == "--refit":
+        return refit(sys.argv[1:])
     ap.add_argument("--results", default="results")
     ap.add_argument("--n", type=int, required=True)
     ap.add_argument("--mu", type=float, nargs="+", required=True)
