@@ -34,7 +34,7 @@ from multiprocessing import Pool
 import numpy as np
 
 from fricjam.classify import EPS_F_LIST
-from fricjam.robustness import all_settings, fit_rows, packing_rows
+from fricjam.robustness import all_settings, fit_rows, packing_rows, rows_from_files
 
 COLS = ("eps_f", "rattler_rule", "h_factor", "level", "n_resolved", "n_upper_limits", "slope",
         "slope_low", "slope_high", "intercept", "intercept_low", "intercept_high",
@@ -135,9 +135,13 @@ def main(argv=None):
     ap.add_argument("--boot", type=int, default=100)
     ap.add_argument("--eps-f", dest="eps_f", type=float, default=1e-5, help="the study's force threshold")
     ap.add_argument("--rattler-rule", dest="rattler_rule", default="degree", help="the study's rattler rule")
-    ap.add_argument("--stability-eps-f", dest="stability_eps_f", type=float, nargs="+", default=None,
-                    help="eps_f values of the stability rule (default: the whole scan, as for degree)")
+    ap.add_argument("--degree-eps-f", dest="degree_eps_f", type=float, nargs="*", default=None,
+                    help="eps_f values of the degree rule (default: the whole scan)")
+    ap.add_argument("--stability-eps-f", dest="stability_eps_f", type=float, nargs="*", default=None,
+                    help="eps_f values of the stability rule (default: the whole scan)")
     ap.add_argument("--processes", type=int, default=1)
+    ap.add_argument("--from-files", dest="from_files", action="store_true",
+                    help="no new spectra: the study's own classes and slip modes files (its contact rule)")
     ap.add_argument("--out", required=True, help="prefix: OUT_packings.csv and OUT_fits.csv")
     a = ap.parse_args(argv)
     lo, hi, nb = a.bins.split(",")
@@ -145,18 +149,26 @@ def main(argv=None):
     paths = _paths(a)
     if not paths:
         sys.exit(f"no packing files under {a.results}/packings/N{a.n} for this grid")
-    settings = all_settings(EPS_F_LIST, ("degree",))
-    settings += all_settings(a.stability_eps_f or EPS_F_LIST, ("stability",))
+    settings = all_settings(EPS_F_LIST if a.degree_eps_f is None else a.degree_eps_f, ("degree",))
+    settings += all_settings(EPS_F_LIST if a.stability_eps_f is None else a.stability_eps_f, ("stability",))
     t0 = time.perf_counter()
     rows = []
+    if a.from_files:
+        pairs = [(p.replace(os.sep + "packings" + os.sep, os.sep + "classes" + os.sep, 1),
+                  p.replace(os.sep + "packings" + os.sep, os.sep + os.path.join("modes", "slip") + os.sep, 1))
+                 for p in paths]
+        rows = rows_from_files([q for q in pairs if all(os.path.exists(x) for x in q)])
+        settings = []
     with Pool(a.processes) as pool:
-        for k, rr in enumerate(pool.imap(_rows, [(p, edges, a.h, settings) for p in paths])):
+        for k, rr in enumerate(pool.imap(_rows, [(p, edges, a.h, settings) for p in paths] if settings else [])):
             rows += rr
             print(f"{k + 1}/{len(paths)} packings, {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
     t1 = time.perf_counter()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     write_csv(a.out + "_packings.csv", rows, list(rows[0]))  # before the fits: nothing lost
     fits = fit_rows(rows, n_boot=a.boot, eps_f=a.eps_f, rule=a.rattler_rule)
+    if not fits:
+        sys.exit("no packing rows to fit")
     t2 = time.perf_counter()
     write_csv(a.out + "_fits.csv", fits, COLS)
     print(f"{len(paths)} packings, N = {a.n}; spectra {t1 - t0:.0f} s on {a.processes} processes, "

@@ -37,3 +37,22 @@ def test_fit_settings_and_rows():
     fits = fit_rows(packing_rows([PACKING], edges, 0.1, settings=[(1e-5, "degree")]), n_boot=5)
     assert len(fits) == 5 and all(f["n_packings"] == 1 and np.isnan(f["slope"]) for f in fits)
     assert {f["eps_f"] for f in fits} == {1e-5} and EPS_F_LIST[0] == 0.0
+
+
+def test_rows_from_the_study_files_equal_a_fresh_spectrum(tmp_path):
+    """rows_from_files reads the study's classes and modes files instead of recomputing: the
+    same w*, resolution and dz as packing_rows at the study's contact rule."""
+    from fricjam.cli import main
+    from fricjam.robustness import rows_from_files
+
+    c, d, m = (str(tmp_path / f"{k}.nc") for k in ("classes", "dynmat", "modes"))
+    assert main(["classify", PACKING, "--eps-f", "1e-5", "--out", c]) == 0
+    assert main(["dynmat", PACKING, "--classes", c, "--treatment", "slip", "--out", d]) == 0
+    assert main(["dos", d, "--method", "dense", "--bins", "0,3,30", "--bandwidth", "0.1", "--out", m]) == 0
+    got = rows_from_files([(c, m)])
+    want = packing_rows([PACKING], np.linspace(0, 3, 31), 0.1, settings=[(1e-5, "degree")])
+    assert len(got) == len(want) == len(H_FACTORS) * len(LEVELS)
+    for g, w in zip(got, want):
+        for k in ("dz", "h_factor", "level", "resolved", "n_zero", "n_dropped"):
+            assert g[k] == w[k], k
+        np.testing.assert_allclose([g["w"], g["resolution"]], [w["w"], w["resolution"]], rtol=1e-9)

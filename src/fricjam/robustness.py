@@ -103,6 +103,31 @@ def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 
     return rows
 
 
+def rows_from_files(pairs) -> list:
+    """The rows of :func:`packing_rows` at the study's own contact rule, from its (classes,
+    slip modes) file pairs: no spectrum is recomputed (the modes files' counts and lowest modes).
+    Unconverged packings are skipped."""
+    rows = []
+    for cl_path, mo_path in pairs:
+        cl = open_checked(cl_path, "classes")
+        mo = open_checked(mo_path, "modes", ("w_grid", "count_below", "lowest_omega2"))
+        a = cl.attrs
+        if not int(a.get("packing_converged", 0)):
+            continue
+        w_grid, counts = mo["w_grid"].values, mo["count_below"].values
+        h = float(mo.attrs["bandwidth"])
+        low = lowest_w(mo["lowest_omega2"].values, float(a["p_target"]))
+        spread = 0.5 * abs(float(a["n_m_eps_1e-4"]) - float(a["n_m_eps_1e-8"]))
+        base = dict(path=cl_path, mu=float(a["mu"]), p=float(a["p_target"]), seed=int(a["seed"]),
+                    N=int(a["n_particles"]), eps_f=float(a["eps_f"]), rattler_rule=str(a["rattler_rule"]),
+                    dz=float(a["dz"]), dz_error=float(np.hypot(0.5 / max(int(a["n_nonrattlers"]), 1), spread)),
+                    n_zero=int(mo.attrs["n_zero"]), n_dropped=int(a["n_dropped"]), spectra=1)
+        for (f, lev), (w, res, err) in _measure(counts, low, w_grid, h).items():
+            rows.append(dict(base, h_factor=f, level=lev, w=w, resolution=res, error=err,
+                             resolved=int(w > res) if np.isfinite(w) else -1))
+    return rows
+
+
 def fit_settings(rows, eps_f: float, rule: str) -> set:
     """The settings the robustness table fits: every (eps_f, rule) of the rows at (h, 0.2), and
     at the study's rule (eps_f, rule) the bandwidths h/2, 2h and the levels 0.15, 0.3."""
