@@ -23,7 +23,7 @@ import hashlib
 
 import numpy as np
 
-from fricjam.classify import EPS_F_LIST, RATTLER_RULES, classify
+from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, classify, eps_label
 from fricjam.contactset import from_packing
 from fricjam.dos import count_grid, lowest_w, omega_star_counting_error, omega_star_counts
 from fricjam.linearity import linearity_report
@@ -31,6 +31,13 @@ from fricjam.ncio import PACKING_VARS, open_checked
 
 H_FACTORS = (0.5, 1.0, 2.0)
 LEVELS = (0.15, 0.2, 0.3)
+
+
+def _dz_error(n_m_eps, n_nonrattlers) -> float:
+    """fricjam.dataset.dz_error of one packing (n_m_eps ordered as EPS_M_LIST)."""
+    from fricjam.dataset import dz_error
+
+    return float(dz_error(np.asarray(n_m_eps, float), max(int(n_nonrattlers), 1)))
 
 
 def _key(c) -> str:
@@ -90,10 +97,9 @@ def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 
                 counts, low, n_zero = _spectrum(ds, cs, c, w_grid, zero_tol)
                 done[key] = (_measure(counts, low, w_grid, h), n_zero)
             meas, n_zero = done[key]
-            spread = 0.5 * abs(c["n_m_eps"][1e-4] - c["n_m_eps"][1e-8])
             base = dict(path=path, mu=mu, p=float(ds.attrs["p_target"]), seed=int(ds.attrs["seed"]),
                         N=n, eps_f=eps_f, rattler_rule=rule, dz=c["dz"],
-                        dz_error=float(np.hypot(0.5 / max(c["n_nonrattlers"], 1), spread)),
+                        dz_error=_dz_error([c["n_m_eps"][e] for e in EPS_M_LIST], c["n_nonrattlers"]),
                         n_zero=int(n_zero), n_dropped=c["n_dropped"], spectra=len(done))
             for (f, lev), (w, res, err) in meas.items():
                 rows.append(dict(base, h_factor=f, level=lev, w=w, resolution=res, error=err,
@@ -117,10 +123,10 @@ def rows_from_files(pairs) -> list:
         w_grid, counts = mo["w_grid"].values, mo["count_below"].values
         h = float(mo.attrs["bandwidth"])
         low = lowest_w(mo["lowest_omega2"].values, float(a["p_target"]))
-        spread = 0.5 * abs(float(a["n_m_eps_1e-4"]) - float(a["n_m_eps_1e-8"]))
         base = dict(path=cl_path, mu=float(a["mu"]), p=float(a["p_target"]), seed=int(a["seed"]),
                     N=int(a["n_particles"]), eps_f=float(a["eps_f"]), rattler_rule=str(a["rattler_rule"]),
-                    dz=float(a["dz"]), dz_error=float(np.hypot(0.5 / max(int(a["n_nonrattlers"]), 1), spread)),
+                    dz=float(a["dz"]), dz_error=_dz_error([a[f"n_m_eps_{eps_label(e)}"] for e in EPS_M_LIST],
+                                                             int(a["n_nonrattlers"])),
                     n_zero=int(mo.attrs["n_zero"]), n_dropped=int(a["n_dropped"]), spectra=1)
         for (f, lev), (w, res, err) in _measure(counts, low, w_grid, h).items():
             rows.append(dict(base, h_factor=f, level=lev, w=w, resolution=res, error=err,
