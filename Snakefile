@@ -14,10 +14,12 @@ configfile: "config.yaml"
 
 
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
-from fricjam.config import coerce_numbers, figure_choices  # noqa: E402
+from fricjam.config import coerce_numbers, figure_choices, resolve_preset  # noqa: E402
+from fricjam.params import PROTOCOL_PRESETS  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "schemas" / "config.schema.yaml"
 config.update(coerce_numbers(config, yaml.safe_load(SCHEMA.read_text())))
+config.update(resolve_preset(config, PROTOCOL_PRESETS))
 
 
 validate(config, str(SCHEMA))
@@ -29,6 +31,8 @@ shell.prefix("export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1;
 
 
 include: "rules/common.smk"
+include: "rules/resources.smk"
+include: "rules/targets.smk"
 include: "rules/pack.smk"
 include: "rules/classify.smk"
 include: "rules/dynmat.smk"
@@ -38,6 +42,7 @@ include: "rules/figures.smk"
 include: "rules/finite_size.smk"
 include: "rules/approach.smk"
 include: "rules/speed_error.smk"
+include: "rules/preparation.smk"
 
 
 rule all:

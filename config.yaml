@@ -8,11 +8,11 @@ mu: [0.001, 0.01, 0.1, 0.3, 1, 10, 1000]   # friction coefficients (paper's rang
 pressures: [1.41e-6, 1.0e-5, 1.0e-4, 1.0e-3]  # target pressures p (units of k_n0)
 seeds: 3                   # packings per (mu, p): seeds 0 .. seeds-1
 
-# --- contact law (SPEC 2) ---------------------------------------------------------------
+# --- contact law (model §2) ---------------------------------------------------------------
 contact:
   poisson: 0.5             # Poisson ratio nu; Mindlin k_t/k_n = 2(1-nu)/(2-nu) = 2/3
 
-# --- preparation protocol (SPEC 3); same defaults as fricjam.params.PROTOCOL_DEFAULTS ---
+# --- preparation protocol (model §3); same defaults as fricjam.params.PROTOCOL_DEFAULTS ---
 protocol:
   integrator: damped       # damped (MD with drag, the faithful default) or fire (FIRE, no drag)
   gamma_g: 0.3             # viscous drag on translations and rotations [1/tau_c]
@@ -29,13 +29,13 @@ protocol:
   skin: 0.3                # neighbour-list skin [mean diameters]
   check_every: 500         # steps between convergence checks
 
-# --- classification (SPEC 4) ------------------------------------------------------------
+# --- classification (model §4) ------------------------------------------------------------
 classify:
   eps_m: 1.0e-6            # fully mobilized if |f_t| / (mu f_n) >= 1 - eps_m
   eps_f: 1.0e-5            # a contact with f_n < eps_f <f_n> is no contact: 10 x tol_f (README "Model"); 0 keeps every overlap
   rattler_rule: degree     # rattlers: degree (< 2 contacts) or stability (< 3 constraints)
 
-# --- spectrum (SPEC 5-6) ----------------------------------------------------------------
+# --- spectrum (model §5-§6) ----------------------------------------------------------------
 dos:
   method: auto             # dense (eigvalsh), slice (inertia counts, large N) or auto (by size)
   zero_tol: 1.0e-9         # |omega^2| <= zero_tol * max omega^2 is a zero mode
@@ -43,7 +43,7 @@ dos:
   omega_star_bandwidth: 0.02  # Gaussian smoothing width of the integrated DOS (in w); 3000 modes a packing at N = 1000
   bootstrap: 200           # bootstrap resamples over seeds for omega* intervals
 
-# --- figures (SPEC 7) -------------------------------------------------------------------
+# --- figures (model §7) -------------------------------------------------------------------
 # fig3c's mu, fig3d's mu and fig4's mu default to the grid value nearest the paper's choice
 # (0.3, 0.001, 0.001; nearest in log10 mu), written on the figure; a value set here (or with
 # --config 'figures={fig3c_mu: 0.1}') must lie in the grid.

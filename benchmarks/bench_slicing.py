@@ -27,10 +27,10 @@ def matrix_of(base: str, n: int, packing: str | None):
     from fricjam.classify import classify
     from fricjam.contactset import build_contact_set
     from fricjam.dynmat import dynamical_matrix
-    from fricjam.ncio import open_checked
+    from fricjam.records import read_packing
 
     src = packing or base
-    ds = open_checked(src, "packing")
+    ds = read_packing(src)
     x, y, R = ds["x"].values, ds["y"].values, ds["radius"].values
     L = float(ds["box_length"])
     ci, cj, fn, ft = (ds[v].values for v in ("contact_i", "contact_j", "f_n", "f_t"))

@@ -1,8 +1,8 @@
 """Spectrum cost and plateau measurements on real packings (issue #3).
 
 For each packing file: time of the dynamical-matrix assembly, of a bare dense
-`scipy.linalg.eigvalsh` of the same matrix, and of the whole `fricjam dos` command (read,
-densify, diagonalise, write) in the same run (median of --repeats); and D_s(w=0.1)/D_s(1) of
+`scipy.linalg.eigvalsh` of the same matrix, and of the whole `python -m fricjam dos` command
+(interpreter start, read, densify, diagonalise, write: what a job costs) in the same run (median of --repeats); and D_s(w=0.1)/D_s(1) of
 the slip and elastic treatments (smoothed DOS of this one packing, bandwidth --h).
 
     python benchmarks/bench_spectrum.py results/bench/pk_mu0.001.nc results/bench/pk_mu1000.nc
@@ -11,18 +11,25 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 
 import numpy as np
 import scipy.linalg
 
-from fricjam.cli import main as cli
 from fricjam.classify import classify
-from fricjam.cli.spectrum import contact_set_of, load_packing
+from fricjam.contactset import from_packing as contact_set_of
 from fricjam.dos import _grid, rescaled_frequencies, smoothed_dos
-from fricjam.eigen import spectrum
 from fricjam.dynmat import dynamical_matrix
+from fricjam.eigen import spectrum
+from fricjam.records import read_packing as load_packing
+
+
+def cli(args):
+    """One fricjam command, as a job runs it."""
+    subprocess.run([sys.executable, "-m", "fricjam", *args], check=True, stderr=subprocess.DEVNULL)
 
 
 def ratio_low(w, h):

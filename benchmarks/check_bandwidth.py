@@ -24,7 +24,7 @@ import numpy as np
 
 def check(path: str, hs, edges) -> list[dict]:
     from fricjam import eigen
-    from fricjam.cli.spectrum import load_matrix
+    from fricjam.records import read_dynmat as load_matrix
     from fricjam.dos import count_grid, omega_star, omega_star_counts
 
     ds, D = load_matrix(path)

@@ -14,7 +14,8 @@ import glob
 
 import numpy as np
 
-from fricjam.ncio import PACKING_VARS, open_checked, open_dataset_checked
+from fricjam.ncio import open_dataset_checked
+from fricjam.records import read_packing
 
 
 def scan_table(ds):
@@ -53,7 +54,7 @@ def scan_table(ds):
 def force_table(pattern):
     ratios, per = [], []
     for path in sorted(glob.glob(pattern)):
-        ds = open_checked(path, "packing", PACKING_VARS)
+        ds = read_packing(path)
         if not int(ds.attrs.get("converged", 0)):
             continue
         fn = ds["f_n"].values

@@ -21,13 +21,13 @@ import os
 import sys
 
 import numpy as np
-import xarray as xr
+from fricjam.ncio import open_dataset_checked
 
 
 def datasets(results):
     out = {}
     for f in glob.glob(os.path.join(results, "finite_size", "N*", "dataset.nc")):
-        ds = xr.open_dataset(f)
+        ds = open_dataset_checked(f, 'dataset')
         out[int(json.loads(ds.attrs["config"])["N"])] = ds
     return dict(sorted(out.items()))
 

@@ -8,13 +8,14 @@ import os
 import sys
 
 import numpy as np
-import xarray as xr
+from fricjam.ncio import open_dataset_checked
+from fricjam.records import packing_attrs
 
 
 def main(results):
     rows = []
     for f in sorted(glob.glob(os.path.join(results, "packings", "N*", "*", "*", "*.nc"))):
-        a = xr.open_dataset(f).attrs
+        a = packing_attrs(f)
         rows.append((a["n_particles"], a["mu"], a["p_target"], a["seed"], a["steps"],
                      a["wall_time_s"], a["converged"], a.get("p_max_over_target", np.nan)))
     print("N      mu        p  seed     steps  wall s conv p_max/p_t")
@@ -23,12 +24,12 @@ def main(results):
     for p in sorted({r[2] for r in rows}):
         w = [r[5] for r in rows if r[2] == p]
         print(f"p = {p:g}: wall median {np.median(w):.1f} s, max {max(w):.1f} s over {len(w)}")
-    ds = xr.open_dataset(os.path.join(results, "dataset.nc"))
+    ds = open_dataset_checked(os.path.join(results, "dataset.nc"), "dataset")
     slip = {"treatment": "slip"}
     print("\ndz_mean (rows mu, columns p):\n", ds["dz_mean"].to_pandas().round(3))
     print("\nomega_star slip:\n", ds["omega_star"].sel(slip).to_pandas().round(4))
     print("\nresolved:\n", ds["omega_star_resolved"].sel(slip).to_pandas())
-    print(f"\nfit over {int(ds['fit_n_points'])} resolved points: a = {float(ds['fit_slope']):.4f} "
+    print(f"\ncensored fit over {int(ds['fit_n_resolved'])} resolved packings and {int(ds['fit_n_upper_limits'])} upper limits: a = {float(ds['fit_slope']):.4f} "
           f"[{float(ds['fit_slope_low']):.4f}, {float(ds['fit_slope_high']):.4f}], "
           f"b = {float(ds['fit_intercept']):.4f} [{float(ds['fit_intercept_low']):.4f}, "
           f"{float(ds['fit_intercept_high']):.4f}], R^2 = {float(ds['fit_r2']):.3f}; "

@@ -5,8 +5,34 @@ additionalProperties: false
 required: [n_discs, mu, pressures, seeds, contact, protocol, classify, dos]
 properties:
   study:
-    enum: [paper, finite_size, approach, speed_error]
-    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, or the speed-against-error report"
+    enum: [paper, finite_size, approach, speed_error, preparation]
+    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, the speed-against-error report, or the preparation study"
+  preparation:
+    type: object
+    additionalProperties: false
+    required: [axes]
+    description: "the preparation study (configs/preparation.yaml): protocols around the base protocol (fricjam.preparation.protocol_design)"
+    properties:
+      axes:
+        type: object
+        description: "protocol parameter (or several joined by +): values, each varied alone from the base protocol; a key that is not a protocol parameter is refused by name"
+        additionalProperties: {type: array, minItems: 1, items: {type: number, minimum: 0}}
+      extra:
+        type: object
+        description: "name: protocol overrides, protocols beyond the star design (e.g. two axes at once)"
+        additionalProperties: {type: object}
+      pressures_of:
+        type: object
+        description: "protocol name: the pressures it is run at (default: the grid's), for protocols too costly at every p"
+        additionalProperties: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      large:
+        type: object
+        additionalProperties: false
+        required: [n_discs, seeds, protocols]
+        properties:
+          n_discs: {type: integer, minimum: 8}
+          seeds: {type: integer, minimum: 1}
+          protocols: {type: array, minItems: 1, items: {type: string}}
   speed_error:
     type: object
     additionalProperties: false
@@ -66,6 +92,7 @@ properties:
     type: object
     additionalProperties: false
     properties:
+      preset: {type: string, description: "a named protocol (fricjam.params.PROTOCOL_PRESETS); its values win over the other protocol keys"}
       integrator: {enum: [damped, fire]}
       gamma_g: {type: number, minimum: 0}
       gamma_n: {type: number, minimum: 0}
@@ -86,7 +113,7 @@ properties:
     properties:
       eps_m: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       eps_f: {type: number, minimum: 0, exclusiveMaximum: 1, description: "a contact with f_n < eps_f <f_n> (mean over every contact of the packing) is no contact; 0 keeps every overlap"}
-      rattler_rule: {enum: [degree, stability], description: "rattlers: fewer than 2 contacts (degree, SPEC 4) or fewer than 3 constraints, mobilized 1, sticking 2 (stability)"}
+      rattler_rule: {enum: [degree, stability], description: "rattlers: fewer than 2 contacts (degree, model §4) or fewer than 3 constraints, mobilized 1, sticking 2 (stability)"}
   dos:
     type: object
     additionalProperties: false

@@ -4,7 +4,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from fricjam.config import coerce_numbers, figure_choices, nearest_mu
+from fricjam.config import coerce_numbers, figure_choices, nearest_mu, resolve_preset
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
 
 SCHEMA = yaml.safe_load((Path(__file__).resolve().parents[1] / "schemas" / "config.schema.yaml").read_text())
 
@@ -38,3 +39,13 @@ def test_figure_choices_follow_the_grid():
     with pytest.raises(ValueError, match="figures.fig4.seed"):
         figure_choices({"mu": [0.1], "seeds": 1, "figures": {"fig4": {"seed": 1}}})
     assert nearest_mu([0.0, 0.3], 0.001) == 0.0  # mu = 0 counts as 1e-4: the frictionless end
+
+
+def test_a_protocol_preset_replaces_its_keys_and_an_unknown_one_is_refused():
+    cfg = dict(protocol={**PROTOCOL_DEFAULTS, "preset": "founding"}, mu=[0.1])
+    out = resolve_preset(cfg, PROTOCOL_PRESETS)
+    assert "preset" not in out["protocol"] and out["protocol"]["c_dt"] == PROTOCOL_PRESETS["founding"]["c_dt"]
+    assert out["protocol"]["gamma_g"] == PROTOCOL_DEFAULTS["gamma_g"] and cfg["protocol"]["preset"] == "founding"
+    assert resolve_preset(dict(protocol=dict(PROTOCOL_DEFAULTS)), PROTOCOL_PRESETS)["protocol"] == PROTOCOL_DEFAULTS
+    with pytest.raises(ValueError, match="protocol.preset = 'gentlest' is not a preset"):
+        resolve_preset(dict(protocol={"preset": "gentlest"}), PROTOCOL_PRESETS)

@@ -8,7 +8,7 @@ from fricjam.dos import (bandwidth_at, count_grid, histogram_from_counts, linear
                          omega_star_counts, omega_star_with_errors)
 from fricjam.eigen import spectrum
 from fricjam.ncio import write_atomic
-from fricjam.pack import to_dataset
+from fricjam.records import packing_record
 
 
 def debye_then_flat(rng, w0, w_max, n):
@@ -112,7 +112,7 @@ def test_negative_eigenvalues_counted_not_rooted():
 
 
 def _run(tmp_path, pk, *extra, treatment="slip"):
-    write_atomic(to_dataset(pk), str(tmp_path / "pk.nc"), kind="packing")
+    write_atomic(packing_record(pk), str(tmp_path / "pk.nc"), kind="packing")
     rc = main(["dynmat", str(tmp_path / "pk.nc"), "--treatment", treatment,
                "--out", str(tmp_path / "dm.nc"), *extra])
     if rc:
@@ -146,7 +146,7 @@ def test_all_rattlers_and_single_contact(tmp_path, packings):
         for k in ("contact_i", "contact_j", "delta", "f_n", "f_t"):
             setattr(sub, k, getattr(pk, k)[:keep])
         sub.attrs = dict(pk.attrs)
-        write_atomic(to_dataset(sub), str(tmp_path / "pk.nc"), kind="packing")
+        write_atomic(packing_record(sub), str(tmp_path / "pk.nc"), kind="packing")
         assert main(["classify", str(tmp_path / "pk.nc"), "--out", str(tmp_path / "cl.nc")]) == 0
         cl = xr.open_dataset(tmp_path / "cl.nc")
         assert cl.attrs["flag"] == "all_rattlers" and np.isnan(cl.attrs["z"])

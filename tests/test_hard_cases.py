@@ -17,7 +17,8 @@ from fricjam.dos import count_grid
 from fricjam.dynmat import dynamical_matrix
 from fricjam.eigen import METHODS, analyse, spectrum
 from fricjam.ncio import write_atomic
-from fricjam.pack import prepare, to_dataset
+from fricjam.pack import prepare
+from fricjam.records import packing_record
 from fricjam.params import ContactParams, ProtocolParams
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -80,7 +81,7 @@ def test_cannot_jam_within_max_steps_is_flagged(tmp_path):
     refuses it unless told, and then carries the flag."""
     pk = prepare(24, 1, ContactParams(mu=0.3), 1e-5, ProtocolParams(max_steps=2000), progress=None)
     assert pk.attrs["converged"] == 0 and pk.attrs["stop_reason"] == "max_steps"
-    write_atomic(to_dataset(pk), str(tmp_path / "pk.nc"), kind="packing")
+    write_atomic(packing_record(pk), str(tmp_path / "pk.nc"), kind="packing")
     assert main(["classify", str(tmp_path / "pk.nc"), "--out", str(tmp_path / "cl.nc")]) == 3
     assert main(["classify", str(tmp_path / "pk.nc"), "--allow-unconverged", "--out",
                  str(tmp_path / "cl.nc")]) == 0
@@ -162,7 +163,7 @@ def test_degenerate_and_zero_modes_every_method(packings, method):
 def _stage_files(tmp_path, packings):
     pk = packings(n=24, mu=0.3, p=1e-3, seed=0)
     f = {k: str(tmp_path / f"{k}.nc") for k in ("packing", "classes", "dynmat", "modes")}
-    write_atomic(to_dataset(pk), f["packing"], kind="packing")
+    write_atomic(packing_record(pk), f["packing"], kind="packing")
     assert main(["classify", f["packing"], "--out", f["classes"]]) == 0
     assert main(["dynmat", f["packing"], "--classes", f["classes"], "--treatment", "slip",
                  "--out", f["dynmat"]]) == 0
@@ -233,7 +234,7 @@ def test_strong_tangential_dashpot_is_stable(monkeypatch):
     def run():
         pk = pack.prepare(64, 0, ContactParams(mu=0.001), 1e-3,
                           ProtocolParams(gamma_t=0.5, max_steps=40000), progress=None)
-        return pack.to_dataset(pk).attrs
+        return packing_record(pk).attrs
 
     capped = run()
     # gamma_t = 0.5 sqrt(m_min k_n) = 0.5 m_min / tau_c: dt = m_min / (8 Z_MAX gamma_t) = tau_c / 28

@@ -9,7 +9,8 @@ import xarray as xr
 from fricjam.cli import main
 from fricjam.classify import find_rattlers
 from fricjam.ncio import PACKING_VARS, FileFormatError, open_checked, write_atomic
-from fricjam.pack import prepare, to_dataset
+from fricjam.pack import prepare
+from fricjam.records import packing_record
 from fricjam.params import ContactParams, ProtocolParams
 
 
@@ -42,7 +43,7 @@ def balance_from_file(ds):
 def test_finished_packing_balanced_from_file(packings, mu, integrator, tmp_path):
     pk = packings(n=48, mu=mu, p=1e-4, seed=2, integrator=integrator)
     path = tmp_path / "pk.nc"
-    write_atomic(to_dataset(pk), str(path), kind="packing")
+    write_atomic(packing_record(pk), str(path), kind="packing")
     ds = open_checked(str(path), "packing", PACKING_VARS)
     a = ds.attrs
     assert a["converged"] == 1, a["stop_reason"]
@@ -120,7 +121,7 @@ def test_cli_bad_input_named(tmp_path, capsys, args, name):
 
 def test_truncated_file_named(tmp_path, packings):
     path = tmp_path / "pk.nc"
-    write_atomic(to_dataset(packings(n=24, p=1e-3)), str(path), kind="packing")
+    write_atomic(packing_record(packings(n=24, p=1e-3)), str(path), kind="packing")
     data = path.read_bytes()
     path.write_bytes(data[: len(data) // 2])
     with pytest.raises(FileFormatError, match="pk.nc"):

@@ -67,3 +67,42 @@ def test_approach_study(workdir):
     assert {"dz0", "offset_amplitude", "offset_alpha"} <= set(ds.data_vars)  # the dashed curve's fit
     assert (workdir / "results" / "approach" / "figures" / "fig_approach.png").stat().st_size > 1000
     assert not (workdir / "results" / "dataset.nc").exists()
+
+
+PREPARATION = """study: preparation
+n_discs: 24
+mu: [0.001, 0.3]
+pressures: [1.0e-4, 1.0e-3]
+seeds: 6
+preparation:
+  axes: {gamma_g: [0.1], gamma_n+gamma_t: [0.05]}
+  pressures_of: {gamma_n+gamma_t=0.05: [1.0e-3]}
+"""
+
+
+def test_preparation_study(workdir):
+    run(workdir, PREPARATION)
+    prep = workdir / "results" / "preparation"
+    ds = xr.open_dataset(prep / "preparation.nc")
+    assert list(ds["protocol"].values) == ["base", "gamma_g=0.1", "gamma_n+gamma_t=0.05"]
+    assert ds.sizes == {"protocol": 3, "N": 1, "mu": 2, "p": 2, "seed": 6}
+    # the protocol values are coordinates along protocol
+    assert list(ds["gamma_g"].values) == [0.3, 0.1, 0.3] and list(ds["gamma_t"].values) == [0, 0, 0.05]
+    # the dashpot protocol ran at p = 1e-3 only: its p = 1e-4 points are not run (NaN)
+    d = ds.sel(protocol="gamma_n+gamma_t=0.05", N=24)
+    assert np.all(np.isnan(d["steps"].sel(p=1e-4).values)) and np.all(d["steps"].sel(p=1e-3).values > 0)
+    assert np.all(ds["n_seeds"].sel(protocol="base").values >= 5)
+    assert set(ds.attrs) >= {"eps_f", "rattler_rule", "overrides"}
+    for f in ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu"):
+        assert (prep / "figures" / f"{f}.png").stat().st_size > 1000
+    # the base protocol's packings are the shared files; the default dataset is not built
+    assert (workdir / "results" / "packings" / "N24" / "mu0.3" / "p0.001" / "seed0.nc").exists()
+    assert not (workdir / "results" / "dataset.nc").exists()
+
+
+def test_preparation_refuses_a_non_protocol_axis(workdir):
+    (workdir / "study.yaml").write_text(PREPARATION.replace("gamma_g: [0.1]", "eps_f: [0.1]"))
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", "study.yaml"], cwd=workdir,
+                       capture_output=True, text=True, env=ENV)
+    assert r.returncode != 0
+    assert "'eps_f' is not a protocol parameter" in r.stdout + r.stderr

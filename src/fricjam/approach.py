@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from fricjam.ncio import open_checked, var
+from fricjam.ncio import var
+from fricjam.records import read_classes
 
 
 def power_fit(p, mean, se):
@@ -89,7 +90,7 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
 
     rows = []
     for path in classes_files:
-        a = open_checked(path, "classes").attrs
+        a = read_classes(path).attrs
         rows.append((float(a["mu"]), float(a["p_target"]), int(a["seed"]), int(a["packing_converged"]),
                      float(a["dz"]), float(a["z"]), float(a["n_m"]), int(a["n_particles"])))
     mus = sorted({r[0] for r in rows})

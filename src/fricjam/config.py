@@ -7,6 +7,9 @@ Contract
   passes list elements, and anything YAML cannot type, as strings) is converted; a scalar
   given for an array key becomes a one-element list. A string that is not a number raises
   :class:`ValueError` naming the key and the value, before any job is planned.
+* :func:`resolve_preset` replaces ``protocol.preset`` (``--config 'protocol={preset: NAME}'``)
+  by the named protocol's values (:data:`fricjam.params.PROTOCOL_PRESETS`), before the schema
+  is checked; an unknown name raises :class:`ValueError` naming it.
 * :func:`figure_choices` resolves the grid values the figures show: fig3c's mu, fig3d's mu and
   fig4's packing default to the grid value nearest the paper's choice (mu = 0.3, 0.001 and
   0.001, nearest in log10 mu, mu = 0 counted as 1e-4) and each records whether it was
@@ -74,6 +77,21 @@ def nearest_mu(mus, target: float) -> float:
 
 def in_grid(x: float, values) -> bool:
     return any(abs(v - x) <= 1e-12 * max(1.0, abs(v)) for v in values)
+
+
+def resolve_preset(cfg: dict, presets: dict) -> dict:
+    """A copy of cfg whose protocol has its ``preset`` (a name in presets) replaced by the
+    preset's values, which win over the other protocol keys; ValueError naming an unknown one."""
+    proto = dict(cfg.get("protocol", {}) or {})
+    name = proto.pop("preset", None)
+    if name is None:
+        return cfg
+    if name not in presets:
+        raise ValueError(f"config protocol.preset = {name!r} is not a preset "
+                         f"(one of {', '.join(sorted(presets))}: fricjam.params.PROTOCOL_PRESETS)")
+    out = copy.deepcopy(cfg)
+    out["protocol"] = {**proto, **presets[name]}
+    return out
 
 
 def figure_choices(cfg: dict) -> dict:

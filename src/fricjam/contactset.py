@@ -97,7 +97,7 @@ def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps
 
 
 def from_packing(ds, eps_m: float = 1e-6) -> ContactSet:
-    """The ContactSet of a packing file read by :func:`fricjam.ncio.open_checked` (geometry
+    """The ContactSet of a packing file read by :func:`fricjam.records.read_packing` (geometry
     recomputed from the stored positions, the stored f_n and f_t)."""
     a = ds.attrs
     return build_contact_set(ds["x"].values, ds["y"].values, ds["radius"].values,

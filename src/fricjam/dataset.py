@@ -49,7 +49,8 @@ from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, lowest_w
                          omega_star_counting_error, omega_star_counts, omega_star_with_errors)
 from fricjam.dynmat import TREATMENTS
 from fricjam.linearity import linearity_report
-from fricjam.ncio import open_checked, var
+from fricjam.ncio import var
+from fricjam.records import read_classes as read_classes_file, read_modes as read_modes_file
 
 PER_PACKING = ("z", "n_m", "dz", "p_measured", "steps", "wall_time_s", "n_nonrattlers", "n_dropped")
 SCAN = ("z_eps_f", "n_m_eps_f", "dz_eps_f")
@@ -106,7 +107,7 @@ def read_classes(paths, grid: Grid) -> dict:
         per[k] = np.full(grid.shape + (len(RATTLER_RULES), len(EPS_F_LIST)), np.nan)
     settings = set()
     for path in paths:
-        ds = open_checked(path, "classes", SCAN)
+        ds = read_classes_file(path, SCAN)
         a = ds.attrs
         k = grid.index(a, path)
         for name in PER_PACKING:
@@ -131,7 +132,7 @@ def read_modes(paths, grid: Grid, w_grid, bandwidth: float) -> dict:
     out = dict(n_zero=np.full(tshape, np.nan), n_negative=np.full(tshape, np.nan),
                n_free_rotations=np.full(tshape, np.nan), counts={}, lowest={}, methods=set())
     for path in paths:
-        ds = open_checked(path, "modes", ("w_grid", "count_below", "lowest_omega2"))
+        ds = read_modes_file(path)
         a = ds.attrs
         g = ds["w_grid"].values
         if g.shape != w_grid.shape or not np.allclose(g, w_grid, rtol=1e-9, atol=1e-12):

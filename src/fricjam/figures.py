@@ -41,16 +41,16 @@ def _p_colours(ds):
     return [cmap(k / max(1, n - 1)) for k in range(n)]
 
 
-def fig1(ds, outs):
-    """z against n_m for every converged packing; marker = mu, colour = p; line n_m = z - 3."""
-    fig, ax = plt.subplots(figsize=(4.2, 3.6))
+def _z_nm_scatter(ax, ds, s=14, legend_size=6):
+    """z against n_m of every converged packing of ds (mu, p, seed); marker = mu, colour = p;
+    the line n_m = z - 3. Returns the (z, n_m) points."""
     cols = _p_colours(ds)
     pts = []
     for i, mu in enumerate(ds["mu"].values):
         for j, p in enumerate(ds["p"].values):
             ok = ds["converged"].values[i, j] == 1
             z, nm = ds["z"].values[i, j][ok], ds["n_m"].values[i, j][ok]
-            ax.scatter(z, nm, marker=MARKERS[i % len(MARKERS)], color=cols[j], s=14,
+            ax.scatter(z, nm, marker=MARKERS[i % len(MARKERS)], color=cols[j], s=s,
                        label=f"$\\mu={mu:g}$" if j == 0 else None, edgecolor="k", linewidth=0.2)
             pts += list(zip(z, nm))
     ax.plot([3, 4], [0, 1], "k-", lw=1.2, label="$n_m = z - 3$")
@@ -58,10 +58,16 @@ def fig1(ds, outs):
         ax.plot([], [], "s", color=cols[j], label=f"$p={p:.3g}$")
     ax.set_xlabel("contact number $z$")
     ax.set_ylabel("fully mobilized contacts $n_m$")
-    ax.legend(fontsize=6, ncol=2, loc="upper left")
+    ax.legend(fontsize=legend_size, ncol=2, loc="upper left")
     _note(ax, ds)
+    return np.array(pts).reshape(-1, 2)
+
+
+def fig1(ds, outs):
+    """z against n_m for every converged packing; marker = mu, colour = p; line n_m = z - 3."""
+    fig, ax = plt.subplots(figsize=(4.2, 3.6))
+    pts = _z_nm_scatter(ax, ds)
     _save(fig, outs)
-    pts = np.array(pts).reshape(-1, 2)
     return dict(z=pts[:, 0], n_m=pts[:, 1], line=np.array([[3, 0], [4, 1]]))
 
 
@@ -483,3 +489,144 @@ def fig_approach(ds, outs):
               title_fontsize=5.5)
     _save(fig, outs)
     return dict(alpha=ds["alpha"].values, dz0=ds["dz0"].values)
+
+
+# --- the preparation study (fricjam.preparation; the table results/preparation/preparation.nc)
+def _prep_n(ds):
+    return int(ds["N"].values.min())
+
+
+def _prep_series(ds, name, q, n, i_mu):
+    s = ds.sel(protocol=name, N=n)
+    return s[f"{q}_mean"].values[i_mu], s[f"{q}_se"].values[i_mu]
+
+
+def fig_prep_nm(ds, outs):
+    """n_m (mean and standard error over seeds) against p, one panel per mu, one line per
+    protocol, at the study's N."""
+    n, mus, names = _prep_n(ds), ds["mu"].values, [str(v) for v in ds["protocol"].values]
+    fig, axes = plt.subplots(1, len(mus), figsize=(2.3 * len(mus), 2.8), sharey=False, squeeze=False)
+    out = {}
+    for i, (ax, mu) in enumerate(zip(axes[0], mus)):
+        for k, name in enumerate(names):
+            m, e = _prep_series(ds, name, "n_m", n, i)
+            ax.errorbar(ds["p"].values, m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-", ms=3, lw=0.7,
+                        capsize=1.5, color=f"C{k}", label=name if i == 0 else None)
+            out[(name, float(mu))] = m
+        ax.set_xscale("log")
+        ax.set_title(f"$\\mu = {mu:g}$", fontsize=8)
+        ax.set_xlabel("$p$")
+    axes[0][0].set_ylabel("$n_m$ (mean $\\pm$ SE)")
+    fig.legend(fontsize=6, loc="upper center", ncol=min(len(names), 4), bbox_to_anchor=(0.5, 1.12))
+    fig.suptitle(f"N = {n}; {int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out",
+                 fontsize=7, y=-0.02)
+    _save(fig, outs)
+    return out
+
+
+def fig_prep_dz(ds, outs, n_low=3):
+    """dz (mean and SE) at each of the grid's n_low smallest pressures (one panel each)
+    against the protocol, one series per mu; a protocol not run at a pressure has no point
+    there. The dashed line is dz = 0.05."""
+    n, mus, names = _prep_n(ds), ds["mu"].values, [str(v) for v in ds["protocol"].values]
+    ps = ds["p"].values[:n_low]
+    fig, axes = plt.subplots(1, len(ps), figsize=(len(ps) * max(2.6, 0.45 * len(names) + 1.0), 3.4),
+                             sharey=True, squeeze=False)
+    x = np.arange(len(names))
+    out = {}
+    for ax, p in zip(axes[0], ps):
+        s = ds.sel(N=n, p=p)
+        for i, mu in enumerate(mus):
+            m, e = s["dz_mean"].values[:, i], s["dz_se"].values[:, i]
+            ax.errorbar(x + 0.08 * (i - len(mus) / 2), m, yerr=e, fmt=MARKERS[i % len(MARKERS)], ms=3.5,
+                        capsize=1.5, color=f"C{i}", label=f"$\\mu = {mu:g}$" if p == ps[0] else None)
+            out[(float(p), float(mu))] = m
+        ax.axhline(0.05, color="k", ls="--", lw=0.8)
+        ax.set_xticks(x, names, rotation=40, ha="right", fontsize=6)
+        ax.set_title(f"$p = {float(p):.3g}$", fontsize=8)
+    axes[0][0].set_ylabel("$z - 3 - n_m$ (mean $\\pm$ SE)")
+    fig.legend(fontsize=6, loc="upper center", ncol=len(mus), bbox_to_anchor=(0.5, 1.08))
+    fig.suptitle(f"N = {n}: distance to the line at the smallest pressures, per protocol",
+                 fontsize=7, y=-0.06)
+    _save(fig, outs)
+    return out
+
+
+def _nearest(values, target):
+    values = np.asarray(values, float)
+    return float(values[np.argmin(np.abs(np.log(values) - np.log(target)))])
+
+
+def fig_prep_hist(ds, outs, p=2.4e-4, mu=0.001):
+    """Histograms of n_m over the seeds at (mu, p) nearest (0.001, 2.4e-4), the paper's
+    bimodal example, one panel per protocol, with the two-mode test (dBIC, p-value)."""
+    n, names = _prep_n(ds), [str(v) for v in ds["protocol"].values]
+    p, mu = _nearest(ds["p"].values, p), _nearest(np.maximum(ds["mu"].values, 1e-4), mu)
+    cols = min(4, len(names))
+    rows = -(-len(names) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(2.2 * cols, 1.9 * rows), squeeze=False, sharex=True)
+    s = ds.sel(N=n, p=p).sel(mu=mu, method="nearest")
+    x_all = s["n_m"].values[np.isfinite(s["n_m"].values)]
+    edges = np.linspace(x_all.min(), x_all.max(), 13) if x_all.size else np.linspace(0, 1, 13)
+    out = {}
+    for ax, name in zip(axes.flat, names):
+        x = s["n_m"].sel(protocol=name).values
+        x = x[np.isfinite(x)]
+        ax.hist(x, bins=edges, color="0.5", edgecolor="k", lw=0.4)
+        d, pv = float(s["n_m_bimodal_dbic"].sel(protocol=name)), float(s["n_m_bimodal_pvalue"].sel(protocol=name))
+        ax.set_title(f"{name}\n$\\Delta$BIC = {d:.1f}, p = {pv:.2f} (n = {x.size})", fontsize=6)
+        out[name] = x
+    for ax in axes.flat[len(names):]:
+        ax.axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("$n_m$")
+    fig.suptitle(f"N = {n}, $\\mu = {mu:g}$, $p = {p:.3g}$: n_m over seeds per protocol", fontsize=7)
+    fig.tight_layout()
+    _save(fig, outs)
+    return out
+
+
+def fig_prep_fig1(ds, outs):
+    """fig1 (z against n_m of every converged packing, line n_m = z - 3) under the protocol
+    closest to the paper's observation 1 (fricjam.preparation.closest_protocol)."""
+    import xarray as xr
+
+    from fricjam.preparation import closest_protocol
+
+    name, score = closest_protocol(ds)
+    s = ds.sel(protocol=name, N=_prep_n(ds))
+    sub = xr.Dataset(dict(z=s["z"], n_m=s["n_m"], converged=s["converged"].fillna(0)),
+                     attrs=dict(n_unconverged=int(np.sum(s["converged"].values == 0))))
+    fig, ax = plt.subplots(figsize=(4.2, 3.6))
+    pts = _z_nm_scatter(ax, sub, s=12, legend_size=5.5)
+    ax.set_title(f"protocol {name} (mean dz at the smallest p, 0.01 <= mu <= 0.3: {score[name]:.3f})",
+                 fontsize=6.5, loc="left")
+    _save(fig, outs)
+    return dict(protocol=name, score=score, z=pts[:, 0], n_m=pts[:, 1])
+
+
+def fig_prep_nm_mu(ds, outs):
+    """n_m (mean and SE) at the smallest p against mu in the protocol closest to the line
+    (bold) and in every other protocol (faint): the paper's 'smooth decreasing function'."""
+    from fricjam.preparation import closest_protocol
+
+    name, _ = closest_protocol(ds)
+    n = _prep_n(ds)
+    s = ds.sel(N=n).isel(p=0)
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    mus = s["mu"].values
+    out = {}
+    for k, other in enumerate(str(v) for v in ds["protocol"].values):
+        m, e = s["n_m_mean"].sel(protocol=other).values, s["n_m_se"].sel(protocol=other).values
+        bold = other == name
+        ax.errorbar(mus, m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-", ms=4 if bold else 2.5,
+                    lw=1.4 if bold else 0.5, alpha=1.0 if bold else 0.45, capsize=2, color=f"C{k}",
+                    label=other + (" (closest to the line)" if bold else ""))
+        out[other] = m
+    ax.set_xscale("log")
+    ax.set_xlabel("$\\mu$")
+    ax.set_ylabel(f"$n_m$ at $p = {float(s['p']):.3g}$")
+    ax.set_title(f"N = {n}", fontsize=7, loc="left")
+    ax.legend(fontsize=5.5)
+    _save(fig, outs)
+    return out

@@ -29,10 +29,6 @@ import numpy as np
 from fricjam import __version__
 
 
-PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")
-"""The variables of a packing file (written by :func:`fricjam.pack.to_dataset`)."""
-
-
 class FileFormatError(ValueError):
     """A fricjam input file is missing, truncated, corrupt or of the wrong kind."""
 

@@ -4,7 +4,7 @@ Contract
 --------
 :func:`prepare` takes (N, seed, ContactParams, p, ProtocolParams) and returns a
 :class:`Packing`: positions, radii, box side, every contact with delta > 0 (rattlers
-included) with its elastic f_n and f_t, and the run's diagnostics. :func:`to_dataset` turns it
+included) with its elastic f_n and f_t, and the run's diagnostics. :func:`fricjam.records.packing_record` turns it
 into the packing file (netCDF, names fixed by the packer issue).
 
 Protocol (the default is the "faithful" one, model §2, verified in benchmarks/):
@@ -51,7 +51,6 @@ from fricjam.classify import find_rattlers
 from fricjam.contacts import minimum_image, pair_forces
 from fricjam.contactset import separations
 from fricjam.integrate import run_chunk
-from fricjam.ncio import NcData, var
 from fricjam.neighbors import build_pairs
 from fricjam.params import R_MAX, R_MIN, ContactParams, ProtocolParams, contact_time, delta_scale
 
@@ -338,26 +337,9 @@ def validate_request(n: int, seed: int, p: float) -> None:
         raise ValueError(f"parameter 'p' = {p!r} must be finite and > 0")
 
 
-def to_dataset(pk: Packing) -> NcData:
-    """The packing file's dataset (names fixed by the packer issue; CF units and long names)."""
-    L = "mean particle diameter"
-    F = "k_n0 (mean diameter)^2"
-    ds = NcData(
-        {"x": var("particle", pk.x, L, "x coordinate of disc centre"),
-         "y": var("particle", pk.y, L, "y coordinate of disc centre"),
-         "radius": var("particle", pk.radius, L, "disc radius"),
-         "contact_i": var("contact", pk.contact_i.astype(np.int64), "1", "first particle index"),
-         "contact_j": var("contact", pk.contact_j.astype(np.int64), "1", "second particle index"),
-         "delta": var("contact", pk.delta, L, "overlap R_i + R_j - |r_ij|"),
-         "f_n": var("contact", pk.f_n, F, "Hertz normal force"),
-         "f_t": var("contact", pk.f_t, F, "elastic Mindlin tangential force on j along t"),
-         "box_length": var((), pk.box_length, L, "side of the periodic square box")},
-        attrs=dict(pk.attrs, title="fricjam packing"))
-    return ds
-
-
 def from_dataset(ds) -> Packing:
-    """Inverse of :func:`to_dataset`."""
+    """The Packing of a packing file read by :func:`fricjam.records.read_packing` (the inverse
+    of :func:`fricjam.records.packing_record`)."""
     return Packing(x=ds["x"].values, y=ds["y"].values, radius=ds["radius"].values,
                    box_length=float(ds["box_length"]), contact_i=ds["contact_i"].values,
                    contact_j=ds["contact_j"].values, delta=ds["delta"].values,

@@ -27,7 +27,7 @@ from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, classify, ep
 from fricjam.contactset import from_packing
 from fricjam.dos import count_grid, lowest_w, omega_star_counting_error, omega_star_counts
 from fricjam.linearity import linearity_report
-from fricjam.ncio import PACKING_VARS, open_checked
+from fricjam.records import read_classes, read_modes, read_packing
 
 H_FACTORS = (0.5, 1.0, 2.0)
 LEVELS = (0.15, 0.2, 0.3)
@@ -84,7 +84,7 @@ def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 
     w_grid = count_grid(edges, h)
     rows = []
     for k, path in enumerate(paths):
-        ds = open_checked(path, "packing", PACKING_VARS)
+        ds = read_packing(path)
         if not int(ds.attrs.get("converged", 0)):
             continue
         cs = from_packing(ds, eps_m)
@@ -115,8 +115,8 @@ def rows_from_files(pairs) -> list:
     Unconverged packings are skipped."""
     rows = []
     for cl_path, mo_path in pairs:
-        cl = open_checked(cl_path, "classes")
-        mo = open_checked(mo_path, "modes", ("w_grid", "count_below", "lowest_omega2"))
+        cl = read_classes(cl_path)
+        mo = read_modes(mo_path)
         a = cl.attrs
         if not int(a.get("packing_converged", 0)):
             continue

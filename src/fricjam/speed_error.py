@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 
-from fricjam.ncio import open_checked
+from fricjam.records import packing_attrs, read_classes
 
 QUANTITIES = ("z", "n_m", "dz")
 
@@ -39,8 +39,8 @@ def packer_rows(pairs, method: str, setting: str):
     """Rows (one per packing) of (packing, classes) file pairs of one protocol variant."""
     rows = []
     for pk_path, cl_path in pairs:
-        a = open_checked(pk_path, "packing").attrs
-        c = open_checked(cl_path, "classes").attrs
+        a = packing_attrs(pk_path)
+        c = read_classes(cl_path).attrs
         rows.append(dict(kind="packer", method=method, setting=setting, N=int(a["n_particles"]),
                          mu=float(a["mu"]), p=float(a["p_target"]), seed=int(a["seed"]),
                          converged=int(a["converged"]), wall_time_s=float(a["wall_time_s"]),

@@ -23,7 +23,8 @@ PROTOCOL_HELP = {
 
 def run_pack(a):
     from fricjam.ncio import check_writable, write_atomic
-    from fricjam.pack import prepare, to_dataset, validate_request
+    from fricjam.pack import prepare, validate_request
+    from fricjam.records import packing_record
     from fricjam.params import ContactParams, ProtocolParams
 
     validate_request(a.n, a.seed, a.p)
@@ -31,7 +32,7 @@ def run_pack(a):
     protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
     check_writable(a.out)
     pk = prepare(a.n, a.seed, contact, a.p, protocol)
-    write_atomic(to_dataset(pk), a.out, kind="packing")
+    write_atomic(packing_record(pk), a.out, kind="packing")
     return 0
 
 

@@ -40,12 +40,12 @@ def run_packer(a):
 
 
 def run_spectrum(a):
-    from fricjam.cli.spectrum import _bins, load_matrix
+    from fricjam.records import parse_bins, read_dynmat
     from fricjam.speed_error import dump_json, spectrum_measure
 
     check_writable(a.out)
-    ds, D = load_matrix(a.matrix)
-    r = spectrum_measure(D, float(ds.attrs["p_target"]), a.method, a.setting, _bins(a.bins), a.bandwidth)
+    ds, D = read_dynmat(a.matrix)
+    r = spectrum_measure(D, float(ds.attrs["p_target"]), a.method, a.setting, parse_bins(a.bins), a.bandwidth)
     r.update(N=int(ds.attrs["n_particles"]), mu=float(ds.attrs["mu"]), p=float(ds.attrs["p_target"]),
              seed=int(ds.attrs["seed"]), source=a.matrix)
     dump_json(r, a.out)
@@ -55,15 +55,15 @@ def run_spectrum(a):
 def run_bootstrap(a):
     import numpy as np
 
-    from fricjam.cli.spectrum import _bins
+    from fricjam.records import parse_bins
     from fricjam.dos import count_grid
-    from fricjam.ncio import open_checked
+    from fricjam.records import read_modes
     from fricjam.speed_error import bootstrap_vs_seeds, dump_json
 
-    grid = count_grid(_bins(a.bins), a.bandwidth)
+    grid = count_grid(parse_bins(a.bins), a.bandwidth)
     by = {}
     for path in a.modes:
-        m = open_checked(path, "modes", ("count_below",))
+        m = read_modes(path)
         if int(m.attrs.get("packing_converged", 0)):
             by.setdefault((float(m.attrs["mu"]), float(m.attrs["p_target"])), []).append(
                 (int(m.attrs["seed"]), m["count_below"].values))
@@ -91,12 +91,12 @@ def run_report(a):
     import numpy as np
 
     from fricjam import speed_error as se
-    from fricjam.cli.spectrum import _bins
+    from fricjam.records import parse_bins
 
     os.makedirs(os.path.join(a.outdir, "figures"), exist_ok=True)
     packer = json.load(open(a.packer))
     spec_rows = [json.load(open(p)) for p in a.spectrum]
-    edges = _bins(a.bins)
+    edges = parse_bins(a.bins)
     spectrum = se.spectrum_summary(spec_rows, edges)
     boot = json.load(open(a.bootstrap))
     table = packer["summary"] + spectrum + boot["rows"]

@@ -4,12 +4,13 @@ xarray and matplotlib are imported inside the subcommands, not at module level."
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 
-from fricjam.ncio import check_writable, open_checked, open_dataset_checked, write_atomic
-
-FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4", "fig5", "fig_approach")
+from fricjam.ncio import check_writable, open_dataset_checked, write_atomic
+from fricjam.records import read_classes, read_modes, read_packing
+from fricjam.paths import FIGURES
 
 
 def run_dataset(a):
@@ -39,6 +40,33 @@ def run_approach(a):
     return 0
 
 
+def run_preparation(a):
+    from fricjam.preparation import build_preparation
+
+    s = json.loads(a.settings)
+    for key in ("base", "protocols", "n_discs", "mu", "pressures", "seeds"):
+        if key not in s:
+            raise ValueError(f"--settings lacks key {key!r}")
+    check_writable(a.out)
+    ds = build_preparation(s, root=a.root, n_boot=int(s.get("bootstrap", 200)))
+    write_atomic(ds, a.out, kind="preparation")
+    return 0
+
+
+def run_report(a):
+    from fricjam.report import page
+
+    text = page(a.study, a.file)
+    if a.out == "-":
+        print(text, end="")
+        return 0
+    tmp = f"{a.out}.tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, a.out)
+    return 0
+
+
 def run_figure(a):
     from fricjam import figures
 
@@ -55,14 +83,19 @@ def run_figure(a):
             raise ValueError("fig_approach needs --dataset (the approach table)")
         figures.fig_approach(open_dataset_checked(a.dataset, "approach"), outs)
         return 0
+    if a.name.startswith("fig_prep"):
+        if not a.dataset:
+            raise ValueError(f"{a.name} needs --dataset (the preparation table)")
+        getattr(figures, a.name)(open_dataset_checked(a.dataset, "preparation"), outs)
+        return 0
     if a.name == "fig2b":
         figures.fig2b(outs)
         return 0
     if a.name == "fig4":
         if not (a.packing and a.classes and a.modes):
             raise ValueError("fig4 needs --packing, --classes and --modes")
-        figures.fig4(open_checked(a.packing, "packing"), open_checked(a.classes, "classes"),
-                     open_checked(a.modes, "modes", ("vectors",)), outs, choice=a.choice)
+        figures.fig4(read_packing(a.packing), read_classes(a.classes), read_modes(a.modes, vectors=True),
+                     outs, choice=a.choice)
         return 0
     if not a.dataset:
         raise ValueError(f"{a.name} needs --dataset")
@@ -92,6 +125,20 @@ def add_commands(sub):
     p.add_argument("--classes", nargs="*", default=[], help="classes files of the grid")
     p.add_argument("--out", required=True)
     p.set_defaults(run=run_approach)
+
+    p = sub.add_parser("preparation", help="the preparation study's table (protocol, N, mu, p, seed)")
+    p.add_argument("--settings", required=True,
+                   help="JSON: base (protocol), protocols {name: overrides}, n_discs, mu, pressures, "
+                        "seeds, pressures_of, large, bootstrap (fricjam.preparation.study_points)")
+    p.add_argument("--root", default="results/preparation", help="folder of the study's own packings")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=run_preparation)
+
+    p = sub.add_parser("report", help="a study's results page in Markdown (fricjam.report)")
+    p.add_argument("study", choices=("paper", "approach", "preparation"))
+    p.add_argument("--file", default=None, help="the study's result file (default: its path under results/)")
+    p.add_argument("--out", default="-", help="Markdown file to write (default: stdout)")
+    p.set_defaults(run=run_report)
 
     p = sub.add_parser("figure", help="draw one of the paper's figures")
     p.add_argument("name", choices=FIGURES)

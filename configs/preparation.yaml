@@ -1,0 +1,34 @@
+# The preparation study: does the protocol's damping or compression bring the packings to the
+# paper's phase diagram (fig1: approach to the line as p -> 0, n_m dropping at high p with a
+# bimodal n_m at mu = 0.001, p = 2.4e-4, larger n_m for stronger damping)?
+#   snakemake -j2 --configfile configs/preparation.yaml
+# Writes results/preparation/ only: preparation.nc over (protocol, N, mu, p, seed) with the
+# protocol values as coordinates, and figures/. Protocols: the base protocol (config.yaml's
+# `protocol`, whose packings are the shared files) and each axis below varied alone from it
+# (fricjam.preparation.protocol_design); every packing classified with config.yaml's contact
+# rule (classify.eps_f, rattler_rule).
+study: preparation
+n_discs: 256
+mu: [0.001, 0.01, 0.1, 0.3, 1000]
+pressures: [1.41e-6, 1.0e-5, 2.4e-4, 1.0e-3]
+seeds: 16
+preparation:
+  axes:
+    gamma_g: [0.03, 3.0]            # drag 10x below and above the base's 0.3 [1/tau_c]
+    gamma_n+gamma_t: [0.05, 0.5]    # contact dashpots, under-damped (critical ~ 1.4) [sqrt(m_min k_n)]
+    barostat_rate: [1.0e-4]         # the compression's rate cap, 10x below the base's 1e-3 [1/tau_c]
+    barostat_time: [100.0]          # the pressure's relaxation time, 10x the base's 10 [tau_c]
+  # What a protocol costs (N = 256, mu = 0.1, seed 0, this machine idle; README "Preparation"):
+  # the base protocol needs 0.58 M steps at p = 3e-7 and 0.21 M at 1.41e-6 (16 s, 8 s);
+  # gamma_g = 3 4.9 M at 3e-7 (134 s); the dashpots 0.5 13 M at 1.41e-6 (534 s: dt is capped
+  # by their damping rate, model §3); barostat_time = 100 1.07 M at 3e-7 (35 s). Under two
+  # jobs a step costs about twice as much. p = 3e-7 (the approach study's smallest p, where the
+  # base protocol's dz is known at these seeds) and the costliest (protocol, p) are left out
+  # so that the study runs in about two hours here; the rate cap binds only at high p (at
+  # 3e-7 the run is bit-identical to the base's: the compression there is gain-limited).
+  pressures_of:
+    gamma_g=3: [2.4e-4, 1.0e-3]
+    gamma_n+gamma_t=0.05: [1.0e-5, 2.4e-4, 1.0e-3]
+    gamma_n+gamma_t=0.5: [2.4e-4, 1.0e-3]
+    barostat_rate=0.0001: [1.0e-5, 2.4e-4, 1.0e-3]
+    barostat_time=100: [1.0e-5, 2.4e-4, 1.0e-3]

@@ -1,0 +1,142 @@
+# Each study's files and targets (what `snakemake` builds for config key `study`), one
+# section per study; the rules that make them are in rules/<study>.smk.
+STUDY = config.get("study", "paper")
+
+
+def study_targets():
+    """What `snakemake` builds for the configured study (config key `study`)."""
+    if STUDY == "finite_size":
+        return finite_size_targets()
+    if STUDY == "approach":
+        return approach_targets()
+    if STUDY == "speed_error":
+        return se_targets()
+    if STUDY == "preparation":
+        return preparation_targets()
+    return ["results/dataset.nc"] + all_figures()
+
+
+# --- finite_size (rules/finite_size.smk) -----
+FS = config.get("finite_size", {})
+FS_DIR = "results/finite_size"
+
+
+def fs_seeds(n):
+    """Seeds at N: enough that every (mu, p) pools at least pooled_discs discs, at least 2."""
+    return max(2, math.ceil(FS["pooled_discs"] / n))
+
+
+def fs_pressures(n):
+    """The grid's pressures, with the low pressure only up to low_pressure_max_n discs."""
+    ps = [float(p) for p in config["pressures"]]
+    if "low_pressure" in FS and n <= FS["low_pressure_max_n"]:
+        ps.append(float(FS["low_pressure"]))
+    return sorted(set(ps))
+
+
+def fs_files(stage, n, treatment=None):
+    return [point(stage, mu, fnum(p), s, treatment, n=n) for mu in MUS for p in fs_pressures(n)
+            for s in range(fs_seeds(n))]
+
+
+def fs_settings(n):
+    d = config["dos"]
+    return json.dumps(dict(mu=config["mu"], p=fs_pressures(n), seeds=fs_seeds(n), N=n,
+                           dos_bins=d["bins"], omega_star_bandwidth=bandwidth(n),
+                           bootstrap=d["bootstrap"], config=config))
+
+
+def finite_size_targets():
+    figs = [f"{FS_DIR}/figures/fig5.{ext}" for ext in ("pdf", "png")]
+    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + figs
+
+
+# --- approach (rules/approach.smk) -----
+AP_DIR = "results/approach"
+
+
+def approach_targets():
+    return [f"{AP_DIR}/approach.nc"] + [f"{AP_DIR}/figures/fig_approach.{ext}" for ext in ("pdf", "png")]
+
+
+# --- speed_error (rules/speed_error.smk) -----
+SE = config.get("speed_error", {})
+SE_DIR = "results/speed_error"
+
+
+def _se_points(n, seeds):
+    return [(fnum(mu), fnum(p), s) for mu in SE["mu"] for p in SE["pressures"] for s in range(seeds)]
+
+
+def se_packings():
+    """Every packing of the packer part: the default variant from the main pipeline (its
+    protocol is the configured one), the others from se_pack; default and founding also at
+    defaults_n_discs."""
+    out = []
+    for v in SE.get("variants", {}):
+        pts = [(SE["n_discs"], pt) for pt in _se_points(SE["n_discs"], SE["seeds"])]
+        if v in ("default", "founding") and "defaults_n_discs" in SE:
+            pts += [(SE["defaults_n_discs"], pt) for pt in _se_points(SE["defaults_n_discs"], SE["defaults_seeds"])]
+        for n, (mu, p, s) in pts:
+            out.append(point("packings", mu, p, s, n=n) if v == "default" else
+                       f"{SE_DIR}/packings/{v}/N{n}/mu{mu}/p{p}/seed{s}.nc")
+    return out
+
+
+def se_classes():
+    return [f.replace("packings/", "classes/", 1) for f in se_packings()]
+
+
+def se_spectrum_rows():
+    sp = SE.get("spectrum", {})
+    out = []
+    for n in sp.get("n_discs", []):
+        if n <= sp["dense_max_n"]:
+            out.append(f"{SE_DIR}/spectrum/dense-0/N{n}.json")
+        out += [f"{SE_DIR}/spectrum/slice-{k}/N{n}.json" for k in sp["slice"]]
+        out += [f"{SE_DIR}/spectrum/shift-invert-{k}/N{n}.json" for k in sp["shift_invert"]]
+    return out
+
+
+def se_bootstrap_modes():
+    if not SE:
+        return []
+    return [point("modes", mu, p, s, "slip", n=SE["n_discs"]) for mu, p, s in _se_points(SE["n_discs"], SE["seeds"])]
+
+
+def se_figures():
+    names = [f"pareto_{q}" for q in ("z", "n_m", "dz")] + ["spectrum", "bootstrap"]
+    names += ["lammps"] if SE.get("lammps") else []
+    return [f"{SE_DIR}/figures/{n}.{e}" for n in names for e in ("pdf", "png")]
+
+
+def se_targets():
+    return [f"{SE_DIR}/speed_error.csv", f"{SE_DIR}/packings.csv"] + se_figures()
+
+
+# --- preparation (rules/preparation.smk) -----
+from fricjam.paths import PREPARATION_FIGURES
+from fricjam.preparation import protocol_design, protocol_values, study_files
+
+PREP = config.get("preparation", {})
+PREP_DIR = "results/preparation"
+# The axes' keys are checked here, before any job is planned (ValueError naming the key).
+PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("extra", {})) if PREP else {}
+# The study's settings: the one list of its points (fricjam.preparation.study_points), for the
+# Snakefile's inputs and the table alike.
+PREP_SETTINGS = dict(base=config["protocol"], protocols=PROTOCOLS, n_discs=N, mu=config["mu"],
+                     pressures=config["pressures"], seeds=config["seeds"],
+                     pressures_of=PREP.get("pressures_of", {}), large=PREP.get("large"),
+                     bootstrap=config["dos"]["bootstrap"])
+
+
+def prep_files(kind):
+    return study_files(PREP_SETTINGS, kind, PREP_DIR) if PREP else []
+
+
+PREP_FIGS = PREPARATION_FIGURES
+
+
+def preparation_targets():
+    return [f"{PREP_DIR}/preparation.nc"] + [f"{PREP_DIR}/figures/{f}.{e}" for f in PREP_FIGS
+                                             for e in ("pdf", "png")]

@@ -1,0 +1,41 @@
+"""Where the study's files live: the one spelling of a number in a path, and each file's path.
+
+Contract
+--------
+* :func:`fnum` spells a number as every path does (12 significant digits, ``%g`` style), so
+  that 1.41e-6 from YAML and "1.41e-06" from the command line name the same file.
+* ``PAPER_FIGURES``, ``PREPARATION_FIGURES`` and ``FIGURES`` name the figures (files
+  ``{name}.pdf`` and ``.png``; one function of :mod:`fricjam.figures` each).
+* :func:`point` is the path of one per-packing file of the shared tree,
+  ``results/{stage}/[{treatment}/]N{n}/mu{mu}/p{p}/seed{seed}.nc``; :func:`variant_point` the
+  path of a study's own variant of it, ``{root}/{stage}/{variant}/N{n}/mu{mu}/p{p}/seed{seed}.nc``.
+
+The Snakefile (rules/common.smk) and the library's study tables use these functions, so the
+paths a rule writes and the paths a table reads cannot disagree. Pure Python.
+"""
+from __future__ import annotations
+
+
+PAPER_FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4")
+"""The paper study's figures, results/figures/{name}.{pdf,png} (model §7)."""
+PREPARATION_FIGURES = ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu")
+"""The preparation study's figures, results/preparation/figures/{name}.{pdf,png}."""
+FIGURES = PAPER_FIGURES + ("fig5", "fig_approach") + PREPARATION_FIGURES
+"""Every figure ``fricjam figure NAME`` draws (one function of fricjam.figures each)."""
+
+
+def fnum(x) -> str:
+    """The one spelling of a number in a path: 12 significant digits, %g style."""
+    return f"{float(x):.12g}"
+
+
+def point(stage: str, mu, p, seed, treatment: str | None = None, n: int = 1000) -> str:
+    t = f"{treatment}/" if treatment else ""
+    return f"results/{stage}/{t}N{int(n)}/mu{fnum(mu)}/p{fnum(p)}/seed{int(seed)}.nc"
+
+
+def variant_point(root: str, stage: str, variant: str, mu, p, seed, n: int) -> str:
+    return f"{root}/{stage}/{variant}/N{int(n)}/mu{fnum(mu)}/p{fnum(p)}/seed{int(seed)}.nc"
+
+
+__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "fnum", "point", "variant_point"]

@@ -1,0 +1,313 @@
+"""Preparation as a study axis (model §3, §4): protocols, their packings' table, its statistics.
+
+Contract
+--------
+* :func:`protocol_design` turns the study's ``preparation`` config into named protocols, each a
+  dict of overrides of the base protocol (config ``protocol``): ``base`` (no override) and one
+  protocol per value of each axis, varied alone from the base (a star design around the base;
+  a value equal to the base's is the base itself and is not repeated), plus any ``extra``
+  protocols given by name. An axis key is a protocol parameter (a key of
+  :data:`fricjam.params.PROTOCOL_DEFAULTS`) or several joined by ``+`` (``gamma_n+gamma_t``:
+  both set to the value). A key that is not a protocol parameter raises :class:`ValueError`
+  naming it, before any job is planned. Names are ``key=value`` (values in the one spelling of
+  paths, ``%.12g``), so a protocol names its own folder.
+* :func:`build_preparation` reads the classes files of every (protocol, N, mu, p, seed) with
+  the packing files they come from, checks that each packing was prepared with the protocol it
+  is listed under (every protocol parameter recorded in the packing file), and returns an
+  ``xarray.Dataset`` with
+  - (protocol, N, mu, p, seed): z, n_m, dz (the classes file's contact rule), converged, steps,
+    wall_time_s (NaN where a point was not run or did not converge; steps and wall time of
+    every run packing, converged or not);
+  - (protocol, N, mu, p): their mean and standard error over converged seeds (``*_mean``,
+    ``*_se``), n_seeds, the median steps and wall time per packing, and the test of a bimodal
+    n_m (:func:`bimodality`): ``n_m_bimodal_dbic`` and ``n_m_bimodal_pvalue``;
+  - one coordinate per protocol parameter along ``protocol`` (gamma_g, gamma_n, ...), so that
+    ``ds.sel(protocol=...)`` or ``ds.where(ds.gamma_g == 3)`` reads the protocol's values.
+* :func:`bimodality` compares a two-Gaussian mixture with a common width against one Gaussian
+  for the n_m of the seeds of one point: the BIC difference and a parametric-bootstrap p-value
+  of the likelihood ratio (the ratio has no chi-square law for a mixture).
+* :func:`closest_protocol` ranks the protocols run at the grid's smallest p by the paper's
+  first observation (their mean dz there over the intermediate mu, 0.01 <= mu <= 0.3).
+
+n_m, z and dz are dimensionless (per non-rattler); steps count time steps; wall time in s.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from fricjam.ncio import var
+from fricjam.records import packing_attrs, read_classes
+from fricjam.params import PROTOCOL_DEFAULTS
+from fricjam.paths import fnum, point, variant_point
+
+BASE = "base"
+PER_PACKING = ("z", "n_m", "dz")
+LONG_NAMES = dict(z="contact number z (rattlers removed)",
+                  n_m="fully mobilized contacts per non-rattler n_m",
+                  dz="distance to generalized isostaticity z - 3 - n_m")
+
+
+def _spell(x) -> str:
+    return fnum(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else str(x)
+
+
+def axis_keys(axis: str) -> list[str]:
+    """The protocol parameters one axis sets ('gamma_n+gamma_t' -> both); ValueError naming a
+    key that is not a protocol parameter."""
+    keys = axis.split("+")
+    for k in keys:
+        if k not in PROTOCOL_DEFAULTS:
+            raise ValueError(f"config preparation axis {axis!r}: {k!r} is not a protocol parameter "
+                             f"(one of {', '.join(PROTOCOL_DEFAULTS)})")
+    return keys
+
+
+def protocol_design(base: dict, axes: dict, extra: dict | None = None) -> dict[str, dict]:
+    """Named protocols (name -> overrides of base), base first; see the module contract."""
+    out = {BASE: {}}
+    for axis, values in axes.items():
+        keys = axis_keys(axis)
+        for v in values:
+            over = {k: v for k in keys}
+            if all(base.get(k) == v for k in keys):
+                continue
+            out[f"{axis}={_spell(v)}"] = over
+    for name, over in (extra or {}).items():
+        for k in over:
+            axis_keys(k)
+        if name in out:
+            raise ValueError(f"config preparation.extra: protocol name {name!r} is taken")
+        out[name] = dict(over)
+    return out
+
+
+def study_points(s: dict) -> list[tuple]:
+    """(protocol, N, mu, p, seed) of every packing of a preparation study, from its settings
+    (the Snakefile's and the table's one list): s has protocols, n_discs, mu, pressures, seeds,
+    and optionally pressures_of {protocol: pressures} (a protocol run at fewer pressures) and
+    large {n_discs, seeds, protocols} (some protocols again at a larger N)."""
+    protocols = s["protocols"]
+    out = []
+    for name in protocols:
+        ps = s.get("pressures_of", {}).get(name, s["pressures"])
+        out += [(name, int(s["n_discs"]), float(mu), float(p), k) for mu in s["mu"] for p in ps
+                for k in range(int(s["seeds"]))]
+    big = s.get("large")
+    for name in (big or {}).get("protocols", []):
+        if name not in protocols:
+            raise ValueError(f"config preparation.large.protocols: {name!r} is not a protocol of "
+                             f"the study (one of {', '.join(protocols)})")
+        out += [(name, int(big["n_discs"]), float(mu), float(p), k) for mu in s["mu"]
+                for p in s["pressures"] for k in range(int(big["seeds"]))]
+    for name in s.get("pressures_of", {}):
+        if name not in protocols:
+            raise ValueError(f"config preparation.pressures_of: {name!r} is not a protocol of "
+                             f"the study (one of {', '.join(protocols)})")
+    return out
+
+
+def study_files(s: dict, kind: str, root: str = "results/preparation") -> list[str]:
+    """The packing or classes file (kind) of every study point: the base protocol's are the
+    shared per-packing files, the others the study's own under root."""
+    return [point(kind, mu, p, k, n=n) if name == BASE else variant_point(root, kind, name, mu, p, k, n)
+            for name, n, mu, p, k in study_points(s)]
+
+
+def protocol_values(base: dict, overrides: dict) -> dict:
+    """Every protocol parameter of one protocol: PROTOCOL_DEFAULTS < base < overrides."""
+    return {**PROTOCOL_DEFAULTS, **base, **overrides}
+
+
+# --- bimodality of n_m over the seeds of one point ---------------------------------------
+def _loglik_one(x):
+    """Maximum log-likelihood of one Gaussian for each row of x (shape (B, n))."""
+    s = np.maximum(np.std(x, axis=-1), 1e-12)
+    return -0.5 * x.shape[-1] * (1.0 + np.log(2 * np.pi * s**2))
+
+
+def _loglik_two(x, floor, iters: int = 100):
+    """Maximum log-likelihood of w N(m1, s) + (1 - w) N(m2, s) for each row of x (shape
+    (B, n)): EM started from a split at every gap of the sorted row (the best start wins);
+    s >= floor keeps identical values from a singular fit. Vectorized over rows and starts."""
+    xs = np.sort(x, axis=-1)
+    n = xs.shape[-1]
+    cut = np.arange(1, n)
+    left = np.arange(n)[None, None, :] < cut[None, :, None]  # (1, n - 1, n): start's first mode
+    xb = np.broadcast_to(xs[:, None, :], (xs.shape[0], n - 1, n))
+    r = np.broadcast_to(left, xb.shape).astype(float)
+    for _ in range(iters):
+        w = np.clip(r.mean(-1), 1e-6, 1 - 1e-6)
+        m1 = np.sum(r * xb, -1) / np.maximum(r.sum(-1), 1e-300)
+        m2 = np.sum((1 - r) * xb, -1) / np.maximum((1 - r).sum(-1), 1e-300)
+        var = np.mean(r * (xb - m1[..., None]) ** 2 + (1 - r) * (xb - m2[..., None]) ** 2, -1)
+        s = np.maximum(np.sqrt(var), floor)
+        a = w[..., None] * np.exp(-0.5 * ((xb - m1[..., None]) / s[..., None]) ** 2)
+        b = (1 - w[..., None]) * np.exp(-0.5 * ((xb - m2[..., None]) / s[..., None]) ** 2)
+        r = a / np.maximum(a + b, 1e-300)
+    ll = np.sum(np.log(np.maximum(a + b, 1e-300)), -1) - n * np.log(s * np.sqrt(2 * np.pi))
+    return ll.max(-1)
+
+
+def bimodality(x, floor: float, n_boot: int = 200, seed: int = 0) -> tuple[float, float]:
+    """(dBIC, p-value) of two modes against one for the sample x.
+
+    dBIC = BIC(one) - BIC(two) (> 0 favours two modes; the mixture has 2 more parameters);
+    the p-value is the fraction of n_boot samples drawn from the fitted single Gaussian whose
+    likelihood ratio is at least the observed one (the ratio has no chi-square law for a
+    mixture). floor: the smallest width of a mode (the resolution of x, e.g. 1 / N'). NaN for
+    fewer than 6 values or all values within floor.
+    """
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    if x.size < 6 or np.ptp(x) <= floor:
+        return np.nan, np.nan
+    sig = max(float(np.std(x)), floor)
+    rng = np.random.default_rng(seed)
+    xs = np.vstack([x[None, :], rng.normal(x.mean(), sig, (n_boot, x.size))])
+    lr = 2.0 * (_loglik_two(xs, floor) - _loglik_one(xs))
+    return float(lr[0] - 2 * math.log(x.size)), float((1 + np.sum(lr[1:] >= lr[0])) / (n_boot + 1))
+
+
+# --- the table ---------------------------------------------------------------------------
+def _check_protocol(path: str, attrs: dict, want: dict) -> None:
+    for k, v in want.items():
+        if k in ("max_steps",) or k not in attrs:
+            continue
+        got = attrs[k]
+        same = got == v if isinstance(v, str) else math.isclose(float(got), float(v), rel_tol=1e-12)
+        if not same:
+            raise ValueError(f"{path}: prepared with {k} = {got!r}, but listed under a protocol "
+                             f"with {k} = {v!r}")
+
+
+def _read(entries, protocols: dict, base: dict) -> list[dict]:
+    """entries: (protocol name, classes path, packing path); one row per packing."""
+    rows = []
+    for name, cpath, ppath in entries:
+        if name not in protocols:
+            raise ValueError(f"{cpath}: protocol {name!r} is not in the study's protocols")
+        pa = packing_attrs(ppath)
+        _check_protocol(ppath, pa, protocol_values(base, protocols[name]))
+        a = read_classes(cpath).attrs
+        rows.append(dict(protocol=name, N=int(a["n_particles"]), mu=float(a["mu"]),
+                         p=float(a["p_target"]), seed=int(a["seed"]),
+                         converged=int(a["packing_converged"]), z=float(a["z"]),
+                         n_m=float(a["n_m"]), dz=float(a["dz"]), steps=float(pa["steps"]),
+                         wall_time_s=float(pa["wall_time_s"]), n_nonrattlers=int(a["n_nonrattlers"]),
+                         eps_f=float(a.get("eps_f", 0.0)), rule=str(a.get("rattler_rule", "degree"))))
+    return rows
+
+
+def _grid(rows, protocols):
+    axes = dict(protocol=[n for n in protocols if any(r["protocol"] == n for r in rows)])
+    for k in ("N", "mu", "p", "seed"):
+        axes[k] = sorted({r[k] for r in rows})
+    return axes
+
+
+def _fill(rows, axes):
+    shape = tuple(len(v) for v in axes.values())
+    per = {k: np.full(shape, np.nan) for k in (*PER_PACKING, "converged", "steps", "wall_time_s", "n_nonrattlers")}
+    index = {k: {v: i for i, v in enumerate(vals)} for k, vals in axes.items()}
+    for r in rows:
+        at = tuple(index[k][r[k]] for k in axes)
+        per["converged"][at], per["steps"][at], per["wall_time_s"][at] = r["converged"], r["steps"], r["wall_time_s"]
+        if r["converged"]:
+            for k in (*PER_PACKING, "n_nonrattlers"):
+                per[k][at] = r[k]
+    return per
+
+
+def _mean_se(d):
+    """Mean, standard error (NaN below 2 values) and count over the last axis (seeds)."""
+    n = np.sum(np.isfinite(d), axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN points stay NaN
+        mean = np.nanmean(d, axis=-1)
+        se = np.nanstd(d, axis=-1, ddof=1) / np.sqrt(n)
+    return mean, np.where(n >= 2, se, np.nan), n
+
+
+def _nanmedian(d):
+    n = np.sum(np.isfinite(d), axis=-1)
+    out = np.full(d.shape[:-1], np.nan)
+    for idx in zip(*np.nonzero(n)):
+        out[idx] = np.median(d[idx][np.isfinite(d[idx])])
+    return out
+
+
+def _bimodal(per, n_boot):
+    dbic = np.full(per["n_m"].shape[:-1], np.nan)
+    pval = dbic.copy()
+    for idx in np.ndindex(dbic.shape):
+        x, nr = per["n_m"][idx], per["n_nonrattlers"][idx]
+        if np.sum(np.isfinite(x)) >= 6:
+            dbic[idx], pval[idx] = bimodality(x, 1.0 / np.nanmax(nr), n_boot=n_boot)
+    return dbic, pval
+
+
+def build_preparation(s: dict, root: str = "results/preparation", n_boot: int = 200):
+    """The preparation table (module contract) of the study with settings s (see
+    :func:`study_points`; also base, the base protocol), its files found under root."""
+    import xarray as xr
+
+    protocols, base = s["protocols"], s["base"]
+    names = [pt[0] for pt in study_points(s)]
+    entries = zip(names, study_files(s, "classes", root), study_files(s, "packings", root))
+    rows = _read(entries, protocols, base)
+    rules = {(r["eps_f"], r["rule"]) for r in rows}
+    if len(rules) != 1:
+        raise ValueError(f"the classes files mix contact rules (eps_f, rattler_rule) {sorted(rules)}")
+    axes = _grid(rows, protocols)
+    per = _fill(rows, axes)
+    dims = tuple(axes)
+    data = {k: var(dims, per[k], "1", LONG_NAMES[k]) for k in PER_PACKING}
+    data["converged"] = var(dims, per["converged"], "1", "packing converged (1), not (0), not run (NaN)")
+    data["steps"] = var(dims, per["steps"], "1", "time steps of the preparation (every attempt)")
+    data["wall_time_s"] = var(dims, per["wall_time_s"], "s", "wall time of the preparation")
+    for k in PER_PACKING:
+        m, se, n = _mean_se(per[k])
+        data[f"{k}_mean"] = var(dims[:-1], m, "1", f"mean over converged seeds of {LONG_NAMES[k]}")
+        data[f"{k}_se"] = var(dims[:-1], se, "1", f"standard error of the mean {k}")
+    data["n_seeds"] = var(dims[:-1], n, "1", "converged seeds")
+    data["steps_median"] = var(dims[:-1], _nanmedian(per["steps"]), "1", "median time steps per packing")
+    data["wall_time_median"] = var(dims[:-1], _nanmedian(per["wall_time_s"]), "s", "median wall time per packing")
+    dbic, pval = _bimodal(per, n_boot)
+    data["n_m_bimodal_dbic"] = var(dims[:-1], dbic, "1", "BIC(one Gaussian) - BIC(two, common width) of n_m over seeds; > 0 favours two modes")
+    data["n_m_bimodal_pvalue"] = var(dims[:-1], pval, "1", "parametric-bootstrap p-value of the two-mode likelihood ratio")
+    coords = {k: (k, v, dict(units="1", long_name=k)) for k, v in axes.items()}
+    for k in PROTOCOL_DEFAULTS:
+        vals = [protocol_values(base, protocols[n])[k] for n in axes["protocol"]]
+        coords[k] = ("protocol", np.asarray(vals), dict(long_name=f"protocol parameter {k} (model §3)"))
+    (eps_f, rule), = rules
+    return xr.Dataset(data, coords=coords, attrs=dict(
+        title="fricjam preparation study", eps_f=eps_f, rattler_rule=rule,
+        n_unconverged=int(sum(1 for r in rows if not r["converged"])),
+        design="star: each axis varied alone from the base protocol",
+        overrides="; ".join(f"{n}: {protocols[n]}" for n in axes["protocol"])))
+
+
+# --- reading the table -------------------------------------------------------------------
+def intermediate_mu(ds, lo: float = 0.01, hi: float = 0.3):
+    return [float(m) for m in ds["mu"].values if lo <= m <= hi]
+
+
+def closest_protocol(ds, n: int | None = None) -> tuple[str, dict]:
+    """The protocol closest to the paper's observation 1 at N = n (the smallest N by default):
+    among the protocols run at the grid's smallest p, the one whose mean dz there, averaged
+    over 0.01 <= mu <= 0.3, is the smallest. Returns its name and every protocol's score
+    (NaN for a protocol not run at that p)."""
+    n = int(ds["N"].values.min()) if n is None else n
+    sub = ds["dz_mean"].sel(N=n, mu=intermediate_mu(ds)).isel(p=0)
+    score = {str(k): float(v) for k, v in zip(ds["protocol"].values, sub.mean("mu").values)}
+    ok = {k: v for k, v in score.items() if np.isfinite(v)}
+    if not ok:
+        raise ValueError("no protocol has converged packings at the smallest p and 0.01 <= mu <= 0.3")
+    return min(ok, key=ok.get), score
+
+
+__all__ = ["BASE", "axis_keys", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
+           "build_preparation", "closest_protocol", "intermediate_mu"]

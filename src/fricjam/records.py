@@ -1,0 +1,256 @@
+"""The per-packing file kinds: one writer and one checked reader each, the only place that
+knows their variables and attributes.
+
+Contract
+--------
+Four kinds of file, one per stage, each an :class:`fricjam.ncio.NcData` written atomically
+by :func:`fricjam.ncio.write_atomic` and read fully by :func:`fricjam.ncio.open_checked`
+(a missing, truncated, corrupt or foreign file raises :class:`fricjam.ncio.FileFormatError`
+naming it):
+
+* packing (``results/packings/...``, model §3): :func:`packing_record` from a
+  :class:`fricjam.pack.Packing`; :func:`read_packing` (``PACKING_VARS`` required; None after
+  a message for an unconverged packing unless allowed); :func:`packing_attrs`.
+* classes (``results/classes/...``, model §4): :func:`classes_record` from the result of
+  :func:`fricjam.classify.classify` and :func:`fricjam.classify.scan`; :func:`read_classes`;
+  :func:`classes_for_packing` (a classes file checked against its packing, as the
+  dynamical-matrix stage uses it).
+* dynmat (``results/dynmat/...``, model §5): :func:`dynmat_record`; :func:`read_dynmat`
+  returns the record and D as a SciPy CSR matrix.
+* modes (``results/modes/...``, model §6): :func:`modes_record`; :func:`read_modes`.
+
+Every record carries the packing's identity (n_particles, mu, p_target, seed, ...) as
+attributes (:func:`identity`) and CF units and long names on each variable. Study tables
+(``dataset.nc``, ``approach.nc``, ``preparation.nc``) are xarray datasets defined by their
+analysis modules and read with :func:`fricjam.ncio.open_dataset_checked`.
+"""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from fricjam.classify import EPS_F_LIST, RATTLER_RULES
+from fricjam.ncio import NcData, open_checked, var
+
+PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")
+"""The variables of a packing file (written by :func:`packing_record`)."""
+CLASSES_VARS = ("rattler", "mobilization", "fully_mobilized", "backbone", "carries_force")
+SCAN_VARS = ("z_eps_f", "n_m_eps_f", "dz_eps_f", "n_nonrattlers_eps_f", "n_dropped_eps_f")
+"""The classes file's scan over (rattler_rule, eps_f) (fricjam.classify.scan)."""
+DYNMAT_VARS = ("row", "col", "value", "dof_mass", "dof_particle")
+MODES_VARS = ("w_grid", "count_below", "lowest_omega2")
+
+
+# ------------------------------------------------------------------------------ packing
+def packing_record(pk) -> NcData:
+    """The packing file of a fricjam.pack.Packing (names fixed by the packer issue; CF units and
+    long names)."""
+    L = "mean particle diameter"
+    F = "k_n0 (mean diameter)^2"
+    ds = NcData(
+        {"x": var("particle", pk.x, L, "x coordinate of disc centre"),
+         "y": var("particle", pk.y, L, "y coordinate of disc centre"),
+         "radius": var("particle", pk.radius, L, "disc radius"),
+         "contact_i": var("contact", pk.contact_i.astype(np.int64), "1", "first particle index"),
+         "contact_j": var("contact", pk.contact_j.astype(np.int64), "1", "second particle index"),
+         "delta": var("contact", pk.delta, L, "overlap R_i + R_j - |r_ij|"),
+         "f_n": var("contact", pk.f_n, F, "Hertz normal force"),
+         "f_t": var("contact", pk.f_t, F, "elastic Mindlin tangential force on j along t"),
+         "box_length": var((), pk.box_length, L, "side of the periodic square box")},
+        attrs=dict(pk.attrs, title="fricjam packing"))
+    return ds
+
+
+def read_packing(path: str, allow_unconverged: bool = True):
+    """The packing dataset, or None (after a message) if it is unconverged and not allowed."""
+    ds = open_checked(path, "packing", PACKING_VARS)
+    if not int(ds.attrs.get("converged", 0)) and not allow_unconverged:
+        print(f"{path}: packing is not converged ({ds.attrs.get('stop_reason')}); "
+              "refusing (use --allow-unconverged)", file=sys.stderr)
+        return None
+    return ds
+
+
+def packing_attrs(path: str) -> dict:
+    """The attributes of a packing file (protocol, steps, wall time, convergence)."""
+    return dict(open_checked(path, "packing").attrs)
+
+
+def identity(ds: NcData) -> dict:
+    """The packing's identity and run, carried by every record made from it."""
+    keys = ("n_particles", "mu", "p_target", "p_measured", "seed", "steps", "wall_time_s",
+            "stop_reason")
+    out = {k: ds.attrs[k] for k in keys if k in ds.attrs}
+    out["packing_converged"] = int(ds.attrs.get("converged", 0))
+    return out
+
+
+
+# ------------------------------------------------------------------------------ classes
+def _scan_vars(sc) -> dict:
+    """The classes file's scan over (rattler_rule, eps_f) (fricjam.classify.scan)."""
+    dims = ("rattler_rule", "eps_f")
+    out = {
+        "eps_f": var("eps_f", np.array(EPS_F_LIST), "1",
+                     "force threshold: contacts with f_n < eps_f <f_n> dropped"),
+        "rattler_rule": var("rattler_rule", np.array(RATTLER_RULES, dtype=object), "",
+                            "rattler rule: degree (< 2 contacts) or stability (< 3 constraints, "
+                            "mobilized 1, sticking 2)")}
+    names = dict(z=("contact number z at each (rattler_rule, eps_f)", "z_eps_f"),
+                 n_m=("n_m at each (rattler_rule, eps_f)", "n_m_eps_f"),
+                 dz=("z - 3 - n_m at each (rattler_rule, eps_f)", "dz_eps_f"),
+                 n_nonrattlers=("non-rattlers N' at each (rattler_rule, eps_f)", "n_nonrattlers_eps_f"),
+                 n_dropped=("contacts with f_n < eps_f <f_n> (dropped)", "n_dropped_eps_f"))
+    for k, (long_name, name) in names.items():
+        out[name] = var(dims, sc[k], "1", long_name)
+    return out
+
+
+def classes_record(c: dict, sc: dict, ds: NcData, source: str, eps_m: float, eps_f: float,
+                   rattler_rule: str) -> NcData:
+    """The classes file of packing ds (file source): c from fricjam.classify.classify, sc from
+    fricjam.classify.scan."""
+    from fricjam.classify import eps_label
+
+    attrs = dict(identity(ds), z=c["z"], n_m=c["n_m"], dz=c["dz"],
+                 n_nonrattlers=c["n_nonrattlers"], n_contacts_backbone=c["n_contacts_backbone"],
+                 eps_m=eps_m, flag=c["flag"], source=source,
+                 definitions="z = 2 N_c / N'; n_m = fully mobilized backbone contacts / N'; "
+                             "dz = z - 3 - n_m; m = |f_t| / (mu f_n)")
+    for e, v in c["n_m_eps"].items():
+        attrs[f"n_m_eps_{eps_label(e)}"] = v
+    attrs.update(eps_f=eps_f, rattler_rule=rattler_rule, n_dropped=c["n_dropped"],
+                 f_n_mean=c["f_n_mean"],
+                 contact_rule="a contact with f_n < eps_f <f_n> (<f_n> over every contact of the "
+                              "packing file) is no contact for rattlers, z, n_m, dz, D")
+    return NcData({
+        "rattler": var("particle", c["rattler"].astype(np.int8), "1", "rattler flag (iterative removal)"),
+        "mobilization": var("contact", c["mobilization"], "1", "mobilization |f_t| / (mu f_n)"),
+        "fully_mobilized": var("contact", c["fully_mobilized"].astype(np.int8), "1",
+                               "fully mobilized, m >= 1 - eps_m"),
+        "backbone": var("contact", c["backbone"].astype(np.int8), "1",
+                        "contact that carries force between two non-rattlers"),
+        "carries_force": var("contact", c["carries_force"].astype(np.int8), "1",
+                             "f_n >= eps_f <f_n>: a contact for the classification and D"),
+        **_scan_vars(sc)}, attrs=attrs)
+
+
+def read_classes(path: str, required=()) -> NcData:
+    """A classes file (the variables in required checked present)."""
+    return open_checked(path, "classes", required)
+
+
+def classes_for_packing(path: str, packing_path: str, ds: NcData, cs, eps_m: float):
+    """The classification of a classes file, checked to belong to the packing ds: returns
+    (ContactSet of the contacts that carry force, with their fully_mobilized flags; dict with
+    rattler, z, n_m, dz, n_nonrattlers, eps_f, rattler_rule, n_dropped)."""
+    import dataclasses
+
+    cl = read_classes(path, ("rattler", "fully_mobilized"))
+    for k in ("seed", "mu", "p_target", "n_particles"):
+        if k in cl.attrs and k in ds.attrs and cl.attrs[k] != ds.attrs[k]:
+            raise ValueError(f"{path}: {k} = {cl.attrs[k]} is not the packing's ({ds.attrs[k]}, {packing_path})")
+    if cl.sizes.get("contact") != cs.size or cl.sizes.get("particle") != ds.sizes["particle"]:
+        raise ValueError(f"{path}: its contacts and particles are not those of {packing_path}")
+    if abs(float(cl.attrs["eps_m"]) - eps_m) > 1e-15 * eps_m:
+        raise ValueError(f"parameter 'eps_m' = {eps_m} differs from {path}'s ({cl.attrs['eps_m']})")
+    if "carries_force" not in cl or "eps_f" not in cl.attrs:
+        raise ValueError(f"{path}: made before the force rule (no carries_force, eps_f); rerun "
+                         "its classify step")
+    cs = dataclasses.replace(cs, mobilized=cl["fully_mobilized"].values.astype(bool))
+    cs = cs.subset(cl["carries_force"].values.astype(bool))
+    c = {k: cl.attrs[k] for k in ("z", "n_m", "dz", "n_nonrattlers", "eps_f", "rattler_rule",
+                                  "n_dropped")}
+    c["rattler"] = cl["rattler"].values.astype(bool)
+    return cs, c
+
+
+
+# ------------------------------------------------------------------------------ dynmat
+def dynmat_record(D, mass, dof_particle, ds: NcData, c: dict, n_free: int, source: str,
+                  treatment: str, soft_scale: float, eps_m: float, assembly_time_s: float) -> NcData:
+    """The dynmat file: the sparse (COO) mass-weighted D of packing ds with its dofs; c the
+    classification it was built on (z, n_m, dz, n_nonrattlers, eps_f, rattler_rule, n_dropped)."""
+    coo = D.tocoo()
+    return NcData({
+        "row": var("entry", coo.row.astype(np.int64), "1", "row dof index of a nonzero of D"),
+        "col": var("entry", coo.col.astype(np.int64), "1", "column dof index of a nonzero of D"),
+        "value": var("entry", coo.data, "1/time^2", "mass-weighted dynamical matrix entry"),
+        "dof_mass": var("dof", mass, "density (mean diameter)^2 [x,y]; times diameter^2 [theta]",
+                        "mass or moment of inertia of the dof"),
+        "dof_particle": var("dof", dof_particle.astype(np.int64), "1", "particle index of the dof"),
+        "dof_kind": var("dof", np.tile(np.arange(3, dtype=np.int8), mass.size // 3), "1",
+                        "0 = x, 1 = y, 2 = theta")},
+        attrs=dict(identity(ds), treatment=treatment, soft_scale=soft_scale, eps_m=eps_m,
+                   n_nonrattlers=c["n_nonrattlers"], n_dof=int(mass.size), z=c["z"], n_m=c["n_m"],
+                   dz=c["dz"], assembly_time_s=assembly_time_s, source=source, n_free_rotations=n_free,
+                   eps_f=c["eps_f"], rattler_rule=c["rattler_rule"], n_dropped=c["n_dropped"],
+                   n_free_rotations_note="non-rattlers with no contact keeping k_t > 0: each "
+                                         "adds an exact zero mode (a free spin)",
+                   model="paper eq. (2), non-potential O(f_t) term neglected"))
+
+
+def read_dynmat(path: str):
+    """A dynmat file: (record, D as a SciPy CSR matrix)."""
+    import scipy.sparse as sp
+
+    ds = open_checked(path, "dynmat", DYNMAT_VARS)
+    n = ds.sizes.get("dof", 0)
+    D = sp.csr_matrix((ds["value"].values, (ds["row"].values, ds["col"].values)), shape=(n, n))
+    return ds, D
+
+
+# ------------------------------------------------------------------------------ modes
+def modes_record(r: dict, w_grid, dm: NcData, source: str, zero_tol: float, bandwidth: float,
+                 eigen_time_s: float, vectors: int) -> NcData:
+    """The modes file of the dynmat record dm: r from fricjam.eigen.analyse on the count grid
+    w_grid (and its lowest eigenvectors when vectors > 0)."""
+    data = {
+        "w_grid": var("w_grid", w_grid, "1", "rescaled frequency w = omega / p^(1/6) of the count grid"),
+        "count_below": var("w_grid", r["count_below"], "1",
+                           "integrated DOS C(w): modes with zero_tol_abs < omega^2 < (w p^(1/6))^2"),
+        "lowest_omega2": var("lowest", r["lowest_omega2"], "1/time^2",
+                             "lowest non-trivial eigenvalues omega^2, ascending")}
+    if "omega2" in r:
+        data["omega2"] = var("mode", r["omega2"], "1/time^2", "eigenvalue omega^2 of D, ascending")
+    attrs = {k: dm.attrs[k] for k in dm.attrs if k not in ("fricjam_kind", "fricjam_version", "Conventions")}
+    attrs.update(method=r["method"], n_zero=r["n_zero"], n_negative=r["n_negative"],
+                 zero_tol_abs=r["tol"], zero_tol_rel=zero_tol, lambda_max=r["lambda_max"],
+                 n_shifted=r["n_shifted"], max_shift_rel=r["max_shift"],
+                 shift_note="slice: shifts moved off an eigenvalue or a tiny pivot, in units of "
+                            "lambda_max (fricjam.eigen.SHIFTS)",
+                 eigen_time_s=eigen_time_s, bandwidth=bandwidth, source=source)
+    if vectors:
+        data["vector_omega2"] = var("vector", r["vector_omega2"], "1/time^2", "eigenvalue of a stored eigenvector")
+        data["vectors"] = var(("dof", "vector"), r["vectors"], "1",
+                              "lowest non-trivial eigenvectors of D (unit norm, mass-weighted coordinates)")
+        data["dof_particle"] = var("dof", dm["dof_particle"].values, "1", "particle index of the dof")
+        data["dof_mass"] = var("dof", dm["dof_mass"].values, dm["dof_mass"].attrs["units"],
+                               "mass or moment of inertia of the dof")
+    return NcData(data, attrs)
+
+
+def read_modes(path: str, vectors: bool = False) -> NcData:
+    """A modes file (with its eigenvectors checked present when vectors)."""
+    return open_checked(path, "modes", MODES_VARS + (("vectors",) if vectors else ()))
+
+
+# ------------------------------------------------------------------------------ arguments
+def parse_bins(text: str):
+    """DOS bin edges from 'W_MIN,W_MAX,N' (the command line's --bins)."""
+    try:
+        lo, hi, n = text.split(",")
+        lo, hi, n = float(lo), float(hi), int(n)
+    except ValueError:
+        raise ValueError(f"parameter 'bins' = {text!r} must be W_MIN,W_MAX,N") from None
+    if not (0 <= lo < hi and n >= 1):
+        raise ValueError(f"parameter 'bins' = {text!r} needs 0 <= W_MIN < W_MAX and N >= 1")
+    return np.linspace(lo, hi, n + 1)
+
+
+
+__all__ = ["PACKING_VARS", "CLASSES_VARS", "SCAN_VARS", "DYNMAT_VARS", "MODES_VARS", "packing_record",
+           "read_packing", "packing_attrs", "identity", "classes_record", "read_classes",
+           "classes_for_packing", "dynmat_record", "read_dynmat", "modes_record", "read_modes",
+           "parse_bins"]
