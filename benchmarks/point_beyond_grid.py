@@ -24,16 +24,10 @@ import sys
 import numpy as np
 import yaml
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from summarize_finite_size import cell, datasets, line_at, resolved_points  # noqa: E402
-
-from fricjam.dataset import build_dataset  # noqa: E402
-from fricjam.dos import bandwidth_at  # noqa: E402
-
-
-def fnum(x: float) -> str:
-    """The float spelling of the result paths (as rules/common.smk: fnum)."""
-    return f"{float(x):.12g}"
+from fricjam.dataset import build_dataset
+from fricjam.dos import bandwidth_at
+from fricjam.finite_size import datasets, line_at, point_text, resolved_points
+from fricjam.paths import fnum
 
 
 def point_files(results, n, mu, p):
@@ -73,7 +67,7 @@ def main(argv=None):
     dz = float(ds["dz_mean"].values[0, 0])
     value = float(ds["omega_star" if resolved else "omega_star_resolution"].values[t, 0, 0])
     print(f"N = {a.n}, mu = {a.mu:g}, p = {a.p:.3g}, h = {h:.3g}, {int(ds['n_converged'].values[0, 0])} "
-          f"packings: dz, w* = {cell(ds, 0, 0)} (raw estimate {float(ds['omega_star_raw'].values[t, 0, 0]):.4f}, "
+          f"packings: dz, w* = {point_text(ds, 0, 0)} (raw estimate {float(ds['omega_star_raw'].values[t, 0, 0]):.4f}, "
           f"resolution {float(ds['omega_star_resolution'].values[t, 0, 0]):.4f})")
     pts = resolved_points(datasets(a.results))
     x, y = np.array([q[1] for q in pts]), np.array([q[2] for q in pts])

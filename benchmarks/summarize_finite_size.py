@@ -15,21 +15,10 @@ configs/finite_size.yaml`), and prints Markdown:
 
     python benchmarks/summarize_finite_size.py [results]
 """
-import glob
-import json
-import os
 import sys
 
 import numpy as np
-from fricjam.ncio import open_dataset_checked
-
-
-def datasets(results):
-    out = {}
-    for f in glob.glob(os.path.join(results, "finite_size", "N*", "dataset.nc")):
-        ds = open_dataset_checked(f, 'dataset')
-        out[int(json.loads(ds.attrs["config"])["N"])] = ds
-    return dict(sorted(out.items()))
+from fricjam.finite_size import censored_fits, point_text, datasets, line_at, resolved_points, unresolved_near_line
 
 
 def packing_table(dss):
@@ -45,19 +34,6 @@ def packing_table(dss):
                   f"{np.nanmedian(wt):.1f} | {np.nanmax(wt):.0f} | {int(np.nansum(cv))}/{int(have.sum())} |")
 
 
-def cell(ds, i, j):
-    t = list(ds["treatment"].values).index("slip")
-    dz, sd, nc = (float(ds[k].values[i, j]) for k in ("dz_mean", "dz_std", "n_converged"))
-    if not np.isfinite(dz):
-        return "-"
-    s = f"{dz:.3f} ± {sd / np.sqrt(max(nc, 1)):.3f}, "
-    flag = int(ds["omega_star_resolved"].values[t, i, j])
-    if flag == 1:
-        w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
-        return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
-    return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
-
-
 def point_table(dss):
     ns = list(dss)
     mus = sorted({float(m) for ds in dss.values() for m in ds["mu"].values})
@@ -71,7 +47,7 @@ def point_table(dss):
                 ds = dss[n]
                 i = [k for k, m in enumerate(ds["mu"].values) if np.isclose(m, mu)]
                 j = [k for k, q in enumerate(ds["p"].values) if np.isclose(q, p)]
-                cells.append(cell(ds, i[0], j[0]) if i and j else "-")
+                cells.append(point_text(ds, i[0], j[0]) if i and j else "-")
             print(f"| {mu:g} | {p:.3g} | " + " | ".join(cells) + " |")
 
 
@@ -105,31 +81,6 @@ def bandwidth_table(dss):
                       + f" | {'yes' if int(ds['omega_star_resolved'].values[t, i, j]) == 1 else 'no'} |")
 
 
-def unresolved_near_line(dss, max_dz=0.1):
-    """(N, mu, p, dz, upper limit) of the unresolved points with dz <= max_dz."""
-    out = []
-    for n, ds in dss.items():
-        t = list(ds["treatment"].values).index("slip")
-        for i in range(ds.sizes["mu"]):
-            for j in range(ds.sizes["p"]):
-                dz = float(ds["dz_mean"].values[i, j])
-                if int(ds["omega_star_resolved"].values[t, i, j]) == 0 and dz <= max_dz:
-                    out.append((n, float(ds["mu"].values[i]), float(ds["p"].values[j]), dz,
-                                float(ds["omega_star_resolution"].values[t, i, j])))
-    return out
-
-
-def line_at(x, y, dz, value):
-    """The line fitted to (x, y) at dz: its value, its 95 % bootstrap band (lo, hi), and where
-    ``value`` lies against the band ("below", "inside", "above")."""
-    from fricjam.dos import fit_band, linear_fit
-
-    f = linear_fit(x, y)
-    lo, hi = (float(b[0]) for b in fit_band(x, y, [dz]))
-    where = "below" if value < lo else "inside" if value <= hi else "above"
-    return dict(fit=f, line=f["slope"] * dz + f["intercept"], lo=lo, hi=hi, where=where)
-
-
 def limits_against_line(x, y, limits, label):
     """Each upper limit (w* < limit at dz) beside the fitted line's value and 95 % band there:
     a limit below the band excludes the line at that dz."""
@@ -137,18 +88,6 @@ def limits_against_line(x, y, limits, label):
         r = line_at(x, y, dz, lim)
         print(f"  - N = {n}, mu = {mu:g}, p = {p:.3g}, dz = {dz:.3f}: w* < {lim:.4f}; the line "
               f"({label}) there {r['line']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]: the limit is {r['where']} the band")
-
-
-def resolved_points(dss):
-    """(N, mean dz, slip w*) of every resolved (mu, p, N) point: what fig5 (b) fits."""
-    pts = []
-    for n, ds in dss.items():
-        t = list(ds["treatment"].values).index("slip")
-        for i in range(ds.sizes["mu"]):
-            for j in range(ds.sizes["p"]):
-                if int(ds["omega_star_resolved"].values[t, i, j]) == 1:
-                    pts.append((n, float(ds["dz_mean"].values[i, j]), float(ds["omega_star"].values[t, i, j])))
-    return pts
 
 
 def fits(dss):
@@ -170,18 +109,10 @@ def fits(dss):
     return limits
 
 
-def censored_fits(dss):
-    """The censored per-packing fit (fricjam.linearity, as the datasets and fig5 make it) over
-    all N, over N >= 1000 and at each N: one point per packing, upper limits kept."""
-    from fricjam.dataset import fit_points, packing_points
-
-    groups = [("all N", list(dss.values()))]
-    groups += [("N >= 1000", [ds for n, ds in dss.items() if n >= 1000])] if len(dss) > 1 else []
-    groups += [(f"N = {n}", [ds]) for n, ds in dss.items()]
-    for label, group in groups:
-        if not group:
-            continue
-        f = fit_points(packing_points(group))
+def print_censored_fits(dss):
+    """The censored per-packing fit (fricjam.finite_size.censored_fits) over all N, N >= 1000
+    and each N: one point per packing, upper limits kept."""
+    for label, f in censored_fits(dss):
         iv = lambda k, d=3: f"{f[k]:.{d}f} [{f[k + '_low']:.{d}f}, {f[k + '_high']:.{d}f}]"  # noqa: E731
         print(f"- censored per-packing fit, {label}: {f['n_resolved']} resolved + {f['n_upper_limits']} "
               f"upper limits: a = {iv('slope')}, b = {iv('intercept', 4)}, p(b = 0) = "
@@ -203,7 +134,7 @@ def main(results="results"):
     bandwidth_table(dss)
     print()
     fits(dss)
-    censored_fits(dss)
+    print_censored_fits(dss)
 
 
 if __name__ == "__main__":

@@ -45,8 +45,8 @@ import xarray as xr
 
 from fricjam import __version__
 from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, eps_label
-from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, lowest_w,
-                         omega_star_counting_error, omega_star_counts, omega_star_with_errors)
+from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, lowest_w, omega_star_with_errors,
+                         packing_w_star)
 from fricjam.dynmat import TREATMENTS
 from fricjam.linearity import linearity_report
 from fricjam.ncio import var
@@ -181,11 +181,9 @@ def per_packing(modes: dict, grid: Grid, w_grid, bandwidth: float, treatment: st
         if tt != t:
             continue
         for s, c in by_seed.items():
-            w = omega_star_counts(w_grid, c, bandwidth)
-            res = resolution([modes["lowest"][(t, i, j, s)]], bandwidth)
+            w, res, err, flag = packing_w_star(w_grid, c, modes["lowest"][(t, i, j, s)], bandwidth, seed=s)
             out["raw"][i, j, s], out["resolution"][i, j, s] = w, res
-            out["error"][i, j, s] = omega_star_counting_error(w_grid, c, bandwidth, seed=s)
-            out["resolved"][i, j, s] = int(w > res) if np.isfinite(w) else -1
+            out["error"][i, j, s], out["resolved"][i, j, s] = err, flag
     out["omega_star"] = np.where(out["resolved"] == 1, out["raw"], np.nan)
     return out
 

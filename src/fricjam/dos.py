@@ -178,6 +178,18 @@ def omega_star_counting_error(w_grid, counts, h: float, n_boot: int = 100, seed:
     return float(np.std(ws, ddof=1)) if ws.size > n_boot // 2 else float("nan")
 
 
+def packing_w_star(w_grid, counts, lowest: float, h: float, level: float = THRESHOLD, seed: int = 0):
+    """One packing's w* from its own integrated DOS: (w*, resolution, counting error, flag).
+
+    The resolution is max(h, the packing's lowest mode w) (NaN without modes); the flag is
+    1 for a resolved w* (w* > resolution), 0 for an upper limit, -1 for no estimate. The
+    counting error is :func:`omega_star_counting_error` with the given seed."""
+    w = omega_star_counts(w_grid, counts, h, level)
+    res = max(h, lowest) if np.isfinite(lowest) else float("nan")
+    err = omega_star_counting_error(w_grid, counts, h, seed=seed)
+    return w, res, err, (int(w > res) if np.isfinite(w) else -1)
+
+
 def omega_star_with_errors(counts_per_seed, w_grid, h: float, n_boot: int = 200,
                            seed: int = 0) -> dict:
     """w* of the pooled spectra with bootstrap over seeds and its smoothing sensitivity.

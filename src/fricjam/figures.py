@@ -380,27 +380,11 @@ def fig5(datasets, outs):
     limits open and the resolution limit dashed; (b) w* against mean dz over all N, resolved
     filled, one linear fit over the resolved points with its 95 % band. datasets: one study
     dataset per N (attribute config with N)."""
-    import json
-
     from fricjam.dataset import fit_points, packing_points
+    from fricjam.finite_size import n_of, point_rows
 
-    rows, h = [], {}
-    for ds in datasets:
-        n = int(json.loads(ds.attrs["config"])["N"])
-        h[n] = float(ds.attrs["omega_star_bandwidth"])
-        t = list(ds["treatment"].values).index("slip")
-        for i, mu in enumerate(ds["mu"].values):
-            for j, p in enumerate(ds["p"].values):
-                flag = int(ds["omega_star_resolved"].values[t, i, j])
-                if flag < 0 or not np.isfinite(ds["dz_mean"].values[i, j]):
-                    continue
-                rows.append(dict(N=n, mu=float(mu), p=float(p), flag=flag,
-                                 w=float(ds["omega_star"].values[t, i, j]),
-                                 lo=float(ds["omega_star_low"].values[t, i, j]),
-                                 hi=float(ds["omega_star_high"].values[t, i, j]),
-                                 res=float(ds["omega_star_resolution"].values[t, i, j]),
-                                 dz=float(ds["dz_mean"].values[i, j]),
-                                 dz_se=float(ds["dz_std"].values[i, j] / np.sqrt(max(ds["n_converged"].values[i, j], 1)))))
+    rows = point_rows(datasets)
+    h = {n_of(ds): float(ds.attrs["omega_star_bandwidth"]) for ds in datasets}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8), gridspec_kw=dict(wspace=0.28))
     keys = sorted({(r["mu"], r["p"]) for r in rows})
     for k, (mu, p) in enumerate(keys):

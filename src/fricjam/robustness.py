@@ -25,7 +25,7 @@ import numpy as np
 
 from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, classify, eps_label
 from fricjam.contactset import from_packing
-from fricjam.dos import count_grid, lowest_w, omega_star_counting_error, omega_star_counts
+from fricjam.dos import count_grid, lowest_w, packing_w_star
 from fricjam.linearity import linearity_report
 from fricjam.records import read_classes, read_modes, read_packing
 
@@ -61,13 +61,7 @@ def _spectrum(ds, cs, c, w_grid, zero_tol):
 
 def _measure(counts, low, w_grid, h):
     """Per-packing w*, resolution and counting error at each (h factor, level)."""
-    out = {}
-    for f in H_FACTORS:
-        res = max(f * h, low) if np.isfinite(low) else np.nan
-        err = omega_star_counting_error(w_grid, counts, f * h)
-        for lev in LEVELS:
-            out[(f, lev)] = (omega_star_counts(w_grid, counts, f * h, lev), res, err)
-    return out
+    return {(f, lev): packing_w_star(w_grid, counts, low, f * h, lev)[:3] for f in H_FACTORS for lev in LEVELS}
 
 
 def all_settings(eps_f_list=EPS_F_LIST, rules=RATTLER_RULES):

@@ -1,0 +1,116 @@
+"""The finite-size study's analysis (model §6): its datasets, points and fits across N.
+
+Contract
+--------
+The finite-size study writes one study dataset per N (``results/finite_size/N{N}/dataset.nc``,
+:func:`fricjam.dataset.build_dataset`). This module reads them and returns numbers; figures
+(:func:`fricjam.figures.fig5`) draw them and ``benchmarks/summarize_finite_size.py`` prints them.
+
+* :func:`datasets` reads every per-N dataset of a results folder, {N: dataset} in order of N.
+* :func:`point_rows` gives one row per (N, mu, p) with a resolution flag: the pooled slip w*
+  with its 95 % interval, the resolution limit max(h, lowest mode), mean dz and its standard
+  error (what fig5 (a) and (b) draw).
+* :func:`resolved_points` and :func:`unresolved_near_line` select rows: the resolved ones, and
+  the unresolved ones (upper limits) with dz <= max_dz.
+* :func:`point_text` writes one point as text (tables of the scripts).
+* :func:`line_at` fits a line to points and reads it, with its 95 % bootstrap band, at one dz.
+* :func:`censored_fits` is the censored per-packing fit (:mod:`fricjam.linearity`, as the
+  datasets make it) over groups of N: all N, N >= 1000 and each N.
+
+w* and its limits are dimensionless (w = omega / p^(1/6)); dz = z - 3 - n_m.
+"""
+from __future__ import annotations
+
+import glob
+import json
+import os
+
+import numpy as np
+
+from fricjam.ncio import open_dataset_checked
+
+FS_DIR = "finite_size"
+
+
+def n_of(ds) -> int:
+    """The N of a study dataset (its config attribute)."""
+    return int(json.loads(ds.attrs["config"])["N"])
+
+
+def datasets(results: str = "results") -> dict:
+    """{N: dataset} of results/finite_size/N*/dataset.nc, in order of N."""
+    out = {}
+    for f in glob.glob(os.path.join(results, FS_DIR, "N*", "dataset.nc")):
+        ds = open_dataset_checked(f, "dataset")
+        out[n_of(ds)] = ds
+    return dict(sorted(out.items()))
+
+
+def point_rows(dss) -> list[dict]:
+    """One row per (N, mu, p) with a converged packing: N, mu, p, flag (1 resolved, 0 upper
+    limit), w, lo, hi (slip w* and its interval), res (resolution limit), dz, dz_se."""
+    rows = []
+    for ds in (dss.values() if isinstance(dss, dict) else dss):
+        n, t = n_of(ds), list(ds["treatment"].values).index("slip")
+        for i, mu in enumerate(ds["mu"].values):
+            for j, p in enumerate(ds["p"].values):
+                flag = int(ds["omega_star_resolved"].values[t, i, j])
+                if flag < 0 or not np.isfinite(ds["dz_mean"].values[i, j]):
+                    continue
+                w = {k: float(ds[f"omega_star{s}"].values[t, i, j])
+                     for k, s in (("w", ""), ("lo", "_low"), ("hi", "_high"), ("res", "_resolution"))}
+                se = float(ds["dz_std"].values[i, j] / np.sqrt(max(ds["n_converged"].values[i, j], 1)))
+                rows.append(dict(N=n, mu=float(mu), p=float(p), flag=flag, dz=float(ds["dz_mean"].values[i, j]),
+                                 dz_se=se, **w))
+    return rows
+
+
+def point_text(ds, i: int, j: int) -> str:
+    """Point (mu index i, p index j) of a dataset as text: "dz ± SE, w* [lo, hi]", or "< limit"
+    for an unresolved w*."""
+    t = list(ds["treatment"].values).index("slip")
+    dz, sd, nc = (float(ds[k].values[i, j]) for k in ("dz_mean", "dz_std", "n_converged"))
+    if not np.isfinite(dz):
+        return "-"
+    s = f"{dz:.3f} ± {sd / np.sqrt(max(nc, 1)):.3f}, "
+    flag = int(ds["omega_star_resolved"].values[t, i, j])
+    if flag == 1:
+        w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
+        return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
+    return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
+
+
+def resolved_points(dss) -> list[tuple]:
+    """(N, mean dz, slip w*) of every resolved (mu, p, N) point."""
+    return [(r["N"], r["dz"], r["w"]) for r in point_rows(dss) if r["flag"] == 1]
+
+
+def unresolved_near_line(dss, max_dz: float = 0.1) -> list[tuple]:
+    """(N, mu, p, dz, upper limit) of the unresolved points with dz <= max_dz."""
+    return [(r["N"], r["mu"], r["p"], r["dz"], r["res"]) for r in point_rows(dss)
+            if r["flag"] == 0 and r["dz"] <= max_dz]
+
+
+def line_at(x, y, dz: float, value: float) -> dict:
+    """The least-squares line through (x, y) at dz: its fit, value there, 95 % bootstrap band
+    (lo, hi), and where ``value`` lies against the band ("below", "inside", "above")."""
+    from fricjam.dos import fit_band, linear_fit
+
+    f = linear_fit(x, y)
+    lo, hi = (float(b[0]) for b in fit_band(x, y, [dz]))
+    where = "below" if value < lo else "inside" if value <= hi else "above"
+    return dict(fit=f, line=f["slope"] * dz + f["intercept"], lo=lo, hi=hi, where=where)
+
+
+def censored_fits(dss: dict) -> list[tuple[str, dict]]:
+    """(label, fit) of the censored per-packing fit over all N, N >= 1000 and each N."""
+    from fricjam.dataset import fit_points, packing_points
+
+    groups = [("all N", list(dss.values()))]
+    groups += [("N >= 1000", [ds for n, ds in dss.items() if n >= 1000])] if len(dss) > 1 else []
+    groups += [(f"N = {n}", [ds]) for n, ds in dss.items()]
+    return [(label, fit_points(packing_points(g))) for label, g in groups if g]
+
+
+__all__ = ["datasets", "point_rows", "resolved_points", "unresolved_near_line", "line_at",
+           "censored_fits", "n_of", "point_text"]
