@@ -23,3 +23,14 @@ def packings():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+SLOW_MARKERS = ("workflow", "slurm", "lammps")
+
+
+def pytest_collection_modifyitems(config, items):
+    """End-to-end Snakemake runs, SLURM and LAMMPS are slow too: `pytest -m "not slow"` is the
+    quick loop between edits (README), the full command runs everything."""
+    for item in items:
+        if any(item.get_closest_marker(m) for m in SLOW_MARKERS):
+            item.add_marker(pytest.mark.slow)

@@ -88,6 +88,7 @@ def test_cannot_jam_within_max_steps_is_flagged(tmp_path):
     assert xr.open_dataset(tmp_path / "cl.nc").attrs["packing_converged"] == 0
 
 
+@pytest.mark.slow  # about 30 s: the real N = 16000 seed
 def test_blow_up_is_caught_and_restarted_at_half_the_time_step():
     """The one explosion of the default protocol seen in 1500 packings: N = 16000, mu = 1000,
     p = 1e-5, seed 0 at c_dt = 0.5. Between steps 3200 and 3400 the largest overlap grows from

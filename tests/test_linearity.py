@@ -39,6 +39,7 @@ def test_likelihood_gradient_matches_finite_differences():
         np.testing.assert_allclose(grad, num, rtol=1e-4, atol=1e-3)
 
 
+@pytest.mark.slow  # 20-30 s: bootstrap fits
 def test_censored_fit_recovers_the_line_and_dropping_the_limits_does_not():
     d = synthetic()
     assert 30 < (d["resolved"] == 0).sum() < 100  # a real fraction of upper limits
@@ -55,6 +56,7 @@ def test_censored_fit_recovers_the_line_and_dropping_the_limits_does_not():
     assert not dropped["slope_low"] < 0.08 < dropped["slope_high"]
 
 
+@pytest.mark.slow  # 20-30 s: bootstrap fits
 def test_curvature_and_a_mu_trend_are_detected():
     r = report(synthetic(curve=0.15, b=0.0))
     assert r["quadratic_low"] > 0
@@ -62,6 +64,7 @@ def test_curvature_and_a_mu_trend_are_detected():
     assert r["mu_slope_low"] > 0 and r["p_slope_low"] < 0 < r["p_slope_high"]
 
 
+@pytest.mark.slow  # 20-30 s: bootstrap fits
 def test_intercept_zero_tested_apart_from_linearity():
     assert report(synthetic(b=0.0))["intercept_zero_pvalue"] > 0.01
     assert report(synthetic(b=0.012))["intercept_zero_pvalue"] < 1e-3

@@ -8,9 +8,9 @@ import xarray as xr
 
 from fricjam.cli import main
 from fricjam.classify import find_rattlers
-from fricjam.ncio import PACKING_VARS, FileFormatError, open_checked, write_atomic
+from fricjam.ncio import FileFormatError, open_checked, write_atomic
 from fricjam.pack import prepare
-from fricjam.records import packing_record
+from fricjam.records import PACKING_VARS, packing_record
 from fricjam.params import ContactParams, ProtocolParams
 
 

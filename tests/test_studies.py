@@ -82,8 +82,10 @@ preparation:
 
 def test_preparation_study(workdir):
     run(workdir, PREPARATION)
+    from fricjam.ncio import open_dataset_checked
+
     prep = workdir / "results" / "preparation"
-    ds = xr.open_dataset(prep / "preparation.nc")
+    ds = open_dataset_checked(str(prep / "preparation.nc"), "preparation")
     assert list(ds["protocol"].values) == ["base", "gamma_g=0.1", "gamma_n+gamma_t=0.05"]
     assert ds.sizes == {"protocol": 3, "N": 1, "mu": 2, "p": 2, "seed": 6}
     # the protocol values are coordinates along protocol
@@ -95,6 +97,10 @@ def test_preparation_study(workdir):
     assert set(ds.attrs) >= {"eps_f", "rattler_rule", "overrides"}
     for f in ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu"):
         assert (prep / "figures" / f"{f}.png").stat().st_size > 1000
+    from fricjam.report import page
+
+    text = page("preparation", str(prep / "preparation.nc"))
+    assert "## n_m" in text and "gamma_g=0.1" in text and "Closest to the line" in text
     # the base protocol's packings are the shared files; the default dataset is not built
     assert (workdir / "results" / "packings" / "N24" / "mu0.3" / "p0.001" / "seed0.nc").exists()
     assert not (workdir / "results" / "dataset.nc").exists()

@@ -111,6 +111,18 @@ def test_fig2a_draws_the_dataset_fit(study, tmp_path):
     assert d["packing_dz"].size == int((pk == 1).sum()) and d["packing_dz_limits"].size == int((pk == 0).sum())
 
 
+def test_results_page_is_read_from_the_dataset(study):
+    from fricjam.ncio import open_dataset_checked
+    from fricjam.report import page
+
+    ds = open_dataset_checked(str(study / "results" / "dataset.nc"), "dataset")
+    text = page("paper", str(study / "results" / "dataset.nc"))
+    assert f"| slope a | {float(ds['fit_slope']):.4f}" in text
+    assert text.count("\n| 0.") + text.count("\n| 1") >= ds.sizes["mu"] * ds.sizes["p"]  # one row per (mu, p)
+    z = ds["z"].values[0, 0][ds["converged"].values[0, 0] == 1]
+    assert f"{z.mean():.3f} ± " in text
+
+
 def test_nothing_to_do_after_full_run(study):
     assert planned(study) == {}
 

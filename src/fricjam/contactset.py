@@ -20,12 +20,16 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def wrap(d, L):
+    """Minimum image of separations d (NumPy, any shape): d - L floor(d / L + 1/2), the
+    formula of the compiled :func:`fricjam.contacts.minimum_image`."""
+    return d - L * np.floor(d / L + 0.5)
+
+
 def separations(x, y, i, j, L):
     """Minimum-image separations r_ij = r_j - r_i of index pairs (NumPy): (dx, dy, |r_ij|)."""
-    dx = x[j] - x[i]
-    dy = y[j] - y[i]
-    dx -= L * np.floor(dx / L + 0.5)
-    dy -= L * np.floor(dy / L + 0.5)
+    dx = wrap(x[j] - x[i], L)
+    dy = wrap(y[j] - y[i], L)
     return dx, dy, np.hypot(dx, dy)
 
 

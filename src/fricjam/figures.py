@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
-from fricjam.contactset import separations  # noqa: E402
+from fricjam.contactset import separations, wrap  # noqa: E402
 
 MARKERS = "osD^v<>ph*"
 
@@ -287,9 +287,7 @@ def _window_centre(x, y, L, weights, side):
     best, centre = -1.0, (0.5 * L, 0.5 * L)
     for cx in np.linspace(0, L, 13)[:-1]:
         for cy in np.linspace(0, L, 13)[:-1]:
-            dx, dy = x - cx, y - cy
-            dx -= L * np.round(dx / L)
-            dy -= L * np.round(dy / L)
+            dx, dy = wrap(x - cx, L), wrap(y - cy, L)
             inside = (np.abs(dx) < side / 2) & (np.abs(dy) < side / 2)
             if weights[inside].sum() > best:
                 best, centre = weights[inside].sum(), (cx, cy)
@@ -320,9 +318,7 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     side = min(WINDOW, L)
     slide = np.bincount(ci[broken], np.abs(dt[broken]), x.size)
     c0 = _window_centre(x, y, L, slide, side)
-    X, Y = x - c0[0], y - c0[1]  # positions relative to the window centre (minimum image)
-    X -= L * np.round(X / L)
-    Y -= L * np.round(Y / L)
+    X, Y = wrap(x - c0[0], L), wrap(y - c0[1], L)  # positions relative to the window centre (minimum image)
     near = (np.abs(X) < side / 2 + 1) & (np.abs(Y) < side / 2 + 1)
     show = back & near[ci]
     if amplitude is None:
