@@ -309,5 +309,28 @@ def closest_protocol(ds, n: int | None = None) -> tuple[str, dict]:
     return min(ok, key=ok.get), score
 
 
-__all__ = ["BASE", "axis_keys", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
+def difference(ds, a: str, b: str, q: str = "n_m", n: int | None = None):
+    """q of protocol a minus q of protocol b over (mu, p) at N = n, with the standard error
+    of the difference (independent seeds): (difference, se), NaN where either is not run."""
+    n = int(ds["N"].values.min()) if n is None else n
+    s = ds.sel(N=n)
+    d = s[f"{q}_mean"].sel(protocol=a) - s[f"{q}_mean"].sel(protocol=b)
+    e = np.sqrt(s[f"{q}_se"].sel(protocol=a) ** 2 + s[f"{q}_se"].sel(protocol=b) ** 2)
+    return d, e
+
+
+def high_p_drop(ds, protocol: str, mu: float, n: int | None = None):
+    """n_m at the largest p minus the largest n_m over the protocol's smaller pressures, at the
+    grid mu nearest mu, with its standard error: < 0 where n_m drops at high p."""
+    n = int(ds["N"].values.min()) if n is None else n
+    s = ds.sel(N=n, protocol=protocol).sel(mu=mu, method="nearest")
+    m, e = s["n_m_mean"].values, s["n_m_se"].values
+    ok = np.flatnonzero(np.isfinite(m))
+    if ok.size < 2:
+        return np.nan, np.nan
+    top, k = ok[-1], ok[:-1][np.argmax(m[ok[:-1]])]
+    return float(m[top] - m[k]), float(np.hypot(e[top], e[k]))
+
+
+__all__ = ["difference", "high_p_drop", "BASE", "axis_keys", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
            "build_preparation", "closest_protocol", "intermediate_mu"]

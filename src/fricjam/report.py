@@ -132,7 +132,7 @@ def _cost_table(s) -> list[str]:
 
 def preparation_page(ds) -> str:
     """The preparation study's page (module contract)."""
-    from fricjam.preparation import closest_protocol
+    from fricjam.preparation import closest_protocol, difference, high_p_drop
 
     n = int(ds["N"].values.min())
     s = ds.sel(N=n)
@@ -153,8 +153,24 @@ def preparation_page(ds) -> str:
                 d, pv = float(t["n_m_bimodal_dbic"].values[i, j]), float(t["n_m_bimodal_pvalue"].values[i, j])
                 if np.isfinite(d) and (pv < 0.05 or (mu < 0.01 and abs(p - 2.4e-4) < 1e-9)):
                     rows.append((str(name_), f"{mu:g}", f"{p:.3g}", f"{d:.1f}", f"{pv:.3f}"))
-    lines += ["Every point with p-value < 0.05, and the paper's example (mu = 0.001, p = 2.4e-4):", ""]
+    n_tests = int(np.isfinite(s["n_m_bimodal_pvalue"].values).sum())
+    lines += [f"Every point with p-value < 0.05, and the paper's example (mu = 0.001, p = 2.4e-4); of the "
+              f"{n_tests} points tested, about {n_tests / 20:.1f} would fall below 0.05 by chance alone.", ""]
     lines += _table(("protocol", "mu", "p", "dBIC", "p-value"), rows)
+    lines += ["", "## Does n_m drop at the largest p? (n_m at the largest p minus the largest n_m below it)", ""]
+    rows = [[str(nm)] + [_pm(*high_p_drop(ds, str(nm), float(mu), n)) for mu in s["mu"].values]
+            for nm in s["protocol"].values]
+    lines += _table(["protocol"] + [f"mu = {mu:g}" for mu in s["mu"].values], rows)
+    lines += ["", "## The damping's effect on n_m: each protocol minus the base, per (mu, p)", ""]
+    rows = []
+    for nm in s["protocol"].values:
+        if str(nm) == "base":
+            continue
+        d, e = difference(ds, str(nm), "base", "n_m", n)
+        for i, mu in enumerate(s["mu"].values):
+            rows.append([str(nm), f"{mu:g}"] + [_pm(float(d.values[i, j]), float(e.values[i, j]))
+                                                for j in range(s.sizes["p"])])
+    lines += _table(["protocol", "mu"] + [f"p = {p:.3g}" for p in s["p"].values], rows)
     lines += ["", "## Cost: median steps / wall time per packing (median over mu)", ""] + _cost_table(s)
     return "\n".join(lines) + "\n"
 
