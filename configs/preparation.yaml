@@ -18,17 +18,20 @@ preparation:
     gamma_n+gamma_t: [0.05, 0.5]    # contact dashpots, under-damped (critical ~ 1.4) [sqrt(m_min k_n)]
     barostat_rate: [1.0e-4]         # the compression's rate cap, 10x below the base's 1e-3 [1/tau_c]
     barostat_time: [100.0]          # the pressure's relaxation time, 10x the base's 10 [tau_c]
-  # What a protocol costs (N = 256, mu = 0.1, seed 0, this machine idle; README "Preparation"):
+  # What a protocol costs (N = 256, mu = 0.1, seed 0, this machine; benchmarks/RESULTS.md §17):
   # the base protocol needs 0.58 M steps at p = 3e-7 and 0.21 M at 1.41e-6 (16 s, 8 s);
   # gamma_g = 3 4.9 M at 3e-7 (134 s); the dashpots 0.5 13 M at 1.41e-6 (534 s: dt is capped
   # by their damping rate, model §3); barostat_time = 100 1.07 M at 3e-7 (35 s). Under two
-  # jobs a step costs about twice as much. p = 3e-7 (the approach study's smallest p, where the
-  # base protocol's dz is known at these seeds) and the costliest (protocol, p) are left out
-  # so that the study runs in about two hours here; the rate cap binds only at high p (at
-  # 3e-7 the run is bit-identical to the base's: the compression there is gain-limited).
+  # jobs a step costs about twice as much, and a job starts in about 2 s. p = 3e-7 (the
+  # approach study's smallest p, where the base protocol's dz is known at these seeds) and the
+  # costliest (protocol, p) are left out so that the study runs in about 1.5 hours here: the
+  # drag is varied at every p (0.03) or at the two high pressures (3), the dashpots and the
+  # compression at the two high pressures (the strong dashpots at the highest only), where
+  # the paper's n_m drops and turns bimodal. The rate cap binds only at high p (at 3e-7 the
+  # run is bit-identical to the base's: the compression there is gain-limited).
   pressures_of:
     gamma_g=3: [2.4e-4, 1.0e-3]
-    gamma_n+gamma_t=0.05: [1.0e-5, 2.4e-4, 1.0e-3]
-    gamma_n+gamma_t=0.5: [2.4e-4, 1.0e-3]
-    barostat_rate=0.0001: [1.0e-5, 2.4e-4, 1.0e-3]
-    barostat_time=100: [1.0e-5, 2.4e-4, 1.0e-3]
+    gamma_n+gamma_t=0.05: [2.4e-4, 1.0e-3]
+    gamma_n+gamma_t=0.5: [1.0e-3]        # 2.4e-4 too: about 30 s a packing here, 20 more minutes
+    barostat_rate=0.0001: [2.4e-4, 1.0e-3]
+    barostat_time=100: [2.4e-4, 1.0e-3]

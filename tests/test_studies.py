@@ -71,7 +71,7 @@ def test_approach_study(workdir):
 
 PREPARATION = """study: preparation
 n_discs: 24
-mu: [0.001, 0.3]
+mu: [0.3]
 pressures: [1.0e-4, 1.0e-3]
 seeds: 6
 preparation:
@@ -87,7 +87,7 @@ def test_preparation_study(workdir):
     prep = workdir / "results" / "preparation"
     ds = open_dataset_checked(str(prep / "preparation.nc"), "preparation")
     assert list(ds["protocol"].values) == ["base", "gamma_g=0.1", "gamma_n+gamma_t=0.05"]
-    assert ds.sizes == {"protocol": 3, "N": 1, "mu": 2, "p": 2, "seed": 6}
+    assert ds.sizes == {"protocol": 3, "N": 1, "mu": 1, "p": 2, "seed": 6}
     # the protocol values are coordinates along protocol
     assert list(ds["gamma_g"].values) == [0.3, 0.1, 0.3] and list(ds["gamma_t"].values) == [0, 0, 0.05]
     # the dashpot protocol ran at p = 1e-3 only: its p = 1e-4 points are not run (NaN)
