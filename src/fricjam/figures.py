@@ -497,9 +497,10 @@ def fig_prep_nm(ds, outs):
         ax.set_title(f"$\\mu = {mu:g}$", fontsize=8)
         ax.set_xlabel("$p$")
     axes[0][0].set_ylabel("$n_m$ (mean $\\pm$ SE)")
+    fig.subplots_adjust(wspace=0.4)
     fig.legend(fontsize=6, loc="upper center", ncol=min(len(names), 4), bbox_to_anchor=(0.5, 1.12))
     fig.suptitle(f"N = {n}; {int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out",
-                 fontsize=7, y=-0.02)
+                 fontsize=7, y=-0.08)
     _save(fig, outs)
     return out
 

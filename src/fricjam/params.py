@@ -71,6 +71,11 @@ PROTOCOL_PRESETS = {
     # The default of the founding session (dt = 0.25 tau_c), kept so that the faithfulness
     # test of the current default against it can be rerun (benchmarks/faithfulness.py).
     "founding": dict(c_dt=0.25),
+    # Ten times weaker drag: the preparation study's protocol that shows the paper's second
+    # observation (n_m drops to 0 at high p, bimodal in between; benchmarks/RESULTS.md §17),
+    # and also the farthest from the line at low p. Rerun fig1 under it with
+    # --config 'protocol={preset: weak_drag}'.
+    "weak_drag": dict(gamma_g=0.03),
 }
 
 
