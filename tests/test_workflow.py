@@ -111,12 +111,18 @@ def test_fig2a_draws_the_dataset_fit(study, tmp_path):
     assert d["packing_dz"].size == int((pk == 1).sum()) and d["packing_dz_limits"].size == int((pk == 0).sum())
 
 
-def test_results_page_is_read_from_the_dataset(study):
+def test_results_page_is_read_from_the_dataset(study, tmp_path):
+    import shutil
+
     from fricjam.ncio import open_dataset_checked
     from fricjam.report import page
 
-    ds = open_dataset_checked(str(study / "results" / "dataset.nc"), "dataset")
-    text = page("paper", str(study / "results" / "dataset.nc"))
+    # a copy: the other tests hold results/dataset.nc open lazily, and netCDF4 crashes when a
+    # file open in xarray's cache is opened and closed again in the same process
+    path = str(tmp_path / "dataset.nc")
+    shutil.copy(study / "results" / "dataset.nc", path)
+    ds = open_dataset_checked(path, "dataset")
+    text = page("paper", path)
     assert f"| slope a | {float(ds['fit_slope']):.4f}" in text
     assert text.count("\n| 0.") + text.count("\n| 1") >= ds.sizes["mu"] * ds.sizes["p"]  # one row per (mu, p)
     z = ds["z"].values[0, 0][ds["converged"].values[0, 0] == 1]

@@ -174,7 +174,7 @@ def bimodality(x, floor: float, n_boot: int = 200, seed: int = 0) -> tuple[float
 # --- the table ---------------------------------------------------------------------------
 def _check_protocol(path: str, attrs: dict, want: dict) -> None:
     for k, v in want.items():
-        if k in ("max_steps",) or k not in attrs:
+        if k not in attrs:
             continue
         got = attrs[k]
         same = got == v if isinstance(v, str) else math.isclose(float(got), float(v), rel_tol=1e-12)
