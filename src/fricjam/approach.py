@@ -21,6 +21,8 @@ frictionless Hertz packings have dz ~ p^(1/3). dz is dimensionless; p in units o
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from fricjam.ncio import var
@@ -66,10 +68,12 @@ def offset_fit(p, mean, se):
     return float(dz0), float(a), float(alpha)
 
 
-def _means(d):
-    """Mean and standard error over the last axis (seeds), NaN-aware."""
+def mean_se(d):
+    """Mean, standard error (NaN below 2 values) and count over the last axis (seeds),
+    NaN-aware; a point with no value stays NaN without a warning."""
     n = np.sum(np.isfinite(d), axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         mean = np.nanmean(d, axis=-1)
         se = np.nanstd(d, axis=-1, ddof=1) / np.sqrt(n)
     return mean, np.where(n >= 2, se, np.nan), n
@@ -102,7 +106,7 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
         if ok:
             k = (mus.index(mu), ps.index(p), seeds.index(s))
             per["dz"][k], per["z"][k], per["n_m"][k] = dz, z, nm
-    mean, se, n = _means(per["dz"])
+    mean, se, n = mean_se(per["dz"])
     rng = np.random.default_rng(seed)
     alpha = np.full(len(mus), np.nan)
     amp, lo, hi = alpha.copy(), alpha.copy(), alpha.copy()
@@ -113,7 +117,7 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
         dz0[i], amp2[i], alpha2[i] = offset_fit(ps, mean[i], se[i])
         boots, boots0 = [], []
         for _ in range(n_boot if np.isfinite(alpha[i]) else 0):
-            m, e, _ = _means(_resample(per["dz"][i], rng))
+            m, e, _ = mean_se(_resample(per["dz"][i], rng))
             boots.append(power_fit(ps, m, e)[0])
             if np.isfinite(dz0[i]) and len(boots0) < n_boot // 10:
                 boots0.append(offset_fit(ps, m, e)[0])
@@ -122,8 +126,8 @@ def build_approach(classes_files, n_boot: int = 2000, seed: int = 0):
             arr = arr[np.isfinite(arr)]
             if arr.size:
                 a[i], b[i] = np.percentile(arr, [2.5, 97.5])
-    zm, _, _ = _means(per["z"])
-    nmm, _, _ = _means(per["n_m"])
+    zm, _, _ = mean_se(per["z"])
+    nmm, _, _ = mean_se(per["n_m"])
     dims = ("mu", "p", "seed")
     data = {
         "dz": var(dims, per["dz"], "1", "distance to generalized isostaticity z - 3 - n_m"),

@@ -18,7 +18,9 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
+from fricjam.config import nearest_mu  # noqa: E402
 from fricjam.contactset import separations, wrap  # noqa: E402
+from fricjam.preparation import smallest_n  # noqa: E402
 
 MARKERS = "osD^v<>ph*"
 
@@ -472,10 +474,6 @@ def fig_approach(ds, outs):
 
 
 # --- the preparation study (fricjam.preparation; the table results/preparation/preparation.nc)
-def _prep_n(ds):
-    return int(ds["N"].values.min())
-
-
 def _prep_series(ds, name, q, n, i_mu):
     s = ds.sel(protocol=name, N=n)
     return s[f"{q}_mean"].values[i_mu], s[f"{q}_se"].values[i_mu]
@@ -484,7 +482,7 @@ def _prep_series(ds, name, q, n, i_mu):
 def fig_prep_nm(ds, outs):
     """n_m (mean and standard error over seeds) against p, one panel per mu, one line per
     protocol, at the study's N."""
-    n, mus, names = _prep_n(ds), ds["mu"].values, [str(v) for v in ds["protocol"].values]
+    n, mus, names = smallest_n(ds), ds["mu"].values, [str(v) for v in ds["protocol"].values]
     fig, axes = plt.subplots(1, len(mus), figsize=(2.3 * len(mus), 2.8), sharey=False, squeeze=False)
     out = {}
     for i, (ax, mu) in enumerate(zip(axes[0], mus)):
@@ -509,7 +507,7 @@ def fig_prep_dz(ds, outs, n_low=3):
     """dz (mean and SE) at each of the grid's n_low smallest pressures (one panel each)
     against the protocol, one series per mu; a protocol not run at a pressure has no point
     there. The dashed line is dz = 0.05."""
-    n, mus, names = _prep_n(ds), ds["mu"].values, [str(v) for v in ds["protocol"].values]
+    n, mus, names = smallest_n(ds), ds["mu"].values, [str(v) for v in ds["protocol"].values]
     ps = ds["p"].values[:n_low]
     fig, axes = plt.subplots(1, len(ps), figsize=(len(ps) * max(2.6, 0.45 * len(names) + 1.0), 3.4),
                              sharey=True, squeeze=False)
@@ -533,20 +531,15 @@ def fig_prep_dz(ds, outs, n_low=3):
     return out
 
 
-def _nearest(values, target):
-    values = np.asarray(values, float)
-    return float(values[np.argmin(np.abs(np.log(values) - np.log(target)))])
-
-
 def fig_prep_hist(ds, outs, p=2.4e-4, mu=0.001):
     """Histograms of n_m over the seeds at (mu, p) nearest (0.001, 2.4e-4), the paper's
     bimodal example, one panel per protocol, with the two-mode test (dBIC, p-value)."""
-    n, names = _prep_n(ds), [str(v) for v in ds["protocol"].values]
-    p, mu = _nearest(ds["p"].values, p), _nearest(np.maximum(ds["mu"].values, 1e-4), mu)
+    n, names = smallest_n(ds), [str(v) for v in ds["protocol"].values]
+    p, mu = nearest_mu(ds["p"].values, p), nearest_mu(ds["mu"].values, mu)  # nearest in log10
     cols = min(4, len(names))
     rows = -(-len(names) // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(2.2 * cols, 1.9 * rows), squeeze=False, sharex=True)
-    s = ds.sel(N=n, p=p).sel(mu=mu, method="nearest")
+    s = ds.sel(N=n, p=p, mu=mu)
     x_all = s["n_m"].values[np.isfinite(s["n_m"].values)]
     edges = np.linspace(x_all.min(), x_all.max(), 13) if x_all.size else np.linspace(0, 1, 13)
     out = {}
@@ -575,7 +568,7 @@ def fig_prep_fig1(ds, outs):
     from fricjam.preparation import closest_protocol
 
     name, score = closest_protocol(ds)
-    s = ds.sel(protocol=name, N=_prep_n(ds))
+    s = ds.sel(protocol=name, N=smallest_n(ds))
     sub = xr.Dataset(dict(z=s["z"], n_m=s["n_m"], converged=s["converged"].fillna(0)),
                      attrs=dict(n_unconverged=int(np.sum(s["converged"].values == 0))))
     fig, ax = plt.subplots(figsize=(4.2, 3.6))
@@ -592,7 +585,7 @@ def fig_prep_nm_mu(ds, outs):
     from fricjam.preparation import closest_protocol
 
     name, _ = closest_protocol(ds)
-    n = _prep_n(ds)
+    n = smallest_n(ds)
     s = ds.sel(N=n).isel(p=0)
     fig, ax = plt.subplots(figsize=(4.2, 3.4))
     mus = s["mu"].values

@@ -34,10 +34,10 @@ n_m, z and dz are dimensionless (per non-rattler); steps count time steps; wall 
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
+from fricjam.approach import mean_se
 from fricjam.ncio import var
 from fricjam.records import packing_attrs, read_classes
 from fricjam.params import PROTOCOL_DEFAULTS
@@ -221,16 +221,6 @@ def _fill(rows, axes):
     return per
 
 
-def _mean_se(d):
-    """Mean, standard error (NaN below 2 values) and count over the last axis (seeds)."""
-    n = np.sum(np.isfinite(d), axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN points stay NaN
-        mean = np.nanmean(d, axis=-1)
-        se = np.nanstd(d, axis=-1, ddof=1) / np.sqrt(n)
-    return mean, np.where(n >= 2, se, np.nan), n
-
-
 def _nanmedian(d):
     n = np.sum(np.isfinite(d), axis=-1)
     out = np.full(d.shape[:-1], np.nan)
@@ -269,7 +259,7 @@ def build_preparation(s: dict, root: str = "results/preparation", n_boot: int = 
     data["steps"] = var(dims, per["steps"], "1", "time steps of the preparation (every attempt)")
     data["wall_time_s"] = var(dims, per["wall_time_s"], "s", "wall time of the preparation")
     for k in PER_PACKING:
-        m, se, n = _mean_se(per[k])
+        m, se, n = mean_se(per[k])
         data[f"{k}_mean"] = var(dims[:-1], m, "1", f"mean over converged seeds of {LONG_NAMES[k]}")
         data[f"{k}_se"] = var(dims[:-1], se, "1", f"standard error of the mean {k}")
     data["n_seeds"] = var(dims[:-1], n, "1", "converged seeds")
@@ -291,6 +281,11 @@ def build_preparation(s: dict, root: str = "results/preparation", n_boot: int = 
 
 
 # --- reading the table -------------------------------------------------------------------
+def smallest_n(ds) -> int:
+    """The N a page or figure shows by default: the table's smallest."""
+    return int(ds["N"].values.min())
+
+
 def intermediate_mu(ds, lo: float = 0.01, hi: float = 0.3):
     return [float(m) for m in ds["mu"].values if lo <= m <= hi]
 
@@ -300,7 +295,7 @@ def closest_protocol(ds, n: int | None = None) -> tuple[str, dict]:
     among the protocols run at the grid's smallest p, the one whose mean dz there, averaged
     over 0.01 <= mu <= 0.3, is the smallest. Returns its name and every protocol's score
     (NaN for a protocol not run at that p)."""
-    n = int(ds["N"].values.min()) if n is None else n
+    n = smallest_n(ds) if n is None else n
     sub = ds["dz_mean"].sel(N=n, mu=intermediate_mu(ds)).isel(p=0)
     score = {str(k): float(v) for k, v in zip(ds["protocol"].values, sub.mean("mu").values)}
     ok = {k: v for k, v in score.items() if np.isfinite(v)}
@@ -312,7 +307,7 @@ def closest_protocol(ds, n: int | None = None) -> tuple[str, dict]:
 def difference(ds, a: str, b: str, q: str = "n_m", n: int | None = None):
     """q of protocol a minus q of protocol b over (mu, p) at N = n, with the standard error
     of the difference (independent seeds): (difference, se), NaN where either is not run."""
-    n = int(ds["N"].values.min()) if n is None else n
+    n = smallest_n(ds) if n is None else n
     s = ds.sel(N=n)
     d = s[f"{q}_mean"].sel(protocol=a) - s[f"{q}_mean"].sel(protocol=b)
     e = np.sqrt(s[f"{q}_se"].sel(protocol=a) ** 2 + s[f"{q}_se"].sel(protocol=b) ** 2)
@@ -322,7 +317,7 @@ def difference(ds, a: str, b: str, q: str = "n_m", n: int | None = None):
 def high_p_drop(ds, protocol: str, mu: float, n: int | None = None):
     """n_m at the largest p minus the largest n_m over the protocol's smaller pressures, at the
     grid mu nearest mu, with its standard error: < 0 where n_m drops at high p."""
-    n = int(ds["N"].values.min()) if n is None else n
+    n = smallest_n(ds) if n is None else n
     s = ds.sel(N=n, protocol=protocol).sel(mu=mu, method="nearest")
     m, e = s["n_m_mean"].values, s["n_m_se"].values
     ok = np.flatnonzero(np.isfinite(m))
@@ -333,4 +328,4 @@ def high_p_drop(ds, protocol: str, mu: float, n: int | None = None):
 
 
 __all__ = ["difference", "high_p_drop", "BASE", "axis_keys", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
-           "build_preparation", "closest_protocol", "intermediate_mu"]
+           "build_preparation", "closest_protocol", "intermediate_mu", "smallest_n"]

@@ -33,11 +33,11 @@ def _pm(m, e, fmt=".3f"):
 
 
 def _mean_se(x):
-    x = np.asarray(x, float)
-    x = x[np.isfinite(x)]
-    if x.size == 0:
-        return np.nan, np.nan
-    return float(x.mean()), float(x.std(ddof=1) / np.sqrt(x.size)) if x.size > 1 else np.nan
+    """(mean, SE) of one point's seeds as floats (fricjam.approach.mean_se)."""
+    from fricjam.approach import mean_se
+
+    m, e, _ = mean_se(np.asarray(x, float))
+    return float(m), float(e)
 
 
 def _ci(ds, k, fmt=".4f"):
@@ -132,9 +132,9 @@ def _cost_table(s) -> list[str]:
 
 def preparation_page(ds) -> str:
     """The preparation study's page (module contract)."""
-    from fricjam.preparation import closest_protocol, difference, high_p_drop
+    from fricjam.preparation import closest_protocol, difference, high_p_drop, smallest_n
 
-    n = int(ds["N"].values.min())
+    n = smallest_n(ds)
     s = ds.sel(N=n)
     lines = _head("preparation", ds)
     lines += [f"N = {n}, {ds.sizes['seed']} seeds per point; contact rule eps_f = {ds.attrs.get('eps_f')}; "
