@@ -51,7 +51,11 @@ def baseline_run_chunk(rev: str, tmp: str):
 
 
 def advance_with(fn, st, nsteps):
-    """st.advance, through a given run_chunk (same arguments as Preparation.advance)."""
+    """st.advance (fn None), or the same steps through an earlier revision's run_chunk fn,
+    called with the loose arguments run_chunk took before its Particles/Consts bundles."""
+    if fn is None:
+        st.advance(nsteps)
+        return
     c, pr = st.contact, st.protocol
     out = fn(nsteps, st.x, st.y, st.th, st.vx, st.vy, st.w, st.fx, st.fy, st.tau, st.R,
              st.inv_m, st.inv_I, st.box, (st.pi, st.pj), st.ft, st.ref, c.kn0, c.kappa, c.mu,
@@ -81,10 +85,8 @@ def main():
     ap.add_argument("--baseline", default=None, help="git revision whose kernel to time alongside")
     ap.add_argument("--out", default="benchmarks/results/kernel.json")
     a = ap.parse_args()
-    from fricjam.integrate import run_chunk
-
     st0 = jammed_preparation(a.n, a.mu, a.p, 1, skin=a.skin)
-    kernels = {"current": run_chunk}
+    kernels = {"current": None}
     with tempfile.TemporaryDirectory() as tmp:
         if a.baseline:
             kernels[f"baseline {a.baseline}"] = baseline_run_chunk(a.baseline, tmp)

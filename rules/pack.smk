@@ -9,14 +9,14 @@ rule pack:
     params:
         protocol=protocol_args(),
         version=pack_version(config["protocol"]),
-    threads: 1
+    threads: pack_threads
     priority: pack_priority
     resources:
         mem_mb=lambda wc: 300 + int(wc.N) // 50,
         runtime=pack_runtime,
-        cpus_per_task=1,
+        cpus_per_task=lambda wc, threads: threads,
     conda:
         "../envs/fricjam.yaml"
     shell:
         "python -m fricjam pack --n {wildcards.N} --mu {wildcards.mu} --p {wildcards.p} "
-        "--seed {wildcards.seed} {params.protocol} --out {output} 2> {log}"
+        "--seed {wildcards.seed} {params.protocol} --threads {threads} --out {output} 2> {log}"

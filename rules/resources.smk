@@ -19,6 +19,20 @@ def pack_runtime(wildcards):
     return int(6 * median_steps(n, p) * n * STEP_SECONDS_PER_DISC / 60) + 2
 
 
+# Threads of one packing (fricjam pack --threads: the same packing to the bit for any count).
+# benchmarks/bench_threads.py here (2 cores): 2 threads are slower than 1 at N = 1000 (x0.66)
+# and faster from N = 4000 (x1.2-1.3 at 4000-64000). Threads only pay when cores would
+# otherwise idle (one large packing, a cluster node): with more packings than cores, one
+# thread each keeps every core busy at full efficiency, hence the default of 1
+# (--config pack_threads=2 or more for the large ones).
+PACK_THREADS_FROM_N = 4000
+
+
+def pack_threads(wildcards):
+    """Threads of one pack job: 1 below PACK_THREADS_FROM_N, else config pack_threads."""
+    return 1 if int(wildcards.N) < PACK_THREADS_FROM_N else int(config.get("pack_threads", 1))
+
+
 def pack_priority(wildcards):
     """Long packings first (small p, large N), so that the last ones to finish are short."""
     return int(10 * -math.log10(float(wildcards.p)) + 10 * math.log10(int(wildcards.N)))

@@ -83,6 +83,7 @@ properties:
     uniqueItems: true
     items: {type: number, exclusiveMinimum: 0}
   seeds: {type: integer, minimum: 1}
+  pack_threads: {type: integer, minimum: 1, description: "threads of one packing at N >= PACK_THREADS_FROM_N (rules/resources.smk); a runtime choice, the packing is the same to the bit; default 1"}
   contact:
     type: object
     additionalProperties: false

@@ -3,7 +3,7 @@ numba against NumPy."""
 import numpy as np
 import pytest
 
-from fricjam.contacts import hertz_energy, pair_forces, pair_forces_numpy
+from fricjam.contacts import Law, hertz_energy, pair_forces, pair_forces_numpy
 from fricjam.contactset import build_contact_set, mobilization
 
 KAPPA = 2.0 / 3.0
@@ -24,8 +24,8 @@ def forces(x, y, R, L, pi, pj, ft, vx=None, vy=None, w=None, mu=0.5, dt=0.0, edo
     vy = z if vy is None else vy
     w = z if w is None else w
     fx, fy, tau = np.zeros(x.size), np.zeros(x.size), np.zeros(x.size)
-    vir, nc = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, 1.0, KAPPA, mu, gamma_n,
-                          gamma_t, dt, fx, fy, tau, np.zeros(pi.size))
+    vir, nc = pair_forces((x, y, vx, vy, w, R), L, edot, (pi, pj), ft,
+                          Law(1.0, KAPPA, mu, gamma_n, gamma_t), dt, (fx, fy, tau), np.zeros(pi.size))
     return fx, fy, tau, vir, nc
 
 
@@ -134,8 +134,8 @@ def test_numba_kernel_matches_numpy(rng):
         ft = ft0.copy()
         fx, fy, tau = np.zeros(n), np.zeros(n), np.zeros(n)
         fn_pair = np.zeros(pi.size)
-        vir, nc = pair_forces(x, y, vx, vy, w, R, L, -1e-4, pi, pj, ft, 1.0, KAPPA, mu, gn, gt,
-                              0.1, fx, fy, tau, fn_pair)
+        vir, nc = pair_forces((x, y, vx, vy, w, R), L, -1e-4, (pi, pj), ft,
+                              Law(1.0, KAPPA, mu, gn, gt), 0.1, (fx, fy, tau), fn_pair)
         rfx, rfy, rtau, rft, rvir, rnc = pair_forces_numpy(x, y, vx, vy, w, R, L, -1e-4, pi, pj,
                                                            ft0, 1.0, KAPPA, mu, gn, gt, 0.1)
         assert nc == rnc and nc > n  # dense: many contacts
@@ -157,9 +157,42 @@ def test_tangential_force_never_exceeds_coulomb(rng):
         vx, vy, w = rng.normal(0, 1e-2, (3, n))
         fx, fy, tau = np.zeros(n), np.zeros(n), np.zeros(n)
         fn_pair = np.zeros(pi.size)
-        pair_forces(x, y, vx, vy, w, R, L, 0.0, pi, pj, ft, 1.0, KAPPA, mu, 0.0, 0.0, 1.0,
-                    fx, fy, tau, fn_pair)
+        pair_forces((x, y, vx, vy, w, R), L, 0.0, (pi, pj), ft, Law(1.0, KAPPA, mu, 0.0, 0.0),
+                    1.0, (fx, fy, tau), fn_pair)
         cs = build_contact_set(x, y, R, L, pi, pj, ft, mu, f_n=fn_pair)
         on = cs.delta > 0
         assert np.all(np.abs(ft[on]) <= mu * cs.f_n[on])  # exactly, with the kernel's own f_n
         assert np.any(cs.mobilization[on] > 0.999)  # the cap is actually reached
+
+
+@pytest.mark.parametrize("strips", [1, 2, 3, 5])
+def test_threaded_forces_equal_serial_to_the_bit(rng, strips):
+    """The threaded pass (one strip of the box per thread, pairs across strips evaluated in
+    both) gives the serial pass's forces, torques, history and virial to the last bit, for
+    any number of strips (the thread count only sets the strips)."""
+    import numba
+
+    from fricjam.contacts import pair_forces_threaded, pair_reff
+    from fricjam.neighbors import domain_history, domains
+
+    x, y, R, L, pi, pj = random_dense(rng, n=120)
+    n = x.size
+    vx, vy, w = rng.normal(0, 1e-3, (3, n))
+    ft0 = rng.normal(0, 1e-3, pi.size)
+    law = Law(1.0, KAPPA, 0.2, 0.1, 0.05)
+    reff = pair_reff(R, pi, pj)
+    q = (x, y, vx, vy, w, R)
+    a = tuple(np.zeros(n) for _ in range(3))
+    ft_a = ft0.copy()
+    vir_a, nc_a = pair_forces(q, L, -1e-4, (pi, pj), ft_a, law, 0.1, a, np.empty(0), reff)
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    doms = domains(x, L, pi, pj, ft0, reff, strips)
+    assert doms[2][-1] >= pi.size and (strips == 1) == (doms[2][-1] == pi.size)
+    b = tuple(np.full(n, np.nan) for _ in range(3))
+    vir_b, nc_b = pair_forces_threaded(q, L, -1e-4, law, 0.1, b, doms, np.empty(pi.size),
+                                       np.empty((3, n)))
+    ft_b = domain_history(doms, np.full(pi.size, np.nan))
+    assert (vir_a, nc_a) == (vir_b, nc_b) and nc_a > n
+    for u, v in zip(a, b):
+        assert np.array_equal(u, v)
+    assert np.array_equal(ft_a, ft_b)

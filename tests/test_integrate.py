@@ -3,7 +3,8 @@ integrator's accuracy (undamped, frictionless), second-order convergence in dt."
 import numpy as np
 
 from fricjam.contacts import hertz_energy
-from fricjam.integrate import run_chunk
+from fricjam.contacts import Law, pair_forces
+from fricjam.integrate import Consts, Particles, run_chunk
 from fricjam.neighbors import build_pairs
 
 KAPPA = 2.0 / 3.0
@@ -30,13 +31,13 @@ def run(s, mu, dt, steps, gamma_g=0.0):
     pi, pj = build_pairs(x, y, s["R"], s["L"], 0.3)
     ft = np.zeros(pi.size)
     box = np.array([s["L"], 0.0, s["L"]])
-    args = (x, y, th, vx, vy, w, fx, fy, tau, s["R"], 1 / s["m"], 1 / s["I"], box)
-    # first call with 0 steps is not allowed to move anything: compute initial forces
-    from fricjam.contacts import pair_forces
-    pair_forces(x, y, vx, vy, w, s["R"], s["L"], 0.0, pi, pj, ft, 1.0, KAPPA, mu, 0.0, 0.0, 0.0,
-                fx, fy, tau, np.zeros(pi.size))
-    pi, pj, ft, rx, ry, stats = run_chunk(steps, *args, (pi, pj), ft, (x.copy(), y.copy()), 1.0,
-                                          KAPPA, mu, 0.0, 0.0, gamma_g, dt, 1e-4, 0.0, 0.0, 0.3, np.zeros(0))
+    P = Particles(x, y, th, vx, vy, w, fx, fy, tau, s["R"], 1 / s["m"], 1 / s["I"])
+    law = Law(1.0, KAPPA, mu, 0.0, 0.0)
+    # the kernel needs the forces of the state on entry
+    pair_forces((x, y, vx, vy, w, s["R"]), s["L"], 0.0, (pi, pj), ft, law, 0.0, (fx, fy, tau),
+                np.zeros(pi.size))
+    K = Consts(law, gamma_g, dt, 1e-4, 0.0, 0.0, 0.3)
+    _, _, _, stats = run_chunk(steps, P, box, (pi, pj), ft, (x.copy(), y.copy()), K, 1)
     return x, y, vx, vy, w, box[0], stats
 
 

@@ -126,3 +126,47 @@ def test_truncated_file_named(tmp_path, packings):
     path.write_bytes(data[: len(data) // 2])
     with pytest.raises(FileFormatError, match="pk.nc"):
         open_checked(str(path), "packing")
+
+
+def _packing_file(tmp_path, name, threads, **protocol):
+    pk = prepare(64, 3, ContactParams(mu=0.3), 1e-4, ProtocolParams(**protocol), progress=None,
+                 threads=threads)
+    path = tmp_path / f"{name}-T{threads}.nc"
+    write_atomic(packing_record(pk), str(path), kind="packing")
+    return pk, xr.load_dataset(path)
+
+
+@pytest.mark.parametrize("protocol", [dict(check_every=150), dict(integrator="fire", check_every=150)],
+                         ids=["damped", "fire"])
+def test_threads_give_the_same_file(tmp_path, protocol):
+    """fricjam pack --threads: every variable and attribute but the wall time and the thread
+    count equal to the bit for T = 1 and T = 2, over many list rebuilds and chunks (the
+    kernel hands its history back and forth at every check)."""
+    a, fa = _packing_file(tmp_path, "a", 1, **protocol)
+    b, fb = _packing_file(tmp_path, "b", 2, **protocol)
+    assert a.attrs["neighbor_rebuilds"] >= 3 and a.attrs["steps"] >= 3 * protocol["check_every"]
+    assert fa.attrs["threads"] == 1 and fb.attrs["threads"] == 2
+    for v in fa.variables:
+        assert np.array_equal(fa[v].values, fb[v].values), v
+    skip = {"wall_time_s", "threads"}
+    assert {k: v for k, v in fa.attrs.items() if k not in skip} == \
+        {k: v for k, v in fb.attrs.items() if k not in skip}
+
+
+def test_threads_same_across_a_restart(tmp_path, monkeypatch):
+    """A run that blows up and restarts from the seed at half the time step (forced here with
+    a blow-up threshold below the target) gives the same file with 1 and 2 threads."""
+    import fricjam.pack
+
+    monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.95)
+    a, fa = _packing_file(tmp_path, "a", 1, check_every=100)
+    b, fb = _packing_file(tmp_path, "b", 2, check_every=100)
+    assert a.attrs["dt_halvings"] == 1 and "blow-up" in a.attrs["restart_reasons"]
+    for v in fa.variables:
+        assert np.array_equal(fa[v].values, fb[v].values), v
+    assert a.attrs["steps"] == b.attrs["steps"] and a.attrs["p_measured"] == b.attrs["p_measured"]
+
+
+def test_bad_thread_count_named():
+    with pytest.raises(ValueError, match="'threads'"):
+        prepare(16, 0, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None, threads=0)

@@ -8,6 +8,9 @@ executor: slurm
 jobs: 500                  # jobs in the queue at once
 latency-wait: 60           # shared file systems can be slow to show a finished file
 rerun-incomplete: true
+# Reruns follow the stage versions the rules carry as params (fricjam.versions), not the text
+# of a rule's command: a new option in a shell line (pack's --threads) reruns nothing.
+rerun-triggers: [mtime, params, input, software-env]
 keep-going: true
 retries: 1                 # a job killed at its time limit is resubmitted once
 printshellcmds: false

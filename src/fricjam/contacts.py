@@ -22,6 +22,8 @@ never import numba).
 """
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numba
 
 import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
@@ -89,24 +91,80 @@ def coulomb_limit(f_t, mu, f_n):
 # ---------------------------------------------------------------------------------------
 
 
-@numba.njit(cache=True, error_model="numpy")
-def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n, gamma_t, dt,
-                fx, fy, tau, fn_pair, reff=None):
-    """Forces and torques of all pairs; updates the tangential history ft in place.
+Law = namedtuple("Law", "kn0 kappa mu gamma_n gamma_t")
+Law.__doc__ = """The contact law's constants (model §2): kn0 (Hertz prefactor), kappa = k_t/k_n, mu,
+and the dashpots gamma_n, gamma_t (force per velocity, already scaled); a plain tuple that
+compiled code unpacks once."""
 
-    x, y, vx, vy, w, R : (N,) positions, peculiar velocities, angular velocities, radii.
-    L : box side; edot : box strain rate dlnL/dt (affine velocity edot * r enters v_n).
-    pi, pj : (P,) candidate pairs (neighbour list); ft : (P,) elastic tangential force history.
-    dt : time step of the Mindlin increment (0 evaluates forces without advancing history).
-    fx, fy, tau : (N,) outputs, overwritten; fn_pair : (P,) output, the elastic f_n of each
-    pair (0 if not in contact): the very value the Coulomb cap used, so f_t and f_n of a
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def pair_contact(dx, dy, Ri, Rj, dvx, dvy, wi, wj, f_t, R_eff, law, edot, dt):
+    """The law for one pair (model §2, eqs. 1-4), the one place that evaluates it, on scalars.
+
+    dx, dy : minimum-image r_j - r_i; Ri, Rj radii; dvx, dvy = v_j - v_i; wi, wj angular
+    velocities; f_t its elastic tangential history; R_eff = R_i R_j / (R_i + R_j), or a
+    negative number to compute it here. Returns (on, f_n, f_el, ft_tot, gx, gy, f_n r): on is
+    False when the discs do not touch (r^2 >= (R_i + R_j)^2), and then nothing else is
+    computed (all zeros); f_el is the new elastic history (the Mindlin increment with the
+    half-step velocities, capped at mu f_n), ft_tot = f_el plus the tangential dashpot,
+    (gx, gy) the force on j (minus it on i). (Scalars: arrays passed to a helper inside a
+    loop cost numba a reference count per call.)
+    """
+    kn0, kappa, mu, gamma_n, gamma_t = law
+    r2 = dx * dx + dy * dy
+    s = Ri + Rj
+    if r2 >= s * s:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    r, nx, ny, delta = geometry(dx, dy, Ri, Rj)
+    tx = -ny
+    ty = nx
+    if R_eff < 0.0:
+        R_eff = Ri * Rj / s
+    f_n, k_n = hertz_normal(delta, R_eff, kn0)
+    v_t = dvx * tx + dvy * ty - (Ri * wi + Rj * wj)
+    f_el, _ = coulomb_limit(mindlin_increment(f_t, kappa * k_n, v_t, dt), mu, f_n)
+    fn_tot = f_n
+    if gamma_n != 0.0:  # f_n + (-0 v_n) is f_n to the bit (f_n > 0): skip the dashpot
+        fn_tot = f_n + dashpot(gamma_n, dvx * nx + dvy * ny + edot * r)
+    ft_tot = f_el + dashpot(gamma_t, v_t)
+    gx = fn_tot * nx + ft_tot * tx
+    gy = fn_tot * ny + ft_tot * ty
+    return True, f_n, f_el, ft_tot, gx, gy, f_n * r
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _pair_at(c, x, y, vx, vy, w, R, L, pi, pj, ft, reff, law, edot, dt):
+    """pair_contact for pair c of the list (loads and minimum image here, inlined)."""
+    i = np.uint64(pi[c])  # unsigned: no negative-index fix-up on the particle accesses
+    j = np.uint64(pj[c])
+    return pair_contact(minimum_image(x[j] - x[i], L), minimum_image(y[j] - y[i], L), R[i],
+                        R[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], ft[c],
+                        -1.0 if reff is None else reff[c], law, edot, dt)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def pair_forces(q, L, edot, pairs, ft, law, dt, f, fn_pair, reff=None):
+    """Forces and torques of all pairs, one pass in pair order; updates the history ft in place.
+
+    q : (x, y, vx, vy, w, R), each (N,): positions, peculiar velocities, angular velocities,
+    radii. L : box side; edot : box strain rate dlnL/dt (the affine velocity edot * r enters
+    v_n). pairs : (pi, pj), (P,) candidate pairs (the neighbour list, sorted by (i, j));
+    ft : (P,) elastic tangential force history. law : :class:`Law`. dt : time step of the
+    Mindlin increment (0 evaluates forces without advancing history).
+    f : (fx, fy, tau), (N,) outputs, overwritten; fn_pair : (P,) output, the elastic f_n of
+    each pair (0 if not in contact): the very value the Coulomb cap used, so f_t and f_n of a
     stored contact are consistent to the last bit; pass an empty array to skip it (the
     integrator does: only the static state needs it).
     reff : optional (P,) effective radii R_i R_j / (R_i + R_j) of the pairs (:func:`pair_reff`,
     the same operations, so the same bits); the integrator passes them, which takes a
     division off the critical path of every contact (15 % of a step at N = 1000).
     Returns (virial sum_c f_n r, number of contacts). A pair with delta <= 0 loses its history.
+    Each disc's force is summed over its contacts in pair order, starting from 0: the order
+    :func:`pair_forces_threaded` reproduces, so both give the same bits.
     """
+    x, y, vx, vy, w, R = q
+    pi, pj = pairs
+    fx, fy, tau = f
     fx[:] = 0.0
     fy[:] = 0.0
     tau[:] = 0.0
@@ -114,48 +172,82 @@ def pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n
     n_contacts = 0
     store = fn_pair.shape[0] > 0
     for c in range(pi.shape[0]):
-        i = np.uint64(pi[c])  # unsigned: no negative-index fix-up on the 20 particle accesses
-        j = np.uint64(pj[c])
-        dx = minimum_image(x[j] - x[i], L)
-        dy = minimum_image(y[j] - y[i], L)
-        r2 = dx * dx + dy * dy
-        Ri = R[i]
-        Rj = R[j]
-        s = Ri + Rj
-        if r2 >= s * s:
-            ft[c] = 0.0
-            if store:
-                fn_pair[c] = 0.0
-            continue
-        r, nx, ny, delta = geometry(dx, dy, Ri, Rj)
-        tx = -ny
-        ty = nx
-        if reff is None:
-            R_eff = Ri * Rj / s
-        else:
-            R_eff = reff[c]
-        f_n, k_n = hertz_normal(delta, R_eff, kn0)
-        dvx = vx[j] - vx[i]
-        dvy = vy[j] - vy[i]
-        v_t = dvx * tx + dvy * ty - (Ri * w[i] + Rj * w[j])
-        f_el, _ = coulomb_limit(mindlin_increment(ft[c], kappa * k_n, v_t, dt), mu, f_n)
+        on, f_n, f_el, ft_tot, gx, gy, vr = _pair_at(c, x, y, vx, vy, w, R, L, pi, pj, ft, reff,
+                                                     law, edot, dt)
         ft[c] = f_el
         if store:
             fn_pair[c] = f_n
-        fn_tot = f_n
-        if gamma_n != 0.0:  # f_n + (-0 v_n) is f_n to the bit (f_n > 0): skip the dashpot
-            fn_tot = f_n + dashpot(gamma_n, dvx * nx + dvy * ny + edot * r)
-        ft_tot = f_el + dashpot(gamma_t, v_t)
-        gx = fn_tot * nx + ft_tot * tx
-        gy = fn_tot * ny + ft_tot * ty
+        if not on:
+            continue
+        i = np.uint64(pi[c])
+        j = np.uint64(pj[c])
         fx[j] += gx
         fy[j] += gy
         fx[i] -= gx
         fy[i] -= gy
-        tau[i] -= Ri * ft_tot
-        tau[j] -= Rj * ft_tot
-        virial += f_n * r
+        tau[i] -= R[i] * ft_tot
+        tau[j] -= R[j] * ft_tot
+        virial += vr
         n_contacts += 1
+    return virial, n_contacts
+
+
+@numba.njit(cache=True, error_model="numpy", parallel=True)
+def _domain_pass(q, L, edot, law, dt, f, domains, vr, acc):
+    """The threaded force pass: thread t owns the discs of its strip of the box and walks its
+    own copy of every pair that touches one of them, in pair order
+    (:func:`fricjam.neighbors.domains`), adding the force to the ends it owns in its slots
+    of acc (3, N), then copying them to f. A pair across two strips has a copy in both,
+    evaluated by both threads from the same history with the same operations, so both
+    copies stay equal to the bit; the owner of i writes f_n r into vr[c] (0 if not in
+    contact)."""
+    x, y, vx, vy, w, R = q
+    fx, fy, tau = f
+    own_start, own, sub_start, dpi, dpj, dsi, dsj, dreff, dft, dcode = domains
+    for t in numba.prange(own_start.shape[0] - 1):
+        for s in range(own_start[t], own_start[t + 1]):
+            k = own[s]
+            fx[k] = 0.0
+            fy[k] = 0.0
+            tau[k] = 0.0
+        for e in range(sub_start[t], sub_start[t + 1]):
+            i = np.uint64(dpi[e])
+            j = np.uint64(dpj[e])
+            on, f_n, f_el, ft_tot, gx, gy, vrc = pair_contact(
+                minimum_image(x[j] - x[i], L), minimum_image(y[j] - y[i], L), R[i], R[j],
+                vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], dft[e], dreff[e], law, edot, dt)
+            dft[e] = f_el
+            own_i = dsi[e] >= 0
+            if own_i:  # this thread owns i
+                vr[dcode[e]] = vrc
+            if not on:
+                continue
+            if own_i:
+                fx[i] -= gx
+                fy[i] -= gy
+                tau[i] -= R[i] * ft_tot
+            if dsj[e] >= 0:  # this thread owns j
+                fx[j] += gx
+                fy[j] += gy
+                tau[j] -= R[j] * ft_tot
+
+
+@numba.njit(cache=True, error_model="numpy")
+def pair_forces_threaded(q, L, edot, law, dt, f, domains, vr, acc):
+    """:func:`pair_forces` on numba's threads, to the bit; the history lives in the domains'
+    copies (:func:`fricjam.neighbors.domains`, back to one array with
+    :func:`fricjam.neighbors.domain_history`).
+
+    vr : (P,) and acc : (3, N) scratch. Each disc sums its contacts in pair order from 0, as in the serial
+    pass (no atomic adds); the virial is then summed in pair order on one thread: every
+    result is independent of the number of threads. Returns (virial, contacts).
+    """
+    _domain_pass(q, L, edot, law, dt, f, domains, vr, acc)
+    virial = 0.0
+    n_contacts = 0
+    for c in range(vr.shape[0]):  # no branch: + 0 (a pair not in contact) leaves the sum's bits
+        virial += vr[c]
+        n_contacts += vr[c] != 0.0  # f_n r > 0 for a pair in contact
     return virial, n_contacts
 
 

@@ -2,8 +2,10 @@
 
 Contract
 --------
-:func:`run_chunk` advances the state by up to ``nsteps`` velocity-Verlet steps entirely in
-compiled code, rebuilding the neighbour list when the Verlet criterion asks for it and
+:func:`run_chunk` (damped dynamics) and :func:`run_chunk_fire` (FIRE relaxation, the same
+pieces and a FIRE update after each step) advance a :class:`Particles` bundle by up to
+``nsteps`` velocity-Verlet steps entirely in compiled code, with the constants of one
+:class:`Consts` tuple built once from the frozen parameters, rebuilding the neighbour list when the Verlet criterion asks for it and
 carrying the tangential history across rebuilds. Per step:
 
 1. half kick  v <- v + dt/2 (F/m - gamma_g v)       (x, y and the rotation w alike)
@@ -26,17 +28,36 @@ rate never exceeds ``rate`` and falls to zero at the target, and its gain is sca
 overlap so that one step never strains the box by more than a small fraction of delta_p
 (a gain fixed in strain rate makes the box oscillate every step at low p).
 
+With ``threads`` > 1 the particle passes and the pair forces run on numba's threads
+(``numba.set_num_threads``), every reduction in a fixed order (maxima exact, sums in pair
+order, each disc's forces gathered in pair order): the state after any number of steps is
+the same to the bit for every number of threads (tests/test_integrate.py).
+
 Units: as in :mod:`fricjam.contacts`; gamma_g and rate in 1/time (already divided by tau_c).
 """
 from __future__ import annotations
+
+from collections import namedtuple
 
 import numba
 
 import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
 import numpy as np
 
-from fricjam.contacts import minimum_image, pair_forces, pair_reff
-from fricjam.neighbors import build_pairs, transfer_history, verlet_exceeded
+from fricjam.contacts import minimum_image, pair_forces, pair_forces_threaded, pair_reff
+
+PARTICLE_BLOCK = 1024  # particles per task of the threaded particle pass
+from fricjam.neighbors import (build_pairs, domain_history, domains, transfer_history,
+                               verlet_exceeded)
+
+Particles = namedtuple("Particles", "x y th vx vy w fx fy tau R inv_m inv_I")
+Particles.__doc__ = """The particle state, each field (N,) float64: positions, angle, peculiar
+velocities, angular velocity, force and torque (of the current state), radius, 1/m, 1/I."""
+
+Consts = namedtuple("Consts", "law gamma_g dt p_target rate gain skin")
+Consts.__doc__ = """The integrator's constants: law (fricjam.contacts.Law), drag gamma_g
+[1/time], time step dt (FIRE: its first dt), target pressure, barostat rate cap [1/time]
+(0: fixed box) and gain (2/3) delta_p / tau_p, Verlet skin [mean diameters]."""
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -66,70 +87,232 @@ def _close(v, f, inv_m, h, c):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _drift(x, y, th, k, vxk, vyk, wk, dt, s, L, ref_x, ref_y, s_ref):
-    """Step 2 for particle k (drift, affine rescaling, wrap); returns its squared non-affine
-    displacement since the last neighbour build."""
-    x[k] = wrap((x[k] + vxk * dt) * s, L)
-    y[k] = wrap((y[k] + vyk * dt) * s, L)
-    th[k] += wk * dt
-    ddx = minimum_image(x[k] - ref_x[k] * s_ref, L)
-    ddy = minimum_image(y[k] - ref_y[k] * s_ref, L)
-    return ddx * ddx + ddy * ddy
+def _kick_drift_one(vx, vy, w, fx, fy, tau, inv_m, inv_I, x, y, th, rx, ry, gamma, h, c, dt, s,
+                    L, s_ref, fused):
+    """One particle's steps 1-2 on scalars (fused: step 4 of the last step first): the kicks,
+    then drift, affine rescaling and wrap. Returns (vx, vy, w, x, y, th, d2), d2 its squared
+    non-affine displacement from (rx, ry) rescaled by s_ref. (Scalars in and out: arrays
+    passed to a helper inside a loop cost numba a reference count per call.)"""
+    if fused:
+        vx = _kick(_close(vx, fx, inv_m, h, c), fx * inv_m, gamma, h)
+        vy = _kick(_close(vy, fy, inv_m, h, c), fy * inv_m, gamma, h)
+        w = _kick(_close(w, tau, inv_I, h, c), tau * inv_I, gamma, h)
+    else:
+        vx = _kick(vx, fx * inv_m, gamma, h)
+        vy = _kick(vy, fy * inv_m, gamma, h)
+        w = _kick(w, tau * inv_I, gamma, h)
+    x = wrap((x + vx * dt) * s, L)
+    y = wrap((y + vy * dt) * s, L)
+    th += w * dt
+    ddx = minimum_image(x - rx * s_ref, L)
+    ddy = minimum_image(y - ry * s_ref, L)
+    return vx, vy, w, x, y, th, ddx * ddx + ddy * ddy
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x, ref_y,
-                s_ref):
-    """Steps 1-2 for every particle in one pass; returns the largest squared non-affine
-    displacement since the last neighbour build (reference rescaled by s_ref = L / L_ref)."""
+def _kick_drift(P, gamma, dt, s, L, ref_x, ref_y, s_ref, fused):
+    """Steps 1-2 for every particle in one pass (fused: step 4 of the last step first, the
+    same operations in the same order as two passes); returns the largest squared
+    non-affine displacement since the last neighbour build (reference rescaled by
+    s_ref = L / L_ref)."""
+    x, y, th, vx, vy, w, fx, fy, tau, _, inv_m, inv_I = P
     h = 0.5 * dt
+    c = 1.0 / (1.0 + h * gamma)
     dmax2 = 0.0
     for k in range(x.shape[0]):
-        vx[k] = _kick(vx[k], fx[k] * inv_m[k], gamma, h)
-        vy[k] = _kick(vy[k], fy[k] * inv_m[k], gamma, h)
-        w[k] = _kick(w[k], tau[k] * inv_I[k], gamma, h)
-        dmax2 = max(dmax2, _drift(x, y, th, k, vx[k], vy[k], w[k], dt, s, L, ref_x, ref_y, s_ref))
+        vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
+            vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k], th[k],
+            ref_x[k], ref_y[k], gamma, h, c, dt, s, L, s_ref, fused)
+        dmax2 = max(dmax2, d2)
+    return dmax2
+
+
+@numba.njit(cache=True, error_model="numpy", parallel=True)
+def _kick_drift_threaded(P, gamma, dt, s, L, ref_x, ref_y, s_ref, fused):
+    """:func:`_kick_drift` on numba's threads (particles are independent; the maximum is exact
+    in any order). The tuple is unpacked first: numba's parallel loops lose stores made
+    through a tuple field."""
+    x, y, th, vx, vy, w, fx, fy, tau, _, inv_m, inv_I = P
+    h = 0.5 * dt
+    c = 1.0 / (1.0 + h * gamma)
+    n = x.shape[0]
+    dmax2 = 0.0
+    for b in numba.prange((n + PARTICLE_BLOCK - 1) // PARTICLE_BLOCK):
+        for k in range(b * PARTICLE_BLOCK, min(n, (b + 1) * PARTICLE_BLOCK)):
+            vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
+                vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k],
+                th[k], ref_x[k], ref_y[k], gamma, h, c, dt, s, L, s_ref, fused)
+            dmax2 = max(dmax2, d2)
     return dmax2
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt):
+def _closing_kick(P, gamma, dt):
     """Step 4 (semi-implicit drag) for every particle in one pass."""
     h = 0.5 * dt
     c = 1.0 / (1.0 + h * gamma)
-    for k in range(vx.shape[0]):
-        vx[k] = _close(vx[k], fx[k], inv_m[k], h, c)
-        vy[k] = _close(vy[k], fy[k], inv_m[k], h, c)
-        w[k] = _close(w[k], tau[k], inv_I[k], h, c)
+    for k in range(P.vx.shape[0]):
+        P.vx[k] = _close(P.vx[k], P.fx[k], P.inv_m[k], h, c)
+        P.vy[k] = _close(P.vy[k], P.fy[k], P.inv_m[k], h, c)
+        P.w[k] = _close(P.w[k], P.tau[k], P.inv_I[k], h, c)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _close_kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma, dt, s, L, ref_x,
-                      ref_y, s_ref):
-    """Step 4 of one step fused with steps 1-2 of the next, particle by particle (the same
-    floating-point operations in the same order as the two passes)."""
-    h = 0.5 * dt
-    c = 1.0 / (1.0 + h * gamma)
+def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, threads):
+    """Steps 1-2 (see :func:`_kick_drift`), threaded when threads > 1."""
+    if threads > 1:
+        return _kick_drift_threaded(P, gamma, dt, s, L, ref[0], ref[1], s_ref, fused)
+    return _kick_drift(P, gamma, dt, s, L, ref[0], ref[1], s_ref, fused)
+
+
+# ---------------------------------------------------------------------------------------
+# neighbours and forces: the pieces both step functions share
+# ---------------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _list_data(P, L, pairs, ft, threads):
+    """Per-list data of the force pass: (reff (P,), domains, scratch (vr (P,), acc (3, N)));
+    for threads == 1 only reff, the rest empty. domains: one strip of the box per thread with its copies of the
+    pairs and their history (:func:`fricjam.neighbors.domains`)."""
+    reff = pair_reff(P.R, pairs[0], pairs[1])
+    if threads > 1:
+        doms = domains(P.x, L, pairs[0], pairs[1], ft, reff, threads)
+        return reff, doms, (np.empty(ft.shape[0]), np.empty((3, P.x.shape[0])))
+    e, z = np.empty(0, np.int64), np.empty(0)
+    return reff, (e, e, e, e, e, e, e, z, z, e), (z, np.empty((3, 0)))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _history(ft, lists, threads):
+    """The current tangential history (P,): ft itself, or gathered from the domains' copies."""
+    if threads > 1:
+        return domain_history(lists[1], ft)
+    return ft
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _forces(P, L, edot, pairs, ft, law, dt, lists, threads):
+    """Forces and torques into P (fx, fy, tau); returns the virial sum_c f_n r. The history
+    advances in ft (serial) or in the domains' copies (threaded; see :func:`_history`)."""
+    reff, doms, (vr, acc) = lists
+    q = (P.x, P.y, P.vx, P.vy, P.w, P.R)
+    f = (P.fx, P.fy, P.tau)
+    if threads > 1:
+        virial, _ = pair_forces_threaded(q, L, edot, law, dt, f, doms, vr, acc)
+    else:
+        virial, _ = pair_forces(q, L, edot, pairs, ft, law, dt, f, np.empty(0), reff)
+    return virial
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _barostat(p, edot, K):
+    """Step 5: edot <- clip(gain ln(p / p_target), -rate, rate); unchanged if rate == 0."""
+    if K.rate > 0.0:
+        err = np.log(p / K.p_target) if p > 0.0 else -np.inf
+        return min(K.rate, max(-K.rate, K.gain * err))
+    return edot
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _neighbours_and_forces(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step,
+                           threads):
+    """Step 3: rebuild the list if the Verlet test asks (history carried over), then the
+    forces; records the step in stats. Returns (pairs, ft, ref, lists, L_ref, virial)."""
+    L, edot, L_ref = box[0], box[1], box[2]
+    if verlet_exceeded(dmax2, L, L_ref, R_max, K.skin):
+        npi, npj = build_pairs(P.x, P.y, P.R, L, K.skin)
+        ft = transfer_history(pairs[0], pairs[1], _history(ft, lists, threads), npi, npj,
+                              P.x.shape[0])
+        pairs = (npi, npj)
+        ref, L_ref = (P.x.copy(), P.y.copy()), L
+        lists = _list_data(P, L, pairs, ft, threads)
+        stats[2] += 1
+    virial = _forces(P, L, edot, pairs, ft, K.law, dt, lists, threads)
+    p = virial / (2.0 * L * L)
+    stats[0] = step + 1
+    if p > stats[4]:
+        stats[4] = p
+    stats[1] = p
+    return pairs, ft, ref, lists, L_ref, virial
+
+
+@numba.njit(cache=True, error_model="numpy")
+def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
+    """Advance the damped dynamics up to nsteps steps in place. Returns (pairs, ft, ref, stats).
+
+    P : :class:`Particles`, whose fx, fy, tau hold the forces of the current state on entry.
+    box : float64 (3,) = [L, edot, L_ref], updated (L_ref: box side at the last neighbour
+    build). pairs : (pi, pj) neighbour list; ft : its tangential history; ref : (ref_x, ref_y)
+    positions at the last build. K : :class:`Consts`. threads : 1 for the serial passes, more
+    for the threaded ones (the same bits). stats: float64 (5,) = [steps done, pressure,
+    neighbour rebuilds, 1 if a non-finite force stopped the run, largest pressure of any step].
+    """
+    stats = np.zeros(5)
+    lists = _list_data(P, box[0], pairs, ft, threads)
+    R_max = P.R.max()
+    dt = K.dt
     dmax2 = 0.0
-    for k in range(x.shape[0]):
-        vx[k] = vxk = _kick(_close(vx[k], fx[k], inv_m[k], h, c), fx[k] * inv_m[k], gamma, h)
-        vy[k] = vyk = _kick(_close(vy[k], fy[k], inv_m[k], h, c), fy[k] * inv_m[k], gamma, h)
-        w[k] = wk = _kick(_close(w[k], tau[k], inv_I[k], h, c), tau[k] * inv_I[k], gamma, h)
-        dmax2 = max(dmax2, _drift(x, y, th, k, vxk, vyk, wk, dt, s, L, ref_x, ref_y, s_ref))
-    return dmax2
+    for step in range(nsteps):
+        if step == 0:
+            box[0] *= np.exp(box[1] * dt)
+            dmax2 = kick_drift(P, K.gamma_g, dt, np.exp(box[1] * dt), box[0], ref,
+                               box[0] / box[2], False, threads)
+        pairs, ft, ref, lists, box[2], virial = _neighbours_and_forces(
+            P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step, threads)
+        if not np.isfinite(virial):
+            _closing_kick(P, K.gamma_g, dt)
+            stats[3] = 1.0
+            break
+        box[1] = _barostat(stats[1], box[1], K)
+        if step == nsteps - 1:
+            _closing_kick(P, K.gamma_g, dt)
+        else:
+            s = np.exp(box[1] * dt)
+            box[0] *= s
+            dmax2 = kick_drift(P, K.gamma_g, dt, s, box[0], ref, box[0] / box[2], True, threads)
+    return pairs, _history(ft, lists, threads), ref, stats
+
+
+@numba.njit(cache=True, error_model="numpy")
+def run_chunk_fire(nsteps, P, box, pairs, ft, ref, K, fire_state, threads):
+    """:func:`run_chunk` with FIRE: after each step (no drag: K.gamma_g should be 0) the FIRE
+    update of :func:`fire_mix` on the velocities and the adaptive dt, at most dt_max.
+    fire_state : float64 (4,) [dt, alpha, n_pos, dt_max], updated."""
+    stats = np.zeros(5)
+    lists = _list_data(P, box[0], pairs, ft, threads)
+    R_max = P.R.max()
+    m = 1.0 / P.inv_m
+    I = 1.0 / P.inv_I
+    for step in range(nsteps):
+        dt = fire_state[0]
+        s = np.exp(box[1] * dt)
+        box[0] *= s
+        dmax2 = kick_drift(P, K.gamma_g, dt, s, box[0], ref, box[0] / box[2], False, threads)
+        pairs, ft, ref, lists, box[2], virial = _neighbours_and_forces(
+            P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step, threads)
+        if not np.isfinite(virial):
+            _closing_kick(P, K.gamma_g, dt)
+            stats[3] = 1.0
+            break
+        box[1] = _barostat(stats[1], box[1], K)
+        _closing_kick(P, K.gamma_g, dt)
+        fire_mix(P, m, I, fire_state)
+    return pairs, _history(ft, lists, threads), ref, stats
 
 
 FIRE_N_MIN, FIRE_F_INC, FIRE_F_DEC, FIRE_ALPHA0, FIRE_F_ALPHA = 5, 1.1, 0.5, 0.1, 0.99
 
 
 @numba.njit(cache=True, error_model="numpy")
-def fire_mix(vx, vy, w, fx, fy, tau, m, I, state):
+def fire_mix(P, m, I, state):
     """One FIRE update (Bitzek et al. 2006) in mass-weighted coordinates, after a full step.
 
     P = sum F.v + tau w. If P > 0, mix v <- (1 - alpha) v + alpha |v|_M M^-1 F / |F|_M^-1 and,
     after FIRE_N_MIN such steps, grow dt (<= dt_max) and shrink alpha; else stop every
     particle, halve dt and reset alpha. state: float64 (4,) = [dt, alpha, n_pos, dt_max].
     """
+    vx, vy, w, fx, fy, tau = P.vx, P.vy, P.w, P.fx, P.fy, P.tau
     P = 0.0
     v2 = 0.0
     f2 = 0.0
@@ -157,72 +340,3 @@ def fire_mix(vx, vy, w, fx, fy, tau, m, I, state):
         state[2] = 0.0
 
 
-@numba.njit(cache=True, error_model="numpy")
-def run_chunk(nsteps, x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I, box, pairs, ft, ref,
-              kn0, kappa, mu, gamma_n, gamma_t, gamma_g, dt, p_target, rate, gain, skin,
-              fire_state):
-    """Advance up to nsteps steps in place. Returns (pi, pj, ft, ref_x, ref_y, stats).
-
-    Per-particle arrays (N,): x, y, th, vx, vy, w, fx, fy, tau, R, inv_m, inv_I; fx, fy, tau
-    must hold the forces of the current state on entry.
-    box : float64 (3,) = [L, edot, L_ref] (L_ref: box side at the last neighbour build).
-    pairs : (pi, pj) neighbour list; ft : its tangential history; ref : (ref_x, ref_y).
-    rate = 0 switches the barostat off (fixed box); gain = (2/3) delta_p / tau_p. stats: float64 (5,) =
-    [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run,
-    largest pressure of any step].
-    fire_state : float64 (4,) [dt, alpha, n_pos, dt_max] switches on FIRE (gamma_g should be 0;
-    dt is then adaptive, at most dt_max) or an empty array for plain damped dynamics.
-    """
-    pi, pj = pairs
-    ref_x, ref_y = ref
-    L, edot, L_ref = box[0], box[1], box[2]
-    R_max = R.max()
-    stats = np.zeros(5)
-    no_fn = np.empty(0)  # the integrator does not keep f_n per pair (pair_forces skips it)
-    reff = pair_reff(R, pi, pj)
-    p = 0.0
-    fire = fire_state.shape[0] == 4
-    m = 1.0 / inv_m
-    I = 1.0 / inv_I
-    dmax2 = 0.0
-    for step in range(nsteps):
-        if fire:
-            dt = fire_state[0]
-        if fire or step == 0:
-            s = np.exp(edot * dt)
-            L = L * s
-            dmax2 = _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt, s,
-                                L, ref_x, ref_y, L / L_ref)
-        if verlet_exceeded(dmax2, L, L_ref, R_max, skin):
-            npi, npj = build_pairs(x, y, R, L, skin)
-            ft = transfer_history(pi, pj, ft, npi, npj, x.shape[0])
-            pi, pj = npi, npj
-            ref_x, ref_y, L_ref = x.copy(), y.copy(), L
-            reff = pair_reff(R, pi, pj)
-            stats[2] += 1
-        virial, _ = pair_forces(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu,
-                                gamma_n, gamma_t, dt, fx, fy, tau, no_fn, reff)
-        p = virial / (2.0 * L * L)
-        stats[0] = step + 1
-        if p > stats[4]:
-            stats[4] = p
-        if not np.isfinite(virial):
-            _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
-            stats[3] = 1.0
-            break
-        if rate > 0.0:
-            err = np.log(p / p_target) if p > 0.0 else -np.inf
-            edot = min(rate, max(-rate, gain * err))
-        if fire:
-            _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
-            fire_mix(vx, vy, w, fx, fy, tau, m, I, fire_state)
-        elif step == nsteps - 1:
-            _closing_kick(vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g, dt)
-        else:
-            s = np.exp(edot * dt)
-            L = L * s
-            dmax2 = _close_kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, gamma_g,
-                                      dt, s, L, ref_x, ref_y, L / L_ref)
-    box[0], box[1], box[2] = L, edot, L_ref
-    stats[1] = p
-    return pi, pj, ft, ref_x, ref_y, stats

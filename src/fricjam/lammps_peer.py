@@ -113,7 +113,7 @@ def lammps_step(data_path: str, style_lines, dt: float, skin: float = 0.3) -> di
 def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, skin: float = 0.3):
     """fricjam's kernel at a LAMMPS force evaluation's state, from zero tangential history:
     (fx, fy, tau, p_virial, contacts)."""
-    from fricjam.contacts import pair_forces
+    from fricjam.contacts import Law, pair_forces
     from fricjam.neighbors import build_pairs
 
     x, y, R, L = state["x"], state["y"], state["R"], float(state["L"])
@@ -121,8 +121,8 @@ def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, 
     n = len(x)
     fx, fy, tau = np.zeros(n), np.zeros(n), np.zeros(n)
     ft = np.zeros(pi.size)
-    vir, nc = pair_forces(x, y, state["vx"], state["vy"], state["w"], R, L, 0.0, pi, pj, ft,
-                          1.0, kappa, mu, 0.0, 0.0, dt, fx, fy, tau, np.zeros(pi.size))
+    vir, nc = pair_forces((x, y, state["vx"], state["vy"], state["w"], R), L, 0.0, (pi, pj), ft,
+                          Law(1.0, kappa, mu, 0.0, 0.0), dt, (fx, fy, tau), np.zeros(pi.size))
     return dict(fx=fx, fy=fy, tau=tau, p_virial=vir / (2 * L * L), contacts=nc, ft=ft,
                 pairs=(pi, pj))
 

@@ -129,3 +129,66 @@ def verlet_exceeded(dmax2, L, L0, R_max, skin):
     of a pair at the largest cutoff could bring an unlisted pair into contact."""
     shrink = max(0.0, 1.0 - L / L0) * (2.0 * R_max + skin)
     return 2.0 * np.sqrt(dmax2) + shrink > skin
+
+
+@numba.njit(cache=True, error_model="numpy")
+def domains(x, L, pi, pj, ft, reff, T):
+    """One strip of the box per thread for the threaded force pass: (own_start (T+1,), own,
+    sub_start (T+1,), dpi, dpj, dsi, dsj, dreff, dft, dcode).
+
+    Disc k belongs to strip floor(T x_k / L); own[own_start[t]:own_start[t+1]] are the discs
+    of strip t, and a disc's slot is its position in own. Entries sub_start[t]:sub_start[t+1]
+    are strip t's copies of the pairs that touch one of its discs, ascending: i, j, the slots
+    of i and j (-1 where the disc is another strip's), effective radius, history, and
+    code = c (the pair's index in the list). Any assignment gives the same forces; strips
+    keep the pairs in two copies few, slots keep each thread's sums in its own cache lines.
+    """
+    N = x.shape[0]
+    strip = np.empty(N, np.int64)
+    own_start = np.zeros(T + 1, np.int64)
+    for k in range(N):
+        strip[k] = min(T - 1, int(x[k] / L * T))
+        own_start[strip[k] + 1] += 1
+    for t in range(T):
+        own_start[t + 1] += own_start[t]
+    own = np.empty(N, np.int64)
+    slot = np.empty(N, np.int64)
+    fill = own_start[:-1].copy()
+    for k in range(N):
+        own[fill[strip[k]]] = k
+        slot[k] = fill[strip[k]]
+        fill[strip[k]] += 1
+    sub_start = np.zeros(T + 1, np.int64)
+    for c in range(pi.shape[0]):
+        a, b = strip[pi[c]], strip[pj[c]]
+        sub_start[a + 1] += 1
+        if b != a:
+            sub_start[b + 1] += 1
+    for t in range(T):
+        sub_start[t + 1] += sub_start[t]
+    m = sub_start[T]
+    dpi, dpj, dcode = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
+    dsi, dsj = np.empty(m, np.int64), np.empty(m, np.int64)
+    dreff, dft = np.empty(m), np.empty(m)
+    fill = sub_start[:-1].copy()
+    for c in range(pi.shape[0]):
+        i, j = pi[c], pj[c]
+        a, b = strip[i], strip[j]
+        for n_copy in range(1 if a == b else 2):  # a pair inside one strip: one copy
+            t = a if n_copy == 0 else b
+            e = fill[t]
+            dpi[e], dpj[e], dreff[e], dft[e], dcode[e] = i, j, reff[c], ft[c], c
+            dsi[e] = slot[i] if t == a else -1
+            dsj[e] = slot[j] if t == b else -1
+            fill[t] += 1
+    return own_start, own, sub_start, dpi, dpj, dsi, dsj, dreff, dft, dcode
+
+
+@numba.njit(cache=True, error_model="numpy")
+def domain_history(doms, ft):
+    """The history of the domains' pair copies back into ft (P,), from the owner of i."""
+    dsi, dft, dcode = doms[5], doms[8], doms[9]
+    for e in range(dft.shape[0]):
+        if dsi[e] >= 0:
+            ft[dcode[e]] = dft[e]
+    return ft

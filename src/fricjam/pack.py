@@ -48,9 +48,9 @@ import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache fol
 import numpy as np
 
 from fricjam.classify import find_rattlers
-from fricjam.contacts import minimum_image, pair_forces
+from fricjam.contacts import Law, minimum_image, pair_forces
 from fricjam.contactset import separations
-from fricjam.integrate import run_chunk
+from fricjam.integrate import Consts, Particles, run_chunk, run_chunk_fire
 from fricjam.neighbors import build_pairs
 from fricjam.params import R_MAX, R_MIN, ContactParams, ProtocolParams, contact_time, delta_scale
 
@@ -89,14 +89,50 @@ class Packing:
     attrs: dict = field(default_factory=dict)
 
 
+OVERLAP_SKIN = 0.3  # Verlet skin of remove_overlaps [mean diameters]
+
+
+@numba.njit(cache=True)
+def _touching(x, y, R, L, pi, pj):
+    """The pairs of a Verlet list with |r_ij| < R_i + R_j, in list order: the very test (and
+    operations) of build_pairs(..., skin=0), so the same pairs in the same order."""
+    keep = np.empty(pi.shape[0], np.bool_)
+    for c in range(pi.shape[0]):
+        i, j = pi[c], pj[c]
+        dx = minimum_image(x[j] - x[i], L)
+        dy = minimum_image(y[j] - y[i], L)
+        cut = R[i] + R[j] + 0.0
+        keep[c] = dx * dx + dy * dy < cut * cut
+    return pi[keep], pj[keep]
+
+
+@numba.njit(cache=True)
+def _moved(x, y, rx, ry, L):
+    """Largest minimum-image displacement from (rx, ry)."""
+    d2 = 0.0
+    for k in range(x.shape[0]):
+        dx = minimum_image(x[k] - rx[k], L)
+        dy = minimum_image(y[k] - ry[k], L)
+        d2 = max(d2, dx * dx + dy * dy)
+    return np.sqrt(d2)
+
+
 @numba.njit(cache=True)
 def remove_overlaps(x, y, R, L, target, max_sweeps):
     """Push overlapping discs apart (Gauss-Seidel projection) until max overlap <= target.
 
     Deterministic; returns the number of sweeps used (max_sweeps + 1 if it did not finish).
+    Each sweep visits the pairs touching at its start in (i, j) order, taken from a Verlet
+    list (skin OVERLAP_SKIN) rebuilt when a disc has moved by 0.45 skin: the pairs a fresh
+    build_pairs(..., 0) would give, at a fraction of its cost.
     """
+    vi, vj = build_pairs(x, y, R, L, OVERLAP_SKIN)
+    rx, ry = x.copy(), y.copy()
     for sweep in range(max_sweeps):
-        pi, pj = build_pairs(x, y, R, L, 0.0)
+        if _moved(x, y, rx, ry, L) > 0.45 * OVERLAP_SKIN:
+            vi, vj = build_pairs(x, y, R, L, OVERLAP_SKIN)
+            rx, ry = x.copy(), y.copy()
+        pi, pj = _touching(x, y, R, L, vi, vj)
         worst = 0.0
         for c in range(pi.shape[0]):
             i, j = pi[c], pj[c]
@@ -129,8 +165,9 @@ class Preparation:
     """The mutable state of one preparation run (arrays in compiled-code layout)."""
 
     def __init__(self, n: int, seed: int, contact: ContactParams, p: float,
-                 protocol: ProtocolParams):
+                 protocol: ProtocolParams, threads: int = 1):
         self.n, self.seed, self.contact, self.p, self.protocol = n, seed, contact, p, protocol
+        self.threads = threads
         rng = np.random.default_rng(seed)
         self.R = rng.uniform(R_MIN, R_MAX, n)
         L = math.sqrt(np.sum(math.pi * self.R**2) / protocol.phi_init)
@@ -161,22 +198,30 @@ class Preparation:
         self.fire_state = np.array([self.dt, 0.1, 0.0, max(dt_max, self.dt)]) if fire else np.zeros(0)
         self.steps, self.rebuilds = 0, 0
         self.p_max = 0.0
+        self.fire = fire
+        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, self.gamma_n, self.gamma_t)))
+        self.consts = Consts(law, *map(float, (
+            self.gamma_g, self.dt, p, protocol.barostat_rate / self.tau_c,
+            (2.0 / 3.0) * self.delta_p / (protocol.barostat_time * self.tau_c), protocol.skin)))
 
     @property
     def L(self) -> float:
         return float(self.box[0])
 
+    def particles(self) -> Particles:
+        """The state as the kernels take it (the very arrays of this object, no copy)."""
+        return Particles(self.x, self.y, self.th, self.vx, self.vy, self.w, self.fx, self.fy,
+                         self.tau, self.R, self.inv_m, self.inv_I)
+
     def advance(self, nsteps: int) -> bool:
         """Run nsteps steps; False if a non-finite force appeared."""
-        c, pr = self.contact, self.protocol
-        self.pi, self.pj, self.ft, rx, ry, stats = run_chunk(
-            nsteps, self.x, self.y, self.th, self.vx, self.vy, self.w, self.fx, self.fy,
-            self.tau, self.R, self.inv_m, self.inv_I, self.box, (self.pi, self.pj), self.ft,
-            self.ref, c.kn0, c.kappa, c.mu, self.gamma_n, self.gamma_t, self.gamma_g, self.dt,
-            self.p, pr.barostat_rate / self.tau_c,
-            (2.0 / 3.0) * self.delta_p / (pr.barostat_time * self.tau_c), pr.skin,
-            self.fire_state)
-        self.ref = (rx, ry)
+        args = (nsteps, self.particles(), self.box, (self.pi, self.pj), self.ft, self.ref,
+                self.consts)
+        if self.fire:
+            pairs, self.ft, self.ref, stats = run_chunk_fire(*args, self.fire_state, self.threads)
+        else:
+            pairs, self.ft, self.ref, stats = run_chunk(*args, self.threads)
+        self.pi, self.pj = pairs
         self.steps += int(stats[0])
         self.rebuilds += int(stats[2])
         self.p_max = max(self.p_max, float(stats[4]))
@@ -189,8 +234,9 @@ class Preparation:
         ft = self.ft.copy()
         fn_pair = np.empty(ft.shape[0])
         c = self.contact
-        virial, _ = pair_forces(self.x, self.y, z, z, z, self.R, self.L, 0.0, self.pi, self.pj,
-                                ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, 0.0, fx, fy, tau, fn_pair)
+        static = Law(c.kn0, c.kappa, c.mu, 0.0, 0.0)
+        virial, _ = pair_forces((self.x, self.y, z, z, z, self.R), self.L, 0.0, (self.pi, self.pj),
+                                ft, static, 0.0, (fx, fy, tau), fn_pair)
         _, _, r = separations(self.x, self.y, self.pi, self.pj, self.L)
         delta = self.R[self.pi] + self.R[self.pj] - r
         on = fn_pair > 0  # the kernel's own contact test (r^2 < (R_i + R_j)^2)
@@ -238,17 +284,21 @@ class Preparation:
 
 def prepare(n: int, seed: int, contact: ContactParams, p: float,
             protocol: ProtocolParams = ProtocolParams(), progress=sys.stderr,
-            progress_seconds: float = 5.0, trace: list | None = None) -> Packing:
+            progress_seconds: float = 5.0, trace: list | None = None, threads: int = 1) -> Packing:
     """Prepare one packing (see module docstring). Progress lines go to ``progress``.
+
+    threads: numba threads for the kernel (the packing is the same to the bit for any number;
+    recorded as the attribute ``threads``, metadata like the wall time).
 
     trace: a diagnostic (off by default); when a list, one :meth:`Preparation.trace_row` is
     appended at every convergence check (it costs a classification per check).
     """
     validate_request(n, seed, p)
+    use_threads(threads)
     t0 = time.perf_counter()
     run, restarts, discarded = protocol, [], 0
     while True:
-        st = Preparation(n, seed, contact, p, run)
+        st = Preparation(n, seed, contact, p, run, threads)
         reason, s, scaled = _relax(st, t0, progress, progress_seconds, trace)
         if not (reason.startswith(UNSTABLE) and run.integrator == "damped"
                 and len(restarts) < MAX_DT_HALVINGS):
@@ -271,7 +321,8 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                  poisson=contact.poisson, kappa=contact.kappa,
                  pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs(),
                  c_dt_used=run.c_dt, dt_halvings=len(restarts), steps_discarded=discarded,
-                 restart_reasons="; ".join(restarts) if restarts else "none")
+                 restart_reasons="; ".join(restarts) if restarts else "none",
+                 threads=threads)
     if progress is not None:
         print(f"{reason}: N={n} mu={contact.mu:g} p={p:g} seed={seed} steps={steps} "
               f"wall={wall:.1f}s p/p_t={s['p'] / p:.6f} max|F|/<f_n>={scaled['f']:.2e} "
@@ -325,6 +376,16 @@ def jammed_preparation(n: int = 1000, mu: float = 0.3, p: float = 1e-4, seed: in
         if abs(s["p"] / p - 1) < 1e-2 and s["f_res"] < 1e-2 * s["mean_fn"]:
             break
     return st
+
+
+def use_threads(threads: int) -> None:
+    """Give the kernel's threaded passes `threads` numba threads (1: the serial passes)."""
+    most = numba.config.NUMBA_NUM_THREADS
+    if not (isinstance(threads, (int, np.integer)) and 1 <= threads <= most):
+        raise ValueError(f"parameter 'threads' = {threads!r} must be an integer from 1 to {most} "
+                         "(the cores numba sees; NUMBA_NUM_THREADS)")
+    if threads > 1:
+        numba.set_num_threads(int(threads))
 
 
 def validate_request(n: int, seed: int, p: float) -> None:

@@ -21,7 +21,8 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 DIGESTS = HERE / "digests.json"
 POINT = ["--n", "16", "--mu", "0.3", "--p", "1e-3", "--seed", "0"]
-VOLATILE = ("wall_time_s", "assembly_time_s", "eigen_time_s", "source", "fricjam_version")
+VOLATILE = ("wall_time_s", "assembly_time_s", "eigen_time_s", "source", "fricjam_version",
+            "threads")
 
 
 def _canon(v):

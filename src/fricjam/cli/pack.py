@@ -23,15 +23,16 @@ PROTOCOL_HELP = {
 
 def run_pack(a):
     from fricjam.ncio import check_writable, write_atomic
-    from fricjam.pack import prepare, validate_request
+    from fricjam.pack import prepare, use_threads, validate_request
     from fricjam.records import packing_record
     from fricjam.params import ContactParams, ProtocolParams
 
     validate_request(a.n, a.seed, a.p)
+    use_threads(a.threads)
     contact = ContactParams(mu=a.mu, poisson=a.poisson)
     protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
     check_writable(a.out)
-    pk = prepare(a.n, a.seed, contact, a.p, protocol)
+    pk = prepare(a.n, a.seed, contact, a.p, protocol, threads=a.threads)
     write_atomic(packing_record(pk), a.out, kind="packing")
     return 0
 
@@ -46,5 +47,8 @@ def add_commands(sub):
     for key, default in PROTOCOL_DEFAULTS.items():
         p.add_argument("--" + key.replace("_", "-"), dest=key, type=type(default), default=default,
                        help=f"{PROTOCOL_HELP[key]} (default {default})")
+    p.add_argument("--threads", type=int, default=1,
+                   help="threads of the kernel (default 1); the packing is the same to the bit for "
+                        "any number, recorded only as the attribute 'threads'")
     p.add_argument("--out", required=True, help="output packing file (.nc)")
     p.set_defaults(run=run_pack)
