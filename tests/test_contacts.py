@@ -189,8 +189,7 @@ def test_threaded_forces_equal_serial_to_the_bit(rng, strips):
     doms = domains(x, L, pi, pj, ft0, reff, strips)
     assert doms[2][-1] >= pi.size and (strips == 1) == (doms[2][-1] == pi.size)
     b = tuple(np.full(n, np.nan) for _ in range(3))
-    vir_b, nc_b = pair_forces_threaded(q, L, -1e-4, law, 0.1, b, doms, np.empty(pi.size),
-                                       np.empty((3, n)))
+    vir_b, nc_b = pair_forces_threaded(q, L, -1e-4, law, 0.1, b, doms, np.empty(pi.size))
     ft_b = domain_history(doms, np.full(pi.size, np.nan))
     assert (vir_a, nc_a) == (vir_b, nc_b) and nc_a > n
     for u, v in zip(a, b):

@@ -193,11 +193,11 @@ def pair_forces(q, L, edot, pairs, ft, law, dt, f, fn_pair, reff=None):
 
 
 @numba.njit(cache=True, error_model="numpy", parallel=True)
-def _domain_pass(q, L, edot, law, dt, f, domains, vr, acc):
+def _domain_pass(q, L, edot, law, dt, f, domains, vr):
     """The threaded force pass: thread t owns the discs of its strip of the box and walks its
     own copy of every pair that touches one of them, in pair order
-    (:func:`fricjam.neighbors.domains`), adding the force to the ends it owns in its slots
-    of acc (3, N), then copying them to f. A pair across two strips has a copy in both,
+    (:func:`fricjam.neighbors.domains`), adding the force to the ends it owns. A pair
+    across two strips has a copy in both,
     evaluated by both threads from the same history with the same operations, so both
     copies stay equal to the bit; the owner of i writes f_n r into vr[c] (0 if not in
     contact)."""
@@ -233,16 +233,16 @@ def _domain_pass(q, L, edot, law, dt, f, domains, vr, acc):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def pair_forces_threaded(q, L, edot, law, dt, f, domains, vr, acc):
+def pair_forces_threaded(q, L, edot, law, dt, f, domains, vr):
     """:func:`pair_forces` on numba's threads, to the bit; the history lives in the domains'
     copies (:func:`fricjam.neighbors.domains`, back to one array with
     :func:`fricjam.neighbors.domain_history`).
 
-    vr : (P,) and acc : (3, N) scratch. Each disc sums its contacts in pair order from 0, as in the serial
+    vr : (P,) scratch. Each disc sums its contacts in pair order from 0, as in the serial
     pass (no atomic adds); the virial is then summed in pair order on one thread: every
     result is independent of the number of threads. Returns (virial, contacts).
     """
-    _domain_pass(q, L, edot, law, dt, f, domains, vr, acc)
+    _domain_pass(q, L, edot, law, dt, f, domains, vr)
     virial = 0.0
     n_contacts = 0
     for c in range(vr.shape[0]):  # no branch: + 0 (a pair not in contact) leaves the sum's bits

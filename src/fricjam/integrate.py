@@ -28,10 +28,13 @@ rate never exceeds ``rate`` and falls to zero at the target, and its gain is sca
 overlap so that one step never strains the box by more than a small fraction of delta_p
 (a gain fixed in strain rate makes the box oscillate every step at low p).
 
-With ``threads`` > 1 the particle passes and the pair forces run on numba's threads
-(``numba.set_num_threads``), every reduction in a fixed order (maxima exact, sums in pair
-order, each disc's forces gathered in pair order): the state after any number of steps is
-the same to the bit for every number of threads (tests/test_integrate.py).
+With ``threads`` an integer (None: the serial passes) the particle pass and the pair forces
+run on numba's threads (``numba.set_num_threads``), every reduction in a fixed order (maxima
+exact, each disc's forces summed in pair order, the virial in pair order on one thread): the
+state after any number of steps is the same to the bit for every number of threads
+(tests/test_pack.py, tests/test_contacts.py).
+``threads`` is None or an integer so that numba prunes the other branch before typing: the
+serial kernel never compiles the threaded passes (a cold compile of 35 s instead of 80).
 
 Units: as in :mod:`fricjam.contacts`; gamma_g and rate in 1/time (already divided by tau_c).
 """
@@ -159,8 +162,8 @@ def _closing_kick(P, gamma, dt):
 
 @numba.njit(cache=True, error_model="numpy")
 def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, threads):
-    """Steps 1-2 (see :func:`_kick_drift`), threaded when threads > 1."""
-    if threads > 1:
+    """Steps 1-2 (see :func:`_kick_drift`), threaded unless threads is None."""
+    if threads is not None:
         return _kick_drift_threaded(P, gamma, dt, s, L, ref[0], ref[1], s_ref, fused)
     return _kick_drift(P, gamma, dt, s, L, ref[0], ref[1], s_ref, fused)
 
@@ -172,21 +175,21 @@ def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, threads):
 
 @numba.njit(cache=True, error_model="numpy")
 def _list_data(P, L, pairs, ft, threads):
-    """Per-list data of the force pass: (reff (P,), domains, scratch (vr (P,), acc (3, N)));
-    for threads == 1 only reff, the rest empty. domains: one strip of the box per thread with its copies of the
-    pairs and their history (:func:`fricjam.neighbors.domains`)."""
+    """Per-list data of the force pass: (reff (P,), domains, vr (P,) scratch);
+    for threads None only reff, the rest empty. domains: one strip of the box per numba
+    thread with its copies of the pairs and their history (:func:`fricjam.neighbors.domains`)."""
     reff = pair_reff(P.R, pairs[0], pairs[1])
-    if threads > 1:
+    if threads is not None:
         doms = domains(P.x, L, pairs[0], pairs[1], ft, reff, threads)
-        return reff, doms, (np.empty(ft.shape[0]), np.empty((3, P.x.shape[0])))
+        return reff, doms, np.empty(ft.shape[0])
     e, z = np.empty(0, np.int64), np.empty(0)
-    return reff, (e, e, e, e, e, e, e, z, z, e), (z, np.empty((3, 0)))
+    return reff, (e, e, e, e, e, e, e, z, z, e), z
 
 
 @numba.njit(cache=True, error_model="numpy")
 def _history(ft, lists, threads):
     """The current tangential history (P,): ft itself, or gathered from the domains' copies."""
-    if threads > 1:
+    if threads is not None:
         return domain_history(lists[1], ft)
     return ft
 
@@ -195,11 +198,11 @@ def _history(ft, lists, threads):
 def _forces(P, L, edot, pairs, ft, law, dt, lists, threads):
     """Forces and torques into P (fx, fy, tau); returns the virial sum_c f_n r. The history
     advances in ft (serial) or in the domains' copies (threaded; see :func:`_history`)."""
-    reff, doms, (vr, acc) = lists
+    reff, doms, vr = lists
     q = (P.x, P.y, P.vx, P.vy, P.w, P.R)
     f = (P.fx, P.fy, P.tau)
-    if threads > 1:
-        virial, _ = pair_forces_threaded(q, L, edot, law, dt, f, doms, vr, acc)
+    if threads is not None:
+        virial, _ = pair_forces_threaded(q, L, edot, law, dt, f, doms, vr)
     else:
         virial, _ = pair_forces(q, L, edot, pairs, ft, law, dt, f, np.empty(0), reff)
     return virial
@@ -244,9 +247,10 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     P : :class:`Particles`, whose fx, fy, tau hold the forces of the current state on entry.
     box : float64 (3,) = [L, edot, L_ref], updated (L_ref: box side at the last neighbour
     build). pairs : (pi, pj) neighbour list; ft : its tangential history; ref : (ref_x, ref_y)
-    positions at the last build. K : :class:`Consts`. threads : 1 for the serial passes, more
-    for the threaded ones (the same bits). stats: float64 (5,) = [steps done, pressure,
-    neighbour rebuilds, 1 if a non-finite force stopped the run, largest pressure of any step].
+    positions at the last build. K : :class:`Consts`. threads : None for the serial passes, an
+    integer for the threaded ones on numba's threads (the same bits). stats: float64 (5,) =
+    [steps done, pressure, neighbour rebuilds, 1 if a non-finite force stopped the run,
+    largest pressure of any step].
     """
     stats = np.zeros(5)
     lists = _list_data(P, box[0], pairs, ft, threads)

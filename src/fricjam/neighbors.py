@@ -141,7 +141,7 @@ def domains(x, L, pi, pj, ft, reff, T):
     are strip t's copies of the pairs that touch one of its discs, ascending: i, j, the slots
     of i and j (-1 where the disc is another strip's), effective radius, history, and
     code = c (the pair's index in the list). Any assignment gives the same forces; strips
-    keep the pairs in two copies few, slots keep each thread's sums in its own cache lines.
+    keep the pairs in two copies few.
     """
     N = x.shape[0]
     strip = np.empty(N, np.int64)

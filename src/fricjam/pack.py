@@ -217,10 +217,11 @@ class Preparation:
         """Run nsteps steps; False if a non-finite force appeared."""
         args = (nsteps, self.particles(), self.box, (self.pi, self.pj), self.ft, self.ref,
                 self.consts)
+        threads = None if self.threads == 1 else self.threads  # None: the serial kernel
         if self.fire:
-            pairs, self.ft, self.ref, stats = run_chunk_fire(*args, self.fire_state, self.threads)
+            pairs, self.ft, self.ref, stats = run_chunk_fire(*args, self.fire_state, threads)
         else:
-            pairs, self.ft, self.ref, stats = run_chunk(*args, self.threads)
+            pairs, self.ft, self.ref, stats = run_chunk(*args, threads)
         self.pi, self.pj = pairs
         self.steps += int(stats[0])
         self.rebuilds += int(stats[2])
