@@ -90,12 +90,13 @@ def _close(v, f, inv_m, h, c):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _kick_drift_one(vx, vy, w, fx, fy, tau, inv_m, inv_I, x, y, th, rx, ry, gamma, h, c, dt, s,
-                    L, s_ref, fused):
+def _kick_drift_one(vx, vy, w, fx, fy, tau, inv_m, inv_I, x, y, th, rx, ry, step, fused):
     """One particle's steps 1-2 on scalars (fused: step 4 of the last step first): the kicks,
     then drift, affine rescaling and wrap. Returns (vx, vy, w, x, y, th, d2), d2 its squared
-    non-affine displacement from (rx, ry) rescaled by s_ref. (Scalars in and out: arrays
-    passed to a helper inside a loop cost numba a reference count per call.)"""
+    non-affine displacement from (rx, ry) rescaled by s_ref. step = (gamma, h = dt/2,
+    c = 1/(1 + h gamma), dt, s, L, s_ref). (Scalars in and out: arrays passed to a helper
+    inside a loop cost numba a reference count per call.)"""
+    gamma, h, c, dt, s, L, s_ref = step
     if fused:
         vx = _kick(_close(vx, fx, inv_m, h, c), fx * inv_m, gamma, h)
         vy = _kick(_close(vy, fy, inv_m, h, c), fy * inv_m, gamma, h)
@@ -120,12 +121,12 @@ def _kick_drift(P, gamma, dt, s, L, ref_x, ref_y, s_ref, fused):
     s_ref = L / L_ref)."""
     x, y, th, vx, vy, w, fx, fy, tau, _, inv_m, inv_I = P
     h = 0.5 * dt
-    c = 1.0 / (1.0 + h * gamma)
+    step = (gamma, h, 1.0 / (1.0 + h * gamma), dt, s, L, s_ref)
     dmax2 = 0.0
     for k in range(x.shape[0]):
         vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
             vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k], th[k],
-            ref_x[k], ref_y[k], gamma, h, c, dt, s, L, s_ref, fused)
+            ref_x[k], ref_y[k], step, fused)
         dmax2 = max(dmax2, d2)
     return dmax2
 
@@ -137,14 +138,14 @@ def _kick_drift_threaded(P, gamma, dt, s, L, ref_x, ref_y, s_ref, fused):
     through a tuple field."""
     x, y, th, vx, vy, w, fx, fy, tau, _, inv_m, inv_I = P
     h = 0.5 * dt
-    c = 1.0 / (1.0 + h * gamma)
+    step = (gamma, h, 1.0 / (1.0 + h * gamma), dt, s, L, s_ref)
     n = x.shape[0]
     dmax2 = 0.0
     for b in numba.prange((n + PARTICLE_BLOCK - 1) // PARTICLE_BLOCK):
         for k in range(b * PARTICLE_BLOCK, min(n, (b + 1) * PARTICLE_BLOCK)):
             vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
                 vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k],
-                th[k], ref_x[k], ref_y[k], gamma, h, c, dt, s, L, s_ref, fused)
+                th[k], ref_x[k], ref_y[k], step, fused)
             dmax2 = max(dmax2, d2)
     return dmax2
 

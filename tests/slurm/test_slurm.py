@@ -20,8 +20,13 @@ ROOT = Path(__file__).resolve().parents[2]
 CLUSTER = ROOT / "tests" / "slurm" / "cluster.sh"
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 ENV = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", ""))
-TINY = ["--configfile", "tests/config.tiny.yaml"]
-SLURM = ["--workflow-profile", "profiles/slurm"] + TINY
+# The tiny study at one mu (4 packings; 17 SLURM jobs instead of 25): each job starts
+# Snakemake and fricjam on the node, which is what the SLURM tests spend their time on.
+TINY = ["--configfile", "tests/config.tiny.yaml", "--config", "mu=[0.3]"]
+# The profile waits 20 s before the first status check and the plugin adds 10 s to every
+# round that sees no finished job (fine on a real cluster, where jobs take minutes); the tiny
+# study's jobs take seconds, so the tests poll from 2 s (most of their time was waiting).
+SLURM = ["--workflow-profile", "profiles/slurm", "--slurm-init-seconds-before-status-checks", "2"] + TINY
 # per-packing wall times differ between any two runs; everything else must be identical
 TIMINGS = {"wall_time_s"}
 
@@ -85,9 +90,9 @@ def test_slurm_dataset_equals_local(cluster, tmp_path):
     elapsed = time.perf_counter() - t
     jobs = slurm_job_ids(r.stdout + r.stderr)
     print(f"SLURM run: {len(jobs)} SLURM jobs, {elapsed:.0f} s")
-    # 8 packings, 8 group jobs (classify + dynamical matrices + spectra of one point),
+    # 4 packings, 4 group jobs (classify + dynamical matrices + spectra of one point),
     # the dataset and the 8 figures
-    assert len(jobs) == 25, len(jobs)
+    assert len(jobs) == 17, len(jobs)
     assert_same_dataset(local / "results" / "dataset.nc", remote / "results" / "dataset.nc")
 
 
@@ -122,8 +127,8 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     jobs are still in the queue; the rerun completes, and every output that Snakemake had
     recorded as finished is left untouched.
 
-    The moment is chosen by state, not by time: on an idle machine all 8 tiny packings can
-    finish before Snakemake's first status check, so "fewer than 8 packings exist" is not a
+    The moment is chosen by state, not by time: on an idle machine all 4 tiny packings can
+    finish before Snakemake's first status check, so "fewer than 4 packings exist" is not a
     condition one can wait for; "2 recorded and at least one job queued or running" is (the
     per-point group jobs follow the packings)."""
     d = workdir(tmp_path, "resume")
@@ -151,5 +156,5 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     for p in finished:
         assert p.stat().st_mtime_ns == before[p], f"{p} had finished but was redone"
     assert (d / "results" / "dataset.nc").exists()
-    assert 0 < len(slurm_job_ids(r.stdout + r.stderr)) < 25
+    assert 0 < len(slurm_job_ids(r.stdout + r.stderr)) < 17
     assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"
