@@ -98,28 +98,31 @@ compiled code unpacks once."""
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def touching(dx, dy, Ri, Rj):
+    """Contact test r^2 < (R_i + R_j)^2 on the minimum-image separation (dx, dy)."""
+    s = Ri + Rj
+    return dx * dx + dy * dy < s * s
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def pair_contact(dx, dy, Ri, Rj, dvx, dvy, wi, wj, f_t, R_eff, law, edot, dt):
-    """The law for one pair (model §2, eqs. 1-4), the one place that evaluates it, on scalars.
+    """The law for one touching pair (model §2, eqs. 1-4), the one place that evaluates it,
+    on scalars (the passes test :func:`touching` first and load velocities only then).
 
     dx, dy : minimum-image r_j - r_i; Ri, Rj radii; dvx, dvy = v_j - v_i; wi, wj angular
     velocities; f_t its elastic tangential history; R_eff = R_i R_j / (R_i + R_j), or a
-    negative number to compute it here. Returns (on, f_n, f_el, ft_tot, gx, gy, f_n r): on is
-    False when the discs do not touch (r^2 >= (R_i + R_j)^2), and then nothing else is
-    computed (all zeros); f_el is the new elastic history (the Mindlin increment with the
-    half-step velocities, capped at mu f_n), ft_tot = f_el plus the tangential dashpot,
-    (gx, gy) the force on j (minus it on i). (Scalars: arrays passed to a helper inside a
-    loop cost numba a reference count per call.)
+    negative number to compute it here. Returns (f_n, f_el, ft_tot, gx, gy, f_n r): f_el is
+    the new elastic history (the Mindlin increment with the half-step velocities, capped at
+    mu f_n), ft_tot = f_el plus the tangential dashpot, (gx, gy) the force on j (minus it on
+    i). (Scalars: arrays passed to a helper inside a loop cost numba a reference count per
+    call.)
     """
     kn0, kappa, mu, gamma_n, gamma_t = law
-    r2 = dx * dx + dy * dy
-    s = Ri + Rj
-    if r2 >= s * s:
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     r, nx, ny, delta = geometry(dx, dy, Ri, Rj)
     tx = -ny
     ty = nx
     if R_eff < 0.0:
-        R_eff = Ri * Rj / s
+        R_eff = Ri * Rj / (Ri + Rj)
     f_n, k_n = hertz_normal(delta, R_eff, kn0)
     v_t = dvx * tx + dvy * ty - (Ri * wi + Rj * wj)
     f_el, _ = coulomb_limit(mindlin_increment(f_t, kappa * k_n, v_t, dt), mu, f_n)
@@ -129,17 +132,7 @@ def pair_contact(dx, dy, Ri, Rj, dvx, dvy, wi, wj, f_t, R_eff, law, edot, dt):
     ft_tot = f_el + dashpot(gamma_t, v_t)
     gx = fn_tot * nx + ft_tot * tx
     gy = fn_tot * ny + ft_tot * ty
-    return True, f_n, f_el, ft_tot, gx, gy, f_n * r
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def _pair_at(c, x, y, vx, vy, w, R, L, pi, pj, ft, reff, law, edot, dt):
-    """pair_contact for pair c of the list (loads and minimum image here, inlined)."""
-    i = np.uint64(pi[c])  # unsigned: no negative-index fix-up on the particle accesses
-    j = np.uint64(pj[c])
-    return pair_contact(minimum_image(x[j] - x[i], L), minimum_image(y[j] - y[i], L), R[i],
-                        R[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], ft[c],
-                        -1.0 if reff is None else reff[c], law, edot, dt)
+    return f_n, f_el, ft_tot, gx, gy, f_n * r
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -172,15 +165,21 @@ def pair_forces(q, L, edot, pairs, ft, law, dt, f, fn_pair, reff=None):
     n_contacts = 0
     store = fn_pair.shape[0] > 0
     for c in range(pi.shape[0]):
-        on, f_n, f_el, ft_tot, gx, gy, vr = _pair_at(c, x, y, vx, vy, w, R, L, pi, pj, ft, reff,
-                                                     law, edot, dt)
+        i = np.uint64(pi[c])  # unsigned: no negative-index fix-up on the particle accesses
+        j = np.uint64(pj[c])
+        dx = minimum_image(x[j] - x[i], L)
+        dy = minimum_image(y[j] - y[i], L)
+        if not touching(dx, dy, R[i], R[j]):
+            ft[c] = 0.0
+            if store:
+                fn_pair[c] = 0.0
+            continue
+        f_n, f_el, ft_tot, gx, gy, vr = pair_contact(
+            dx, dy, R[i], R[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], ft[c],
+            -1.0 if reff is None else reff[c], law, edot, dt)
         ft[c] = f_el
         if store:
             fn_pair[c] = f_n
-        if not on:
-            continue
-        i = np.uint64(pi[c])
-        j = np.uint64(pj[c])
         fx[j] += gx
         fy[j] += gy
         fx[i] -= gx
@@ -213,16 +212,20 @@ def _domain_pass(q, L, edot, law, dt, f, domains, vr):
         for e in range(sub_start[t], sub_start[t + 1]):
             i = np.uint64(dpi[e])
             j = np.uint64(dpj[e])
-            on, f_n, f_el, ft_tot, gx, gy, vrc = pair_contact(
-                minimum_image(x[j] - x[i], L), minimum_image(y[j] - y[i], L), R[i], R[j],
-                vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], dft[e], dreff[e], law, edot, dt)
-            dft[e] = f_el
-            own_i = dsi[e] >= 0
-            if own_i:  # this thread owns i
-                vr[dcode[e]] = vrc
-            if not on:
+            own_i = dsi[e] >= 0  # this thread owns i
+            dx = minimum_image(x[j] - x[i], L)
+            dy = minimum_image(y[j] - y[i], L)
+            if not touching(dx, dy, R[i], R[j]):
+                dft[e] = 0.0
+                if own_i:
+                    vr[dcode[e]] = 0.0
                 continue
+            f_n, f_el, ft_tot, gx, gy, vrc = pair_contact(
+                dx, dy, R[i], R[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], dft[e], dreff[e],
+                law, edot, dt)
+            dft[e] = f_el
             if own_i:
+                vr[dcode[e]] = vrc
                 fx[i] -= gx
                 fy[i] -= gy
                 tau[i] -= R[i] * ft_tot
