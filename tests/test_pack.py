@@ -136,6 +136,7 @@ def _packing_file(tmp_path, name, threads, **protocol):
     return pk, xr.load_dataset(path)
 
 
+@pytest.mark.slow  # compiles the threaded kernel (about 40 s from a cold cache)
 @pytest.mark.parametrize("protocol", [dict(check_every=150), dict(integrator="fire", check_every=150)],
                          ids=["damped", "fire"])
 def test_threads_give_the_same_file(tmp_path, protocol):
@@ -153,6 +154,7 @@ def test_threads_give_the_same_file(tmp_path, protocol):
         {k: v for k, v in fb.attrs.items() if k not in skip}
 
 
+@pytest.mark.slow  # compiles the threaded kernel (about 40 s from a cold cache)
 def test_threads_same_across_a_restart(tmp_path, monkeypatch):
     """A run that blows up and restarts from the seed at half the time step (forced here with
     a blow-up threshold below the target) gives the same file with 1 and 2 threads."""
