@@ -92,9 +92,9 @@ def coulomb_limit(f_t, mu, f_n):
 
 
 Law = namedtuple("Law", "kn0 kappa mu gamma_n gamma_t")
-Law.__doc__ = """The contact law's constants (model §2): kn0 (Hertz prefactor), kappa = k_t/k_n, mu,
-and the dashpots gamma_n, gamma_t (force per velocity, already scaled); a plain tuple that
-compiled code unpacks once."""
+Law.__doc__ = """The contact law's constants (model §2): kn0 (Hertz prefactor),
+kappa = k_t/k_n, mu, and the dashpots gamma_n, gamma_t (force per velocity, already scaled);
+a plain tuple that compiled code unpacks once."""
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -202,7 +202,7 @@ def _domain_pass(q, L, edot, law, dt, f, domains, vr):
     contact)."""
     x, y, vx, vy, w, R = q
     fx, fy, tau = f
-    own_start, own, sub_start, dpi, dpj, dsi, dsj, dreff, dft, dcode = domains
+    own_start, own, sub_start, dpi, dpj, down_i, down_j, dreff, dft, dcode = domains
     for t in numba.prange(own_start.shape[0] - 1):
         for s in range(own_start[t], own_start[t + 1]):
             k = own[s]
@@ -212,7 +212,7 @@ def _domain_pass(q, L, edot, law, dt, f, domains, vr):
         for e in range(sub_start[t], sub_start[t + 1]):
             i = np.uint64(dpi[e])
             j = np.uint64(dpj[e])
-            own_i = dsi[e] >= 0  # this thread owns i
+            own_i = down_i[e]  # this thread owns i
             dx = minimum_image(x[j] - x[i], L)
             dy = minimum_image(y[j] - y[i], L)
             if not touching(dx, dy, R[i], R[j]):
@@ -229,7 +229,7 @@ def _domain_pass(q, L, edot, law, dt, f, domains, vr):
                 fx[i] -= gx
                 fy[i] -= gy
                 tau[i] -= R[i] * ft_tot
-            if dsj[e] >= 0:  # this thread owns j
+            if down_j[e]:  # this thread owns j
                 fx[j] += gx
                 fy[j] += gy
                 tau[j] -= R[j] * ft_tot

@@ -5,8 +5,8 @@ Contract
 :func:`run_chunk` (damped dynamics) and :func:`run_chunk_fire` (FIRE relaxation, the same
 pieces and a FIRE update after each step) advance a :class:`Particles` bundle by up to
 ``nsteps`` velocity-Verlet steps entirely in compiled code, with the constants of one
-:class:`Consts` tuple built once from the frozen parameters, rebuilding the neighbour list when the Verlet criterion asks for it and
-carrying the tangential history across rebuilds. Per step:
+:class:`Consts` tuple built once from the frozen parameters, rebuilding the neighbour list
+when the Verlet criterion asks for it and carrying the tangential history across rebuilds. Per step:
 
 1. half kick  v <- v + dt/2 (F/m - gamma_g v)       (x, y and the rotation w alike)
 2. drift      r <- r + v dt, then affine rescaling r <- r e^(edot dt), L <- L e^(edot dt)
@@ -34,7 +34,7 @@ exact, each disc's forces summed in pair order, the virial in pair order on one 
 state after any number of steps is the same to the bit for every number of threads
 (tests/test_pack.py, tests/test_contacts.py).
 ``threads`` is None or an integer so that numba prunes the other branch before typing: the
-serial kernel never compiles the threaded passes (a cold compile of 35 s instead of 80).
+serial kernel never compiles the threaded passes (a cold compile of 47 s instead of 80 here).
 
 Units: as in :mod:`fricjam.contacts`; gamma_g and rate in 1/time (already divided by tau_c).
 """
@@ -48,10 +48,10 @@ import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache fol
 import numpy as np
 
 from fricjam.contacts import minimum_image, pair_forces, pair_forces_threaded, pair_reff
-
-PARTICLE_BLOCK = 1024  # particles per task of the threaded particle pass
 from fricjam.neighbors import (build_pairs, domain_history, domains, transfer_history,
                                verlet_exceeded)
+
+PARTICLE_BLOCK = 1024  # particles per task of the threaded particle pass
 
 Particles = namedtuple("Particles", "x y th vx vy w fx fy tau R inv_m inv_I")
 Particles.__doc__ = """The particle state, each field (N,) float64: positions, angle, peculiar
@@ -192,8 +192,8 @@ def _list_data(P, L, pairs, ft, threads):
     if threads is not None:
         doms = domains(P.x, L, pairs[0], pairs[1], ft, reff, threads)
         return reff, doms, np.empty(ft.shape[0])
-    e, z = np.empty(0, np.int64), np.empty(0)
-    return reff, (e, e, e, e, e, e, e, z, z, e), z
+    e, z, o = np.empty(0, np.int64), np.empty(0), np.empty(0, np.bool_)
+    return reff, (e, e, e, e, e, o, o, z, z, e), z
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -266,6 +266,15 @@ def _force_step(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step,
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _drift_step(P, box, K, dt, ref, fused, threads):
+    """Steps 1-2 with the box: L <- L e^(edot dt), then :func:`kick_drift` in the rescaled
+    box; returns the largest squared non-affine displacement since the last build."""
+    s = np.exp(box[1] * dt)
+    box[0] *= s
+    return kick_drift(P, K.gamma_g, dt, s, box[0], ref, box[0] / box[2], fused, threads)
+
+
+@numba.njit(cache=True, error_model="numpy")
 def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     """Advance the damped dynamics up to nsteps steps in place. Returns (pairs, ft, ref, stats).
 
@@ -284,9 +293,7 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     dmax2 = 0.0
     for step in range(nsteps):
         if step == 0:
-            box[0] *= np.exp(box[1] * dt)
-            dmax2 = kick_drift(P, K.gamma_g, dt, np.exp(box[1] * dt), box[0], ref,
-                               box[0] / box[2], False, threads)
+            dmax2 = _drift_step(P, box, K, dt, ref, False, threads)
         pairs, ft, ref, lists = _force_step(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max,
                                             stats, step, threads)
         if stats[3]:
@@ -294,9 +301,7 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
         if step == nsteps - 1:
             _closing_kick(P, K.gamma_g, dt)
         else:
-            s = np.exp(box[1] * dt)
-            box[0] *= s
-            dmax2 = kick_drift(P, K.gamma_g, dt, s, box[0], ref, box[0] / box[2], True, threads)
+            dmax2 = _drift_step(P, box, K, dt, ref, True, threads)
     return pairs, _history(ft, lists, threads), ref, stats
 
 
@@ -312,9 +317,7 @@ def run_chunk_fire(nsteps, P, box, pairs, ft, ref, K, fire_state, threads):
     I = 1.0 / P.inv_I
     for step in range(nsteps):
         dt = fire_state[0]
-        s = np.exp(box[1] * dt)
-        box[0] *= s
-        dmax2 = kick_drift(P, K.gamma_g, dt, s, box[0], ref, box[0] / box[2], False, threads)
+        dmax2 = _drift_step(P, box, K, dt, ref, False, threads)
         pairs, ft, ref, lists = _force_step(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max,
                                             stats, step, threads)
         if stats[3]:

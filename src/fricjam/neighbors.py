@@ -134,14 +134,13 @@ def verlet_exceeded(dmax2, L, L0, R_max, skin):
 @numba.njit(cache=True, error_model="numpy")
 def domains(x, L, pi, pj, ft, reff, T):
     """One strip of the box per thread for the threaded force pass: (own_start (T+1,), own,
-    sub_start (T+1,), dpi, dpj, dsi, dsj, dreff, dft, dcode).
+    sub_start (T+1,), dpi, dpj, down_i, down_j, dreff, dft, dcode).
 
     Disc k belongs to strip floor(T x_k / L); own[own_start[t]:own_start[t+1]] are the discs
-    of strip t, and a disc's slot is its position in own. Entries sub_start[t]:sub_start[t+1]
-    are strip t's copies of the pairs that touch one of its discs, ascending: i, j, the slots
-    of i and j (-1 where the disc is another strip's), effective radius, history, and
-    code = c (the pair's index in the list). Any assignment gives the same forces; strips
-    keep the pairs in two copies few.
+    of strip t. Entries sub_start[t]:sub_start[t+1] are strip t's copies of the pairs that
+    touch one of its discs, ascending: i, j, whether strip t owns i and j (bool), effective
+    radius, history, and code = c (the pair's index in the list). Any assignment gives the
+    same forces; strips keep the pairs in two copies few.
     """
     N = x.shape[0]
     strip = np.empty(N, np.int64)
@@ -152,11 +151,9 @@ def domains(x, L, pi, pj, ft, reff, T):
     for t in range(T):
         own_start[t + 1] += own_start[t]
     own = np.empty(N, np.int64)
-    slot = np.empty(N, np.int64)
     fill = own_start[:-1].copy()
     for k in range(N):
         own[fill[strip[k]]] = k
-        slot[k] = fill[strip[k]]
         fill[strip[k]] += 1
     sub_start = np.zeros(T + 1, np.int64)
     for c in range(pi.shape[0]):
@@ -168,7 +165,7 @@ def domains(x, L, pi, pj, ft, reff, T):
         sub_start[t + 1] += sub_start[t]
     m = sub_start[T]
     dpi, dpj, dcode = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
-    dsi, dsj = np.empty(m, np.int64), np.empty(m, np.int64)
+    down_i, down_j = np.empty(m, np.bool_), np.empty(m, np.bool_)
     dreff, dft = np.empty(m), np.empty(m)
     fill = sub_start[:-1].copy()
     for c in range(pi.shape[0]):
@@ -178,17 +175,17 @@ def domains(x, L, pi, pj, ft, reff, T):
             t = a if n_copy == 0 else b
             e = fill[t]
             dpi[e], dpj[e], dreff[e], dft[e], dcode[e] = i, j, reff[c], ft[c], c
-            dsi[e] = slot[i] if t == a else -1
-            dsj[e] = slot[j] if t == b else -1
+            down_i[e] = t == a
+            down_j[e] = t == b
             fill[t] += 1
-    return own_start, own, sub_start, dpi, dpj, dsi, dsj, dreff, dft, dcode
+    return own_start, own, sub_start, dpi, dpj, down_i, down_j, dreff, dft, dcode
 
 
 @numba.njit(cache=True, error_model="numpy")
 def domain_history(doms, ft):
     """The history of the domains' pair copies back into ft (P,), from the owner of i."""
-    dsi, dft, dcode = doms[5], doms[8], doms[9]
+    down_i, dft, dcode = doms[5], doms[8], doms[9]
     for e in range(dft.shape[0]):
-        if dsi[e] >= 0:
+        if down_i[e]:
             ft[dcode[e]] = dft[e]
     return ft
