@@ -9,6 +9,7 @@ modules loaded from git into a private package), started from the same state, wh
 trajectory is checked to be bit-identical.
 
     python benchmarks/bench_kernel.py --n 1000 --repeats 7 --baseline c83acd2
+    python benchmarks/bench_kernel.py --n 1000 --integrator fire --baseline cb1a1a9
 """
 import argparse
 import copy
@@ -30,8 +31,8 @@ from fricjam.params import ProtocolParams
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def baseline_run_chunk(rev: str, tmp: str):
-    """run_chunk of git revision rev, as the private package fricjam_base_<rev>."""
+def baseline_kernel(rev: str, tmp: str):
+    """The integrate module of git revision rev, as the private package fricjam_base_<rev>."""
     name = f"fricjam_base_{rev}"
     pkg = os.path.join(tmp, name)
     os.makedirs(pkg, exist_ok=True)
@@ -47,15 +48,27 @@ def baseline_run_chunk(rev: str, tmp: str):
         with open(os.path.join(pkg, f"{mod}.py"), "w") as f:
             f.write(src)
     sys.path.insert(0, tmp)
-    return importlib.import_module(f"{name}.integrate").run_chunk
+    return importlib.import_module(f"{name}.integrate")
 
 
-def advance_with(fn, st, nsteps):
-    """st.advance (fn None), or the same steps through an earlier revision's run_chunk fn,
-    called with the loose arguments run_chunk took before its Particles/Consts bundles."""
-    if fn is None:
+def advance_with(mod, st, nsteps):
+    """st.advance (mod None), or the same steps through an earlier revision's integrate
+    module mod: its bundle interface (Particles, Consts; run_chunk_fire under FIRE) from
+    219d06d on, before that run_chunk with loose arguments (damped or FIRE in one)."""
+    if mod is None:
         st.advance(nsteps)
         return
+    if hasattr(mod, "Particles"):
+        law = importlib.import_module(mod.__name__.replace(".integrate", ".contacts")).Law
+        K = mod.Consts(law(*st.consts.law), *st.consts[1:])
+        args = (nsteps, mod.Particles(*st.particles()), st.box, (st.pi, st.pj), st.ft, st.ref, K)
+        if st.fire:
+            pairs, st.ft, st.ref, _ = mod.run_chunk_fire(*args, st.fire_state, None)
+        else:
+            pairs, st.ft, st.ref, _ = mod.run_chunk(*args, None)
+        st.pi, st.pj = pairs
+        return
+    fn = mod.run_chunk
     c, pr = st.contact, st.protocol
     out = fn(nsteps, st.x, st.y, st.th, st.vx, st.vy, st.w, st.fx, st.fy, st.tau, st.R,
              st.inv_m, st.inv_I, st.box, (st.pi, st.pj), st.ft, st.ref, c.kn0, c.kappa, c.mu,
@@ -80,16 +93,18 @@ def main():
     ap.add_argument("--mu", type=float, default=0.3)
     ap.add_argument("--p", type=float, default=1e-4)
     ap.add_argument("--skin", type=float, default=ProtocolParams().skin)
+    ap.add_argument("--integrator", choices=("damped", "fire"), default="damped",
+                    help="the step timed: damped (the default protocol) or FIRE")
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--baseline", default=None, help="git revision whose kernel to time alongside")
     ap.add_argument("--out", default="benchmarks/results/kernel.json")
     a = ap.parse_args()
-    st0 = jammed_preparation(a.n, a.mu, a.p, 1, skin=a.skin)
+    st0 = jammed_preparation(a.n, a.mu, a.p, 1, skin=a.skin, integrator=a.integrator)
     kernels = {"current": None}
     with tempfile.TemporaryDirectory() as tmp:
         if a.baseline:
-            kernels[f"baseline {a.baseline}"] = baseline_run_chunk(a.baseline, tmp)
+            kernels[f"baseline {a.baseline}"] = baseline_kernel(a.baseline, tmp)
         per = {k: [] for k in kernels}
         wall = {k: [] for k in kernels}
         ends = {}
@@ -102,7 +117,7 @@ def main():
     if a.baseline:
         e0, e1 = ends["current"], ends[f"baseline {a.baseline}"]
         identical = all(np.array_equal(getattr(e0, v), getattr(e1, v))
-                        for v in ("x", "y", "vx", "vy", "w", "fx", "fy", "tau", "ft"))
+                        for v in ("x", "y", "vx", "vy", "w", "fx", "fy", "tau", "ft", "fire_state"))
     c = st0.contact
     base = []
     for _ in range(a.repeats):
@@ -115,12 +130,12 @@ def main():
     wmed = {k: statistics.median(v) for k, v in wall.items()}
     bmed = statistics.median(base)
     for k, v in per.items():
-        print(f"{k:22s} N={a.n} mu={a.mu} p={a.p} skin={a.skin}: {med[k]:.4f} us/particle-step "
+        print(f"{k:22s} N={a.n} mu={a.mu} p={a.p} skin={a.skin} {a.integrator}: {med[k]:.4f} us/particle-step "
               f"CPU (median of {a.repeats}; min {min(v):.4f} max {max(v):.4f}), {wmed[k]:.4f} wall; "
               f"ratio to current {med[k] / med['current']:.3f}")
     print(f"NumPy forces alone {bmed:.3f} us/particle ({bmed / med['current']:.1f}x the current kernel); "
           f"{st0.pi.size} pairs in list" + ("" if identical is None else f"; trajectories bit-identical: {identical}"))
-    res = dict(n=a.n, mu=a.mu, p=a.p, skin=a.skin, steps=a.steps, repeats=a.repeats,
+    res = dict(n=a.n, mu=a.mu, p=a.p, skin=a.skin, integrator=a.integrator, steps=a.steps, repeats=a.repeats,
                us_per_particle_step_median=med, us_per_particle_step_all=per,
                wall_us_per_particle_step_median=wmed, wall_us_per_particle_step_all=wall,
                numpy_forces_only_us_per_particle_median=bmed, pairs_in_list=int(st0.pi.size),

@@ -30,11 +30,10 @@ def matrix_of(base: str, n: int, packing: str | None):
     from fricjam.records import read_packing
 
     src = packing or base
-    ds = read_packing(src)
-    x, y, R = ds["x"].values, ds["y"].values, ds["radius"].values
-    L = float(ds["box_length"])
-    ci, cj, fn, ft = (ds[v].values for v in ("contact_i", "contact_j", "f_n", "f_t"))
-    mu = float(ds.attrs["mu"])
+    pk = read_packing(src)
+    x, y, R, L = pk.x, pk.y, pk.radius, pk.box_length
+    ci, cj, fn, ft = pk.contact_i, pk.contact_j, pk.f_n, pk.f_t
+    mu = float(pk.attrs["mu"])
     k = 1 if packing else int(round(np.sqrt(n / x.size)))
     if k > 1:
         from fricjam.contactset import separations
@@ -54,7 +53,7 @@ def matrix_of(base: str, n: int, packing: str | None):
     cs = build_contact_set(x, y, R, L, ci, cj, ft, mu, f_n=fn)
     c = classify(cs, x.size, mu)
     D = dynamical_matrix(cs, R, c["rattler"], "slip", 2 / 3)[0]
-    return D, float(ds.attrs["p_target"]), (src if k == 1 else f"{k}x{k} tiling of {src}"), x.size
+    return D, float(pk.attrs["p_target"]), (src if k == 1 else f"{k}x{k} tiling of {src}"), x.size
 
 
 def measure(base, n, packing, method, h):

@@ -48,17 +48,17 @@ def main():
     a = ap.parse_args()
     rows = []
     for path in a.packings:
-        ds = load_packing(path, allow_unconverged=False)
-        mu, p = float(ds.attrs["mu"]), float(ds.attrs["p_target"])
-        row = dict(file=path, mu=mu, p=p, n=int(ds.sizes["particle"]))
+        pk = load_packing(path, allow_unconverged=False)
+        mu, p = float(pk.attrs["mu"]), float(pk.attrs["p_target"])
+        row = dict(file=path, mu=mu, p=p, n=pk.n)
         for treatment in ("slip", "elastic"):
             t_asm, t_eig, t_cmd = [], [], []
             with tempfile.TemporaryDirectory() as tmp:
                 for _ in range(a.repeats):
                     t = time.perf_counter()
-                    cs = contact_set_of(ds, 1e-6)
-                    c = classify(cs, ds.sizes["particle"], mu)
-                    D, mass, _, _ = dynamical_matrix(cs, ds["radius"].values, c["rattler"], treatment, 2 / 3)
+                    cs = contact_set_of(pk, 1e-6)
+                    c = classify(cs, pk.n, mu)
+                    D, mass, _, _ = dynamical_matrix(cs, pk.radius, c["rattler"], treatment, 2 / 3)
                     t_asm.append(time.perf_counter() - t)
                     A = D.toarray()
                     t = time.perf_counter()

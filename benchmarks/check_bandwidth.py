@@ -27,8 +27,8 @@ def check(path: str, hs, edges) -> list[dict]:
     from fricjam.records import read_dynmat as load_matrix
     from fricjam.dos import count_grid, omega_star, omega_star_counts
 
-    ds, D = load_matrix(path)
-    p = float(ds.attrs["p_target"])
+    dm = load_matrix(path)
+    D, p = dm.D, float(dm.attrs["p_target"])
     t0 = time.perf_counter()
     s = eigen.spectrum(D)
     t_dense = time.perf_counter() - t0
@@ -42,7 +42,7 @@ def check(path: str, hs, edges) -> list[dict]:
         t0 = time.perf_counter()
         c_slice = eigen.slice_counts(D, sig)["count_below"]
         t_slice = time.perf_counter() - t0
-        rows.append(dict(source=path, N=int(ds.attrs["n_particles"]), mu=float(ds.attrs["mu"]), p=p,
+        rows.append(dict(source=path, N=int(dm.attrs["n_particles"]), mu=float(dm.attrs["mu"]), p=p,
                          h=h, n_counts=int(grid.size), lowest_w=float(w.min()),
                          omega_star_exact=omega_star(w, h), omega_star_dense=omega_star_counts(grid, c_dense, h),
                          omega_star_slice=omega_star_counts(grid, c_slice, h),

@@ -12,17 +12,9 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
-
-from fricjam.records import read_classes, read_dynmat, read_modes
+from fricjam.records import differences, read_classes, read_dynmat, read_modes
 
 SKIP = {"wall_time_s", "assembly_time_s", "eigen_time_s", "source"}
-
-
-def differences(a, b) -> list[str]:
-    """Names of the variables and attributes in which two records differ."""
-    out = [k for k in a.variables if k not in b.variables or not np.array_equal(a[k].values, b[k].values)]
-    return out + [f"@{k}" for k in a.attrs if k not in SKIP and str(a.attrs[k]) != str(b.attrs.get(k))]
 
 
 def rerun(packing: str, tmp: str) -> dict:
@@ -34,18 +26,18 @@ def rerun(packing: str, tmp: str) -> dict:
     run("dynmat", packing, "--classes", c, "--treatment", "slip", "--soft-scale", "0.04", "--eps-m", "1e-06",
         "--allow-unconverged", "--out", d)
     run("dos", d, "--method", "auto", "--bins", "0.0,3.0,60", "--bandwidth", "0.02", "--zero-tol", "1e-09", "--out", m)
-    return dict(classes=read_classes(c), dynmat=read_dynmat(d)[0], modes=read_modes(m))
+    return dict(classes=read_classes(c), dynmat=read_dynmat(d), modes=read_modes(m))
 
 
 def main(packings):
     bad = 0
     for pk in packings:
         stored = dict(classes=read_classes(pk.replace("/packings/", "/classes/")),
-                      dynmat=read_dynmat(pk.replace("/packings/", "/dynmat/slip/"))[0],
+                      dynmat=read_dynmat(pk.replace("/packings/", "/dynmat/slip/")),
                       modes=read_modes(pk.replace("/packings/", "/modes/slip/")))
         with tempfile.TemporaryDirectory() as tmp:
             new = rerun(pk, tmp)
-        diff = {k: differences(stored[k], new[k]) for k in stored}
+        diff = {k: differences(stored[k], new[k], SKIP) for k in stored}
         bad += any(diff.values())
         print(f"{pk}: " + ", ".join(f"{k} {'identical' if not v else 'DIFFERS in ' + ', '.join(v)}" for k, v in diff.items()))
     return 1 if bad else 0

@@ -14,18 +14,9 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-
-from fricjam.records import read_packing
+from fricjam.records import differences, read_packing
 
 METADATA = {"wall_time_s", "threads"}
-
-
-def differences(a, b) -> list[str]:
-    """Variables and attributes (but wall time and thread count) in which two packings differ."""
-    out = [v for v in a.variables if v not in b.variables or not np.array_equal(a[v].values, b[v].values)]
-    return out + [f"@{k}" for k in set(a.attrs) | set(b.attrs)
-                  if k not in METADATA and str(a.attrs.get(k)) != str(b.attrs.get(k))]
 
 
 def main():
@@ -49,7 +40,7 @@ def main():
                 runs[t]["process_s"].append(time.perf_counter() - w)
                 runs[t]["wall_time_s"].append(float(read_packing(files[t]).attrs["wall_time_s"]))
             ref = read_packing(files[a.threads[0]])
-            diffs += [(t, differences(ref, read_packing(files[t]))) for t in a.threads[1:]]
+            diffs += [(t, differences(ref, read_packing(files[t]), METADATA)) for t in a.threads[1:]]
     t1 = a.threads[0]
     med = {t: {k: statistics.median(v) for k, v in d.items()} for t, d in runs.items()}
     for t in a.threads:

@@ -54,10 +54,10 @@ def scan_table(ds):
 def force_table(pattern):
     ratios, per = [], []
     for path in sorted(glob.glob(pattern)):
-        ds = read_packing(path)
-        if not int(ds.attrs.get("converged", 0)):
+        pk = read_packing(path)
+        if not int(pk.attrs.get("converged", 0)):
             continue
-        fn = ds["f_n"].values
+        fn = pk.f_n
         r = fn / fn.mean()
         ratios.append(r)
         per.append([(r < e).sum() for e in (1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2)])

@@ -100,12 +100,10 @@ def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps
                       k_n=k_n, k_t=kappa * k_n, mobilization=m, mobilized=m >= 1.0 - eps_m)
 
 
-def from_packing(ds, eps_m: float = 1e-6) -> ContactSet:
-    """The ContactSet of a packing file read by :func:`fricjam.records.read_packing` (geometry
-    recomputed from the stored positions, the stored f_n and f_t)."""
-    a = ds.attrs
-    return build_contact_set(ds["x"].values, ds["y"].values, ds["radius"].values,
-                             float(ds["box_length"]), ds["contact_i"].values,
-                             ds["contact_j"].values, ds["f_t"].values, float(a["mu"]),
-                             kn0=float(a.get("kn0", 1.0)), kappa=float(a.get("kappa", 2 / 3)),
-                             eps_m=eps_m, f_n=ds["f_n"].values)
+def from_packing(pk, eps_m: float = 1e-6) -> ContactSet:
+    """The ContactSet of a :class:`fricjam.records.Packing` (geometry recomputed from the
+    stored positions, the stored f_n and f_t)."""
+    a = pk.attrs
+    return build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
+                             pk.f_t, float(a["mu"]), kn0=float(a.get("kn0", 1.0)),
+                             kappa=float(a.get("kappa", 2 / 3)), eps_m=eps_m, f_n=pk.f_n)

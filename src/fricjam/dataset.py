@@ -107,17 +107,17 @@ def read_classes(paths, grid: Grid) -> dict:
         per[k] = np.full(grid.shape + (len(RATTLER_RULES), len(EPS_F_LIST)), np.nan)
     settings = set()
     for path in paths:
-        ds = read_classes_file(path, SCAN)
-        a = ds.attrs
+        cl = read_classes_file(path, scan=True)
+        a = cl.attrs
         k = grid.index(a, path)
         for name in PER_PACKING:
             per[name][k] = a[name]
         per["converged"][k] = a["packing_converged"]
         per["n_m_eps"][k] = [a[f"n_m_eps_{eps_label(e)}"] for e in EPS_M_LIST]
-        if not np.allclose(ds["eps_f"].values, EPS_F_LIST, rtol=1e-12, atol=0):
+        if not np.allclose(cl.eps_f_scan, EPS_F_LIST, rtol=1e-12, atol=0):
             raise ValueError(f"{path}: its eps_f scan is not fricjam.classify.EPS_F_LIST; rerun classify")
         for name in SCAN:
-            per[name][k] = ds[name].values
+            per[name][k] = cl.scan[name.removesuffix("_eps_f")]
         settings.add((float(a["eps_f"]), str(a["rattler_rule"])))
     if len(settings) > 1:
         raise ValueError(f"classes files with different contact rules (eps_f, rattler_rule): {sorted(settings)}")
@@ -132,9 +132,9 @@ def read_modes(paths, grid: Grid, w_grid, bandwidth: float) -> dict:
     out = dict(n_zero=np.full(tshape, np.nan), n_negative=np.full(tshape, np.nan),
                n_free_rotations=np.full(tshape, np.nan), counts={}, lowest={}, methods=set())
     for path in paths:
-        ds = read_modes_file(path)
-        a = ds.attrs
-        g = ds["w_grid"].values
+        mo = read_modes_file(path)
+        a = mo.attrs
+        g = mo.w_grid
         if g.shape != w_grid.shape or not np.allclose(g, w_grid, rtol=1e-9, atol=1e-12):
             raise ValueError(f"{path}: its w_grid is not the study's (dos bins and bandwidth "
                              f"{bandwidth} of the config); rerun its dos step")
@@ -144,8 +144,8 @@ def read_modes(paths, grid: Grid, w_grid, bandwidth: float) -> dict:
         out["n_free_rotations"][(t,) + k] = a.get("n_free_rotations", np.nan)
         out["methods"].add(str(a.get("method", "dense")))
         if int(a.get("packing_converged", 0)):
-            out["counts"].setdefault((t, k[0], k[1]), {})[k[2]] = ds["count_below"].values
-            out["lowest"][(t,) + k] = lowest_w(ds["lowest_omega2"].values, float(a["p_target"]))
+            out["counts"].setdefault((t, k[0], k[1]), {})[k[2]] = mo.count_below
+            out["lowest"][(t,) + k] = lowest_w(mo.lowest_omega2, float(a["p_target"]))
     return out
 
 

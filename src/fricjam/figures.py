@@ -250,8 +250,8 @@ GAP = 0.15  # the drawn amplitude makes the median break this long [mean diamete
 
 def _mode_displacement(modes, k: int, n: int):
     """Physical displacements (n, 3) = (u_x, u_y, theta) of stored eigenvector k."""
-    vec = modes["vectors"].values[:, k] / np.sqrt(modes["dof_mass"].values)
-    dofp = modes["dof_particle"].values
+    vec = modes.vectors[:, k] / np.sqrt(modes.dof_mass)
+    dofp = modes.dof_particle
     u = np.zeros((n, 3))
     u[dofp[0::3], 0], u[dofp[1::3], 1], u[dofp[2::3], 2] = vec[0::3], vec[1::3], vec[2::3]
     return u
@@ -268,13 +268,13 @@ def choose_mode(packing, classes, modes):
     """Among the stored lowest modes, the one with the largest share of sliding at fully
     mobilized contacts, S = sum_mob delta t^2 / sum_all delta t^2 (backbone contacts).
     Returns (index, S of every mode)."""
-    x, y, R = packing["x"].values, packing["y"].values, packing["radius"].values
-    ci, cj = packing["contact_i"].values, packing["contact_j"].values
-    back = classes["backbone"].values.astype(bool)
-    mob = classes["fully_mobilized"].values.astype(bool)[back]
-    dx, dy, r = separations(x, y, ci[back], cj[back], float(packing["box_length"]))
+    x, y, R = packing.x, packing.y, packing.radius
+    ci, cj = packing.contact_i, packing.contact_j
+    back = classes.backbone
+    mob = classes.fully_mobilized[back]
+    dx, dy, r = separations(x, y, ci[back], cj[back], packing.box_length)
     shares = []
-    for k in range(modes["vectors"].values.shape[1]):
+    for k in range(modes.vectors.shape[1]):
         dt = contact_slip(_mode_displacement(modes, k, x.size), R, ci[back], cj[back], dx / r, dy / r)
         tot = float(np.sum(dt**2))
         shares.append(float(np.sum(dt[mob] ** 2)) / tot if tot > 0 else 0.0)
@@ -304,11 +304,11 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     (:func:`choose_mode`), unless given. Both panels show the same window of WINDOW diameters
     (the one with the most sliding), at an amplitude that makes the median break GAP long;
     the rule, the mode's w and the amplitude are written on the figure."""
-    x, y, R = packing["x"].values, packing["y"].values, packing["radius"].values
-    L = float(packing["box_length"])
-    ci, cj = packing["contact_i"].values, packing["contact_j"].values
-    mob = classes["fully_mobilized"].values.astype(bool)
-    back = classes["backbone"].values.astype(bool)
+    x, y, R = packing.x, packing.y, packing.radius
+    L = packing.box_length
+    ci, cj = packing.contact_i, packing.contact_j
+    mob = classes.fully_mobilized
+    back = classes.backbone
     best, shares = choose_mode(packing, classes, modes)
     mode = best if mode is None else mode
     u = _mode_displacement(modes, mode, x.size)
@@ -356,7 +356,7 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
         ax.set_yticks([])
     a = packing.attrs
     n_b, n_bm = int(broken.sum()), int((broken & mob).sum())
-    w = np.sqrt(max(float(modes["vector_omega2"].values[mode]), 0)) / a["p_target"] ** (1 / 6)
+    w = np.sqrt(max(float(modes.vector_omega2[mode]), 0)) / a["p_target"] ** (1 / 6)
     fig.suptitle(f"{_choice(a['mu'], choice)}, $p={a['p_target']:.3g}$, N = {x.size}: "
                  f"a {side:g} x {side:g} window of the {L:.1f} x {L:.1f} box", fontsize=8)
     axes[0].set_title("(a) contacts; fully mobilized in red", fontsize=8)

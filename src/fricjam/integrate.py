@@ -157,11 +157,16 @@ def _kick_drift_threaded(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref_x, 
 def _closing_kick(P, gamma, dt):
     """Step 4 (semi-implicit drag) for every particle in one pass."""
     h = 0.5 * dt
-    c = 1.0 / (1.0 + h * gamma)
-    for k in range(P.vx.shape[0]):
-        P.vx[k] = _close(P.vx[k], P.fx[k], P.inv_m[k], h, c)
-        P.vy[k] = _close(P.vy[k], P.fy[k], P.inv_m[k], h, c)
-        P.w[k] = _close(P.w[k], P.tau[k], P.inv_I[k], h, c)
+    _close_all(P.vx, P.vy, P.w, P.fx, P.fy, P.tau, P.inv_m, P.inv_I, h, 1.0 / (1.0 + h * gamma))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _close_all(vx, vy, w, fx, fy, tau, inv_m, inv_I, h, c):
+    """The loop of :func:`_closing_kick` (arrays as arguments, as in :func:`_kick_drift`)."""
+    for k in range(vx.shape[0]):
+        vx[k] = _close(vx[k], fx[k], inv_m[k], h, c)
+        vy[k] = _close(vy[k], fy[k], inv_m[k], h, c)
+        w[k] = _close(w[k], tau[k], inv_I[k], h, c)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -338,7 +343,12 @@ def fire_mix(P, m, I, state):
     after FIRE_N_MIN such steps, grow dt (<= dt_max) and shrink alpha; else stop every
     particle, halve dt and reset alpha. state: float64 (4,) = [dt, alpha, n_pos, dt_max].
     """
-    vx, vy, w, fx, fy, tau = P.vx, P.vy, P.w, P.fx, P.fy, P.tau
+    _fire_mix(P.vx, P.vy, P.w, P.fx, P.fy, P.tau, m, I, state)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _fire_mix(vx, vy, w, fx, fy, tau, m, I, state):
+    """The loops of :func:`fire_mix` (arrays as arguments, as in :func:`_kick_drift`)."""
     P = 0.0
     v2 = 0.0
     f2 = 0.0

@@ -14,7 +14,8 @@ Contract
   Every file is tagged with ``fricjam_kind``, ``fricjam_version`` and ``Conventions``.
 * :func:`open_checked` reads a fricjam file fully into an :class:`NcData` and checks its
   ``fricjam_kind`` and required variables; :func:`open_dataset_checked` does the same into an
-  ``xarray.Dataset`` (the study dataset). A missing, truncated, corrupt or foreign file
+  ``xarray.Dataset`` (the study dataset); :func:`read_attrs` reads the global attributes
+  alone. A missing, truncated, corrupt or foreign file
   raises :class:`FileFormatError` naming the file.
 """
 from __future__ import annotations
@@ -181,6 +182,23 @@ def open_checked(path: str, kind: str, required=()) -> NcData:
                               f"(truncated or corrupt?): {exc}") from None
     _check(path, kind, data.attrs.get("fricjam_kind"), data.variables, required)
     return data
+
+
+def read_attrs(path: str, kind: str) -> dict:
+    """The global attributes of a fricjam file of the given kind, without reading its
+    variables, or raise FileFormatError."""
+    import netCDF4
+
+    if not os.path.exists(path):
+        raise FileFormatError(f"{path}: no such file")
+    try:
+        with netCDF4.Dataset(path) as nc:
+            attrs = {a: nc.getncattr(a) for a in nc.ncattrs()}
+    except Exception as exc:
+        raise FileFormatError(f"{path}: not a readable netCDF file "
+                              f"(truncated or corrupt?): {exc}") from None
+    _check(path, kind, attrs.get("fricjam_kind"), (), ())
+    return attrs
 
 
 def open_dataset_checked(path: str, kind: str, required=()):

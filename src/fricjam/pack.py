@@ -3,9 +3,9 @@
 Contract
 --------
 :func:`prepare` takes (N, seed, ContactParams, p, ProtocolParams) and returns a
-:class:`Packing`: positions, radii, box side, every contact with delta > 0 (rattlers
-included) with its elastic f_n and f_t, and the run's diagnostics. :func:`fricjam.records.packing_record` turns it
-into the packing file (netCDF, names fixed by the packer issue).
+:class:`fricjam.records.Packing`: positions, radii, box side, every contact with
+delta > 0 (rattlers included) with its elastic f_n and f_t, and the run's diagnostics;
+:func:`fricjam.records.packing_record` turns it into the packing file.
 
 Protocol (the default is the "faithful" one, model §2, verified in benchmarks/):
 1. radii ~ U[0.4, 0.6] and positions ~ U[0, L)^2 at packing fraction phi_init from
@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import numba
 
@@ -53,6 +53,7 @@ from fricjam.contactset import separations
 from fricjam.integrate import Consts, Particles, run_chunk, run_chunk_fire
 from fricjam.neighbors import build_pairs
 from fricjam.params import R_MAX, R_MIN, ContactParams, ProtocolParams, contact_time, delta_scale
+from fricjam.records import Packing
 
 FIRE_DT_MAX = 0.75  # FIRE's largest adaptive time step [tau_c]
 # Stop as a blow-up when the pressure ever exceeds this multiple of the target: the barostat
@@ -71,22 +72,6 @@ UNSTABLE = ("blow-up", "non-finite force")  # stop reasons that a smaller time s
 Z_MAX = 7
 DASHPOT_LAMBDA_DT = 1.0  # half the explicit limit 2
 PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial, static, no kinetic part)"
-
-
-@dataclass
-class Packing:
-    """A prepared packing and its diagnostics (lengths in mean diameters)."""
-
-    x: np.ndarray
-    y: np.ndarray
-    radius: np.ndarray
-    box_length: float
-    contact_i: np.ndarray
-    contact_j: np.ndarray
-    delta: np.ndarray
-    f_n: np.ndarray
-    f_t: np.ndarray
-    attrs: dict = field(default_factory=dict)
 
 
 OVERLAP_SKIN = 0.3  # Verlet skin of remove_overlaps [mean diameters]
@@ -397,13 +382,3 @@ def validate_request(n: int, seed: int, p: float) -> None:
         raise ValueError(f"parameter 'seed' = {seed!r} must be an integer >= 0")
     if not (math.isfinite(p) and p > 0):
         raise ValueError(f"parameter 'p' = {p!r} must be finite and > 0")
-
-
-def from_dataset(ds) -> Packing:
-    """The Packing of a packing file read by :func:`fricjam.records.read_packing` (the inverse
-    of :func:`fricjam.records.packing_record`)."""
-    return Packing(x=ds["x"].values, y=ds["y"].values, radius=ds["radius"].values,
-                   box_length=float(ds["box_length"]), contact_i=ds["contact_i"].values,
-                   contact_j=ds["contact_j"].values, delta=ds["delta"].values,
-                   f_n=ds["f_n"].values, f_t=ds["f_t"].values, attrs=dict(ds.attrs))
-

@@ -48,15 +48,15 @@ def _key(c) -> str:
     return h.hexdigest()
 
 
-def _spectrum(ds, cs, c, w_grid, zero_tol):
+def _spectrum(pk, cs, c, w_grid, zero_tol):
     from fricjam.dynmat import dynamical_matrix
     from fricjam.eigen import analyse
 
     kept = cs.subset(c["carries_force"])
-    D = dynamical_matrix(kept, ds["radius"].values, c["rattler"], "slip",
-                         float(ds.attrs.get("kappa", 2 / 3)))[0]
-    r = analyse(D, float(ds.attrs["p_target"]), w_grid, "auto", zero_tol)
-    return r["count_below"], lowest_w(r["lowest_omega2"], float(ds.attrs["p_target"])), r["n_zero"]
+    D = dynamical_matrix(kept, pk.radius, c["rattler"], "slip",
+                         float(pk.attrs.get("kappa", 2 / 3)))[0]
+    r = analyse(D, float(pk.attrs["p_target"]), w_grid, "auto", zero_tol)
+    return r["count_below"], lowest_w(r["lowest_omega2"], float(pk.attrs["p_target"])), r["n_zero"]
 
 
 def _measure(counts, low, w_grid, h):
@@ -78,20 +78,20 @@ def packing_rows(paths, edges, h: float, eps_m: float = 1e-6, zero_tol: float = 
     w_grid = count_grid(edges, h)
     rows = []
     for k, path in enumerate(paths):
-        ds = read_packing(path)
-        if not int(ds.attrs.get("converged", 0)):
+        pk = read_packing(path)
+        if not int(pk.attrs.get("converged", 0)):
             continue
-        cs = from_packing(ds, eps_m)
-        n, mu = ds.sizes["particle"], float(ds.attrs["mu"])
+        cs = from_packing(pk, eps_m)
+        n, mu = pk.n, float(pk.attrs["mu"])
         done = {}
         for eps_f, rule in settings:
             c = classify(cs, n, mu, eps_m, eps_f=eps_f, rattler_rule=rule)
             key = _key(c)
             if key not in done:
-                counts, low, n_zero = _spectrum(ds, cs, c, w_grid, zero_tol)
+                counts, low, n_zero = _spectrum(pk, cs, c, w_grid, zero_tol)
                 done[key] = (_measure(counts, low, w_grid, h), n_zero)
             meas, n_zero = done[key]
-            base = dict(path=path, mu=mu, p=float(ds.attrs["p_target"]), seed=int(ds.attrs["seed"]),
+            base = dict(path=path, mu=mu, p=float(pk.attrs["p_target"]), seed=int(pk.attrs["seed"]),
                         N=n, eps_f=eps_f, rattler_rule=rule, dz=c["dz"],
                         dz_error=_dz_error([c["n_m_eps"][e] for e in EPS_M_LIST], c["n_nonrattlers"]),
                         n_zero=int(n_zero), n_dropped=c["n_dropped"], spectra=len(done))
@@ -114,9 +114,9 @@ def rows_from_files(pairs) -> list:
         a = cl.attrs
         if not int(a.get("packing_converged", 0)):
             continue
-        w_grid, counts = mo["w_grid"].values, mo["count_below"].values
+        w_grid, counts = mo.w_grid, mo.count_below
         h = float(mo.attrs["bandwidth"])
-        low = lowest_w(mo["lowest_omega2"].values, float(a["p_target"]))
+        low = lowest_w(mo.lowest_omega2, float(a["p_target"]))
         base = dict(path=cl_path, mu=float(a["mu"]), p=float(a["p_target"]), seed=int(a["seed"]),
                     N=int(a["n_particles"]), eps_f=float(a["eps_f"]), rattler_rule=str(a["rattler_rule"]),
                     dz=float(a["dz"]), dz_error=_dz_error([a[f"n_m_eps_{eps_label(e)}"] for e in EPS_M_LIST],

@@ -32,13 +32,13 @@ def _check_eps(eps, eps_f=0.0, rule="degree"):
 def run_classify(a):
     _check_eps(a.eps_m, a.eps_f, a.rattler_rule)
     check_writable(a.out)
-    ds = read_packing(a.packing, a.allow_unconverged)
-    if ds is None:
+    pk = read_packing(a.packing, a.allow_unconverged)
+    if pk is None:
         return REFUSED
-    cs = from_packing(ds, a.eps_m)
-    n, mu = ds.sizes["particle"], float(ds.attrs["mu"])
+    cs = from_packing(pk, a.eps_m)
+    n, mu = pk.n, float(pk.attrs["mu"])
     c = classify(cs, n, mu, a.eps_m, eps_f=a.eps_f, rattler_rule=a.rattler_rule)
-    out = classes_record(c, scan(cs, n, mu, a.eps_m), ds, a.packing, a.eps_m, a.eps_f, a.rattler_rule)
+    out = classes_record(c, scan(cs, n, mu, a.eps_m), pk, a.packing, a.eps_m, a.eps_f, a.rattler_rule)
     write_atomic(out, a.out, kind="classes")
     print(f"z={c['z']:.4f} n_m={c['n_m']:.4f} dz={c['dz']:.4f} N'={c['n_nonrattlers']} "
           f"dropped={c['n_dropped']} (eps_f={a.eps_f:g}, {a.rattler_rule}) {c['flag']}",
@@ -54,14 +54,14 @@ def run_dynmat(a):
     if not a.soft_scale > 0:
         raise ValueError(f"parameter 'soft_scale' = {a.soft_scale!r} must be > 0")
     check_writable(a.out)
-    ds = read_packing(a.packing, a.allow_unconverged)
-    if ds is None:
+    pk = read_packing(a.packing, a.allow_unconverged)
+    if pk is None:
         return REFUSED
     t0 = time.perf_counter()
-    cs = from_packing(ds, a.eps_m)
-    mu = float(ds.attrs["mu"])
+    cs = from_packing(pk, a.eps_m)
+    mu = float(pk.attrs["mu"])
     if a.classes:
-        cs, c = classes_for_packing(a.classes, a.packing, ds, cs, a.eps_m)
+        cs, c = classes_for_packing(a.classes, a.packing, pk, cs, a.eps_m)
         for k in ("eps_f", "rattler_rule"):
             if getattr(a, k) is not None and getattr(a, k) != c[k]:
                 raise ValueError(f"parameter '{k}' = {getattr(a, k)!r} differs from "
@@ -69,13 +69,13 @@ def run_dynmat(a):
     else:
         eps_f = 0.0 if a.eps_f is None else a.eps_f
         rule = a.rattler_rule or "degree"
-        c = classify(cs, ds.sizes["particle"], mu, a.eps_m, eps_f=eps_f, rattler_rule=rule)
+        c = classify(cs, pk.n, mu, a.eps_m, eps_f=eps_f, rattler_rule=rule)
         cs = cs.subset(c["carries_force"])
         c.update(eps_f=eps_f, rattler_rule=rule)
-    D, mass, dof_particle, n_free = dynamical_matrix(cs, ds["radius"].values, c["rattler"], a.treatment,
-                                             float(ds.attrs.get("kappa", 2 / 3)), a.soft_scale)
+    D, mass, dof_particle, n_free = dynamical_matrix(cs, pk.radius, c["rattler"], a.treatment,
+                                             float(pk.attrs.get("kappa", 2 / 3)), a.soft_scale)
     t_asm = time.perf_counter() - t0
-    out = dynmat_record(D, mass, dof_particle, ds, c, n_free, a.packing, a.treatment, a.soft_scale,
+    out = dynmat_record(D, mass, dof_particle, pk, c, n_free, a.packing, a.treatment, a.soft_scale,
                         a.eps_m, t_asm)
     write_atomic(out, a.out, kind="dynmat")
     return 0
@@ -96,11 +96,12 @@ def run_dos(a):
         raise ValueError(f"parameter 'bandwidth' = {a.bandwidth!r} must be > 0")
     w_grid = count_grid(parse_bins(a.bins), a.bandwidth)
     check_writable(a.out)
-    ds, D = read_dynmat(a.matrix)
+    dm = read_dynmat(a.matrix)
+    D = dm.D
     t0 = time.perf_counter()
-    r = analyse(D, float(ds.attrs["p_target"]), w_grid, a.method, a.zero_tol, a.lowest, a.vectors)
+    r = analyse(D, float(dm.attrs["p_target"]), w_grid, a.method, a.zero_tol, a.lowest, a.vectors)
     t_eig = time.perf_counter() - t0
-    out = modes_record(r, w_grid, ds, a.matrix, a.zero_tol, a.bandwidth, t_eig, a.vectors)
+    out = modes_record(r, w_grid, dm, a.matrix, a.zero_tol, a.bandwidth, t_eig, a.vectors)
     write_atomic(out, a.out, kind="modes")
     print(f"{a.matrix}: {D.shape[0]} dof by {r['method']}, {r['n_zero']} zero, {r['n_negative']} "
           f"negative, {r['n_shifted']} shifted counts, {t_eig:.2f}s", file=sys.stderr)

@@ -44,10 +44,11 @@ def run_spectrum(a):
     from fricjam.speed_error import dump_json, spectrum_measure
 
     check_writable(a.out)
-    ds, D = read_dynmat(a.matrix)
-    r = spectrum_measure(D, float(ds.attrs["p_target"]), a.method, a.setting, parse_bins(a.bins), a.bandwidth)
-    r.update(N=int(ds.attrs["n_particles"]), mu=float(ds.attrs["mu"]), p=float(ds.attrs["p_target"]),
-             seed=int(ds.attrs["seed"]), source=a.matrix)
+    dm = read_dynmat(a.matrix)
+    at = dm.attrs
+    r = spectrum_measure(dm.D, float(at["p_target"]), a.method, a.setting, parse_bins(a.bins), a.bandwidth)
+    r.update(N=int(at["n_particles"]), mu=float(at["mu"]), p=float(at["p_target"]),
+             seed=int(at["seed"]), source=a.matrix)
     dump_json(r, a.out)
     return 0
 
@@ -66,7 +67,7 @@ def run_bootstrap(a):
         m = read_modes(path)
         if int(m.attrs.get("packing_converged", 0)):
             by.setdefault((float(m.attrs["mu"]), float(m.attrs["p_target"])), []).append(
-                (int(m.attrs["seed"]), m["count_below"].values))
+                (int(m.attrs["seed"]), m.count_below))
     counts = {k: np.array([c for _, c in sorted(v, key=lambda t: t[0])]) for k, v in by.items()}
     rows, need = bootstrap_vs_seeds(counts, grid, a.bandwidth)
     check_writable(a.out)
