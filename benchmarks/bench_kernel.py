@@ -60,20 +60,21 @@ def advance_with(mod, st, nsteps):
         return
     if hasattr(mod, "Particles"):
         law = importlib.import_module(mod.__name__.replace(".integrate", ".contacts")).Law
-        K = mod.Consts(law(*st.consts.law), *st.consts[1:])
+        K = mod.Consts(law(*st.setup.consts.law), *st.setup.consts[1:])
         args = (nsteps, mod.Particles(*st.particles()), st.box, (st.pi, st.pj), st.ft, st.ref, K)
-        if st.fire:
+        if st.setup.fire:
             pairs, st.ft, st.ref, _ = mod.run_chunk_fire(*args, st.fire_state, None)
         else:
             pairs, st.ft, st.ref, _ = mod.run_chunk(*args, None)
         st.pi, st.pj = pairs
         return
     fn = mod.run_chunk
-    c, pr = st.contact, st.protocol
+    su = st.setup
+    c, pr = su.contact, su.protocol
     out = fn(nsteps, st.x, st.y, st.th, st.vx, st.vy, st.w, st.fx, st.fy, st.tau, st.R,
              st.inv_m, st.inv_I, st.box, (st.pi, st.pj), st.ft, st.ref, c.kn0, c.kappa, c.mu,
-             st.gamma_n, st.gamma_t, st.gamma_g, st.dt, st.p, pr.barostat_rate / st.tau_c,
-             (2.0 / 3.0) * st.delta_p / (pr.barostat_time * st.tau_c), pr.skin, st.fire_state)
+             su.gamma_n, su.gamma_t, su.gamma_g, su.dt, su.p, pr.barostat_rate / su.tau_c,
+             (2.0 / 3.0) * su.delta_p / (pr.barostat_time * su.tau_c), pr.skin, st.fire_state)
     st.pi, st.pj, st.ft = out[0], out[1], out[2]
     st.ref = (out[3], out[4])
 
@@ -118,13 +119,13 @@ def main():
         e0, e1 = ends["current"], ends[f"baseline {a.baseline}"]
         identical = all(np.array_equal(getattr(e0, v), getattr(e1, v))
                         for v in ("x", "y", "vx", "vy", "w", "fx", "fy", "tau", "ft", "fire_state"))
-    c = st0.contact
+    c = st0.setup.contact
     base = []
     for _ in range(a.repeats):
         t = time.thread_time()
         for _ in range(20):
             pair_forces_numpy(st0.x, st0.y, st0.vx, st0.vy, st0.w, st0.R, st0.L, 0.0, st0.pi,
-                              st0.pj, st0.ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, st0.dt)
+                              st0.pj, st0.ft, c.kn0, c.kappa, c.mu, 0.0, 0.0, st0.setup.dt)
         base.append((time.thread_time() - t) / (20 * a.n) * 1e6)
     med = {k: statistics.median(v) for k, v in per.items()}
     wmed = {k: statistics.median(v) for k, v in wall.items()}

@@ -12,6 +12,7 @@ printed beside the median).
 """
 import argparse
 import copy
+import dataclasses
 import json
 import os
 import statistics
@@ -31,7 +32,7 @@ def run(st0, threads, nsteps):
     use_threads(threads)
     numba.set_num_threads(threads)
     st = copy.deepcopy(st0)
-    st.threads = threads
+    st.setup = dataclasses.replace(st.setup, threads=threads)
     st.advance(2)  # first call of this thread count: the threading layer starts
     t = time.perf_counter()
     st.advance(nsteps)
@@ -50,9 +51,9 @@ def main():
     base.advance(10)
     out = {}
     for n in a.n:
-        k = int(round(np.sqrt(n / base.n)))
+        k = int(round(np.sqrt(n / base.setup.n)))
         st0 = base if k == 1 else tile_preparation(base, k)
-        nsteps = max(100, a.steps * 1000 // st0.n)
+        nsteps = max(100, a.steps * 1000 // st0.setup.n)
         wall = {t: [] for t in a.threads}
         identical = True
         for _ in range(a.repeats):
@@ -64,13 +65,13 @@ def main():
             identical &= all(np.array_equal(getattr(ref, v), getattr(e, v)) for e in ends.values()
                              for v in STATE)
         med = {t: statistics.median(v) for t, v in wall.items()}
-        us = {t: m / (nsteps * st0.n) * 1e6 for t, m in med.items()}
+        us = {t: m / (nsteps * st0.setup.n) * 1e6 for t, m in med.items()}
         t1 = a.threads[0]
-        print(f"N = {st0.n:6d}, {nsteps} steps: " + "; ".join(
+        print(f"N = {st0.setup.n:6d}, {nsteps} steps: " + "; ".join(
             f"T={t} {us[t]:.4f} us/particle-step ({med[t]:.2f} s, min {min(wall[t]):.2f} max "
             f"{max(wall[t]):.2f}; x{med[t1] / med[t]:.2f} vs T={t1})" for t in a.threads)
             + f"; states bit-identical: {identical}")
-        out[str(st0.n)] = dict(steps=nsteps, wall_s=wall, wall_median_s=med,
+        out[str(st0.setup.n)] = dict(steps=nsteps, wall_s=wall, wall_median_s=med,
                                us_per_particle_step_median=us, speedup_vs_first={
                                    t: med[t1] / med[t] for t in a.threads},
                                bit_identical=bool(identical), pairs=int(st0.pi.size))

@@ -25,7 +25,7 @@ import numpy as np
 def check(path: str, hs, edges) -> list[dict]:
     from fricjam import eigen
     from fricjam.records import read_dynmat as load_matrix
-    from fricjam.dos import count_grid, omega_star, omega_star_counts
+    from fricjam.dos import count_grid, omega2_at, omega_star, omega_star_counts, rescaled_frequencies
 
     dm = load_matrix(path)
     D, p = dm.D, float(dm.attrs["p_target"])
@@ -33,11 +33,11 @@ def check(path: str, hs, edges) -> list[dict]:
     s = eigen.spectrum(D)
     t_dense = time.perf_counter() - t0
     lam = s["omega2"]
-    w = np.sqrt(lam[lam > s["tol"]]) / p ** (1 / 6)
+    w = rescaled_frequencies(lam, s["tol"], p)
     rows = []
     for h in hs:
         grid = count_grid(edges, h)
-        sig = (grid * p ** (1 / 6)) ** 2
+        sig = omega2_at(grid, p)
         c_dense = eigen.counts_from_eigenvalues(lam, s["tol"], sig)
         t0 = time.perf_counter()
         c_slice = eigen.slice_counts(D, sig)["count_below"]

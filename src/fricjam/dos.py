@@ -36,9 +36,15 @@ THRESHOLD = 0.2  # the paper's level D_s(w*) / D_s(1) = 0.2
 
 
 def rescaled_frequencies(omega2, tol: float, p: float):
-    """w = sqrt(lambda) / p^(1/6) of the modes with lambda > tol."""
+    """w = sqrt(lambda) / p^(1/6) of the modes with lambda > tol (model §6)."""
     lam = np.asarray(omega2)
     return np.sqrt(lam[lam > tol]) / p ** (1.0 / 6.0)
+
+
+def omega2_at(w, p: float):
+    """lambda = omega^2 = (w p^(1/6))^2 at rescaled frequencies w: the inverse of
+    :func:`rescaled_frequencies`, where counts on a w grid are taken."""
+    return (np.asarray(w, float) * p ** (1.0 / 6.0)) ** 2
 
 
 def smoothed_dos(w, grid, h: float):

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from fricjam.dos import omega2_at
+
 
 def spectrum(D, zero_tol: float = 1e-9) -> dict:
     """All eigenvalues (ascending) of D (sparse or dense) with zero and negative mode counts."""
@@ -221,7 +223,7 @@ def analyse(D, p: float, w_grid, method: str = "auto", zero_tol: float = 1e-9,
     n = D.shape[0]
     if method == "auto":
         method = "slice" if n > AUTO_SLICE_DOF else "dense"
-    sig = (np.asarray(w_grid, float) * p ** (1.0 / 6.0)) ** 2
+    sig = omega2_at(w_grid, p)
     out = dict(method=method)
     if method == "dense":
         s = spectrum(D, zero_tol)

@@ -20,6 +20,7 @@ from matplotlib.patches import Circle, FancyArrowPatch  # noqa: E402
 
 from fricjam.config import nearest_mu  # noqa: E402
 from fricjam.contactset import separations, wrap  # noqa: E402
+from fricjam.dos import rescaled_frequencies  # noqa: E402
 from fricjam.preparation import smallest_n  # noqa: E402
 
 MARKERS = "osD^v<>ph*"
@@ -296,6 +297,66 @@ def _window_centre(x, y, L, weights, side):
     return centre
 
 
+def _fig4_scene(packing, classes, modes, amplitude, mode) -> dict:
+    """What fig4 shows: the mode (chosen by :func:`choose_mode` unless given), its physical
+    displacements u and slip dt per contact, the broken contacts, the window (centre c0,
+    side) with positions X, Y relative to its centre, and the drawn amplitude."""
+    x, y, R = packing.x, packing.y, packing.radius
+    L = packing.box_length
+    ci, cj = packing.contact_i, packing.contact_j
+    best, shares = choose_mode(packing, classes, modes)
+    mode = best if mode is None else mode
+    u = _mode_displacement(modes, mode, x.size)
+    dx, dy, r = separations(x, y, ci, cj, L)
+    nx, ny = dx / r, dy / r
+    dt = contact_slip(u, R, ci, cj, nx, ny)
+    rms = float(np.sqrt(np.mean(np.sum(u[:, :2] ** 2, axis=1))))
+    broken = classes.backbone & (np.abs(dt) > BROKEN * rms)
+    side = min(WINDOW, L)
+    slide = np.bincount(ci[broken], np.abs(dt[broken]), x.size)
+    c0 = _window_centre(x, y, L, slide, side)
+    X, Y = wrap(x - c0[0], L), wrap(y - c0[1], L)  # positions relative to the window centre (minimum image)
+    near = (np.abs(X) < side / 2 + 1) & (np.abs(Y) < side / 2 + 1)
+    show = classes.backbone & near[ci]
+    if amplitude is None:
+        sel = broken & show
+        gap = np.median(np.abs(dt[sel])) if sel.any() else rms
+        amplitude = min(GAP / max(gap, 1e-300), 0.5 / max(np.abs(u[near, :2]).max(), 1e-300))
+    return dict(mode=mode, shares=shares, u=u, dx=dx, dy=dy, nx=nx, ny=ny, broken=broken,
+                side=side, c0=c0, X=X, Y=Y, near=near, show=show, amplitude=amplitude)
+
+
+def _fig4_draw(axes, sc, packing, mob):
+    """Panels (a) and (b) of fig4 from its scene sc (:func:`_fig4_scene`)."""
+    ci, cj, R = packing.contact_i, packing.contact_j, packing.radius
+    X, Y, ua = sc["X"], sc["Y"], sc["u"] * sc["amplitude"]
+    segs_a, col_a, segs_b, col_b = [], [], [], []
+    for k in np.flatnonzero(sc["show"]):
+        i, j = ci[k], cj[k]
+        pi = np.array([X[i], Y[i]])
+        pj = pi + [sc["dx"][k], sc["dy"][k]]
+        pc = pi + R[i] * np.array([sc["nx"][k], sc["ny"][k]])
+        segs_a.append([pi, pj])
+        col_a.append("r" if mob[k] else "k")
+        for a, ca in ((i, pi), (j, pj)):
+            th = ua[a, 2]
+            rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]]) @ (pc - ca)
+            segs_b.append([ca + ua[a, :2], ca + ua[a, :2] + rot])
+            col_b.append("C0" if sc["broken"][k] else "k")
+    axes[0].add_collection(LineCollection(segs_a, colors=col_a, linewidths=1.0))
+    axes[1].add_collection(LineCollection(segs_b, colors=col_b, linewidths=1.0))
+    side = sc["side"]
+    for ax, shift in ((axes[0], np.zeros((X.size, 2))), (axes[1], ua[:, :2])):
+        for k in np.flatnonzero(sc["near"]):
+            ax.add_patch(Circle((X[k] + shift[k, 0], Y[k] + shift[k, 1]), R[k], fill=False,
+                                lw=0.5, color="0.55"))
+        ax.set_xlim(-side / 2, side / 2)
+        ax.set_ylim(-side / 2, side / 2)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+
+
 def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     """(a) contact network, mobilized contacts red; (b) discs displaced along a low mode, lines
     from centres to the former contact points carried along by the rotations; a line broken
@@ -304,60 +365,16 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     (:func:`choose_mode`), unless given. Both panels show the same window of WINDOW diameters
     (the one with the most sliding), at an amplitude that makes the median break GAP long;
     the rule, the mode's w and the amplitude are written on the figure."""
-    x, y, R = packing.x, packing.y, packing.radius
-    L = packing.box_length
-    ci, cj = packing.contact_i, packing.contact_j
-    mob = classes.fully_mobilized
-    back = classes.backbone
-    best, shares = choose_mode(packing, classes, modes)
-    mode = best if mode is None else mode
-    u = _mode_displacement(modes, mode, x.size)
-    dx, dy, r = separations(x, y, ci, cj, L)
-    nx, ny = dx / r, dy / r
-    dt = contact_slip(u, R, ci, cj, nx, ny)
-    rms = float(np.sqrt(np.mean(np.sum(u[:, :2] ** 2, axis=1))))
-    broken = back & (np.abs(dt) > BROKEN * rms)
-    side = min(WINDOW, L)
-    slide = np.bincount(ci[broken], np.abs(dt[broken]), x.size)
-    c0 = _window_centre(x, y, L, slide, side)
-    X, Y = wrap(x - c0[0], L), wrap(y - c0[1], L)  # positions relative to the window centre (minimum image)
-    near = (np.abs(X) < side / 2 + 1) & (np.abs(Y) < side / 2 + 1)
-    show = back & near[ci]
-    if amplitude is None:
-        sel = broken & show
-        gap = np.median(np.abs(dt[sel])) if sel.any() else rms
-        amplitude = min(GAP / max(gap, 1e-300), 0.5 / max(np.abs(u[near, :2]).max(), 1e-300))
-    ua = u * amplitude
+    mob, back = classes.fully_mobilized, classes.backbone
+    sc = _fig4_scene(packing, classes, modes, amplitude, mode)
+    mode, shares, broken, side, amplitude = (sc[k] for k in ("mode", "shares", "broken", "side", "amplitude"))
     fig, axes = plt.subplots(1, 2, figsize=(8, 4.4))
     fig.subplots_adjust(top=0.86, bottom=0.1, wspace=0.06)
-    segs_a, col_a, segs_b, col_b = [], [], [], []
-    for k in np.flatnonzero(show):
-        i, j = ci[k], cj[k]
-        pi = np.array([X[i], Y[i]])
-        pj = pi + [dx[k], dy[k]]
-        pc = pi + R[i] * np.array([nx[k], ny[k]])
-        segs_a.append([pi, pj])
-        col_a.append("r" if mob[k] else "k")
-        for a, ca in ((i, pi), (j, pj)):
-            th = ua[a, 2]
-            rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]]) @ (pc - ca)
-            segs_b.append([ca + ua[a, :2], ca + ua[a, :2] + rot])
-            col_b.append("C0" if broken[k] else "k")
-    axes[0].add_collection(LineCollection(segs_a, colors=col_a, linewidths=1.0))
-    axes[1].add_collection(LineCollection(segs_b, colors=col_b, linewidths=1.0))
-    for ax, shift in ((axes[0], np.zeros((x.size, 2))), (axes[1], ua[:, :2])):
-        for k in np.flatnonzero(near):
-            ax.add_patch(Circle((X[k] + shift[k, 0], Y[k] + shift[k, 1]), R[k], fill=False,
-                                lw=0.5, color="0.55"))
-        ax.set_xlim(-side / 2, side / 2)
-        ax.set_ylim(-side / 2, side / 2)
-        ax.set_aspect("equal")
-        ax.set_xticks([])
-        ax.set_yticks([])
-    a = packing.attrs
+    _fig4_draw(axes, sc, packing, mob)
+    a, L = packing.attrs, packing.box_length
     n_b, n_bm = int(broken.sum()), int((broken & mob).sum())
-    w = np.sqrt(max(float(modes.vector_omega2[mode]), 0)) / a["p_target"] ** (1 / 6)
-    fig.suptitle(f"{_choice(a['mu'], choice)}, $p={a['p_target']:.3g}$, N = {x.size}: "
+    w = float(rescaled_frequencies([max(float(modes.vector_omega2[mode]), 0)], -np.inf, a["p_target"])[0])
+    fig.suptitle(f"{_choice(a['mu'], choice)}, $p={a['p_target']:.3g}$, N = {packing.n}: "
                  f"a {side:g} x {side:g} window of the {L:.1f} x {L:.1f} box", fontsize=8)
     axes[0].set_title("(a) contacts; fully mobilized in red", fontsize=8)
     axes[1].set_title(f"(b) mode {mode + 1} of the {len(shares)} lowest, $\\tilde\\omega={w:.3f}$; "
@@ -370,7 +387,7 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
     _save(fig, outs)
     return dict(n_contacts=int(back.sum()), n_mobilized=int((mob & back).sum()), w=w,
                 amplitude=amplitude, mode=mode, shares=shares, n_broken=n_b,
-                n_broken_mobilized=n_bm, window=(c0, side))
+                n_broken_mobilized=n_bm, window=(sc["c0"], side))
 
 
 def fig5(datasets, outs):

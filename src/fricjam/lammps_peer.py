@@ -135,6 +135,7 @@ def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, 
 def tile_preparation(st, k: int):
     """The state repeated k x k times (a periodic packing of k^2 N discs, velocities zero)."""
     import copy
+    import dataclasses
 
     from fricjam.neighbors import build_pairs
 
@@ -147,9 +148,9 @@ def tile_preparation(st, k: int):
         setattr(s, v, np.tile(getattr(st, v), k * k))
     z = np.zeros(s.x.size)
     s.th, s.vx, s.vy, s.w, s.fx, s.fy, s.tau = (z.copy() for _ in range(7))
-    s.n = s.x.size
+    s.setup = dataclasses.replace(st.setup, n=s.x.size)
     s.box = np.array([k * L, 0.0, k * L])
-    s.pi, s.pj = build_pairs(s.x, s.y, s.R, k * L, st.protocol.skin)
+    s.pi, s.pj = build_pairs(s.x, s.y, s.R, k * L, st.setup.protocol.skin)
     s.ft = np.zeros(s.pi.size)
     s.ref = (s.x.copy(), s.y.copy())
     return s
@@ -196,7 +197,7 @@ def benchmark(n_list=(1000, 4000, 16000), repeats: int = 5, steps: int = 2000, t
         nsteps = max(200, steps * 1000 // st.x.size)
         codes = {"fricjam": None}
         for style, lines in pair_styles(0.3).items():
-            codes[f"LAMMPS {style}"] = _Lammps(st, lines, st.dt, os.path.join(tmp, f"n{st.x.size}.data"))
+            codes[f"LAMMPS {style}"] = _Lammps(st, lines, st.setup.dt, os.path.join(tmp, f"n{st.x.size}.data"))
         times = {c: [] for c in codes}
         s = copy.deepcopy(st)
         s.advance(10)

@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numba
 
@@ -146,13 +146,62 @@ def dashpot_dt(gamma_n: float, gamma_t: float) -> float:
     return DASHPOT_LAMBDA_DT / bound if bound > 0 else math.inf
 
 
+@dataclass(frozen=True)
+class Setup:
+    """What one preparation run holds fixed (model §3): the request (n, seed, contact, p,
+    protocol, threads) and what follows from it once, in simulation units: the contact time
+    tau_c and overlap scale delta_p at p, the time step dt, the drag gamma_g [1/time] (0 under
+    FIRE), the dashpots gamma_n, gamma_t [force / velocity] and the kernel's constants
+    (:class:`fricjam.integrate.Consts`)."""
+
+    n: int
+    seed: int
+    contact: ContactParams
+    p: float
+    protocol: ProtocolParams
+    threads: int
+    tau_c: float
+    delta_p: float
+    dt: float
+    gamma_g: float
+    gamma_n: float
+    gamma_t: float
+    consts: Consts
+
+    @property
+    def fire(self) -> bool:
+        return self.protocol.integrator == "fire"
+
+    @classmethod
+    def of(cls, n: int, seed: int, contact: ContactParams, p: float, protocol: ProtocolParams,
+           threads: int = 1) -> Setup:
+        """The setup of a request: dt = c_dt tau_c, capped by :func:`dashpot_dt` for damped
+        runs with dashpots; dashpots in units of sqrt(m_min k_n(delta_p))."""
+        tau_c, delta_p = contact_time(p, contact.kn0), delta_scale(p, contact.kn0)
+        damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * delta_p))
+        gamma_n, gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
+        fire = protocol.integrator == "fire"
+        dt = protocol.c_dt * tau_c
+        if not fire and (gamma_n > 0 or gamma_t > 0):
+            dt = min(dt, dashpot_dt(gamma_n, gamma_t))
+        gamma_g = 0.0 if fire else protocol.gamma_g / tau_c
+        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, gamma_n, gamma_t)))
+        consts = Consts(law, *map(float, (
+            gamma_g, dt, p, protocol.barostat_rate / tau_c,
+            (2.0 / 3.0) * delta_p / (protocol.barostat_time * tau_c), protocol.skin)))
+        return cls(n, seed, contact, p, protocol, threads, tau_c, delta_p, dt, gamma_g, gamma_n,
+                   gamma_t, consts)
+
+
 class Preparation:
-    """The mutable state of one preparation run (arrays in compiled-code layout)."""
+    """One preparation run: its fixed :class:`Setup` (``setup``) and the state that evolves,
+    in compiled-code layout: the particle arrays (N,), the box [L, edot, L_ref], the Verlet
+    pairs (pi, pj) with their tangential history ft and reference positions ref, FIRE's
+    state, and the counters steps, rebuilds and p_max."""
 
     def __init__(self, n: int, seed: int, contact: ContactParams, p: float,
                  protocol: ProtocolParams, threads: int = 1):
-        self.n, self.seed, self.contact, self.p, self.protocol = n, seed, contact, p, protocol
-        self.threads = threads
+        self.setup = su = Setup.of(n, seed, contact, p, protocol, threads)
         rng = np.random.default_rng(seed)
         self.R = rng.uniform(R_MIN, R_MAX, n)
         L = math.sqrt(np.sum(math.pi * self.R**2) / protocol.phi_init)
@@ -160,15 +209,7 @@ class Preparation:
         m = math.pi * self.R**2
         self.inv_m, self.inv_I = 1.0 / m, 1.0 / (0.5 * m * self.R**2)
         self.m, self.I = m, 0.5 * m * self.R**2
-        self.tau_c = contact_time(p, contact.kn0)
-        self.delta_p = delta_scale(p, contact.kn0)
-        damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * self.delta_p))
-        self.gamma_n, self.gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
-        fire = protocol.integrator == "fire"
-        self.dt = protocol.c_dt * self.tau_c
-        if not fire and (self.gamma_n > 0 or self.gamma_t > 0):
-            self.dt = min(self.dt, dashpot_dt(self.gamma_n, self.gamma_t))
-        sweeps = remove_overlaps(self.x, self.y, self.R, L, 0.1 * self.delta_p, 100000)
+        sweeps = remove_overlaps(self.x, self.y, self.R, L, 0.1 * su.delta_p, 100000)
         if sweeps > 100000:
             raise RuntimeError("initial overlaps could not be removed; lower phi_init")
         z = np.zeros(n)
@@ -178,16 +219,10 @@ class Preparation:
         self.pi, self.pj = build_pairs(self.x, self.y, self.R, L, protocol.skin)
         self.ft = np.zeros(self.pi.shape[0])
         self.ref = (self.x.copy(), self.y.copy())
-        self.gamma_g = 0.0 if fire else protocol.gamma_g / self.tau_c
-        dt_max = FIRE_DT_MAX * self.tau_c  # as when FIRE was measured (3 x dt at c_dt = 0.25)
-        self.fire_state = np.array([self.dt, 0.1, 0.0, max(dt_max, self.dt)]) if fire else np.zeros(0)
+        dt_max = FIRE_DT_MAX * su.tau_c  # as when FIRE was measured (3 x dt at c_dt = 0.25)
+        self.fire_state = np.array([su.dt, 0.1, 0.0, max(dt_max, su.dt)]) if su.fire else np.zeros(0)
         self.steps, self.rebuilds = 0, 0
         self.p_max = 0.0
-        self.fire = fire
-        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, self.gamma_n, self.gamma_t)))
-        self.consts = Consts(law, *map(float, (
-            self.gamma_g, self.dt, p, protocol.barostat_rate / self.tau_c,
-            (2.0 / 3.0) * self.delta_p / (protocol.barostat_time * self.tau_c), protocol.skin)))
 
     @property
     def L(self) -> float:
@@ -200,10 +235,11 @@ class Preparation:
 
     def advance(self, nsteps: int) -> bool:
         """Run nsteps steps; False if a non-finite force appeared."""
+        su = self.setup
         args = (nsteps, self.particles(), self.box, (self.pi, self.pj), self.ft, self.ref,
-                self.consts)
-        threads = None if self.threads == 1 else self.threads  # None: the serial kernel
-        if self.fire:
+                su.consts)
+        threads = None if su.threads == 1 else su.threads  # None: the serial kernel
+        if su.fire:
             pairs, self.ft, self.ref, stats = run_chunk_fire(*args, self.fire_state, threads)
         else:
             pairs, self.ft, self.ref, stats = run_chunk(*args, threads)
@@ -215,11 +251,11 @@ class Preparation:
 
     def static_state(self) -> dict:
         """Contacts and residuals of the stored configuration (zero velocities, no history step)."""
-        z = np.zeros(self.n)
+        z = np.zeros(self.x.shape[0])
         fx, fy, tau = z.copy(), z.copy(), z.copy()
         ft = self.ft.copy()
         fn_pair = np.empty(ft.shape[0])
-        c = self.contact
+        c = self.setup.contact
         static = Law(c.kn0, c.kappa, c.mu, 0.0, 0.0)
         virial, _ = pair_forces((self.x, self.y, z, z, z, self.R), self.L, 0.0, (self.pi, self.pj),
                                 ft, static, 0.0, (fx, fy, tau), fn_pair)
@@ -228,7 +264,7 @@ class Preparation:
         on = fn_pair > 0  # the kernel's own contact test (r^2 < (R_i + R_j)^2)
         ci, cj = self.pi[on], self.pj[on]
         f_n = fn_pair[on]
-        rat = find_rattlers(self.n, ci, cj, c.mu)
+        rat = find_rattlers(self.x.shape[0], ci, cj, c.mu)
         keep = ~rat
         back = ~(rat[ci] | rat[cj])
         mean_fn = float(f_n[back].mean()) if back.any() else 0.0
@@ -245,21 +281,21 @@ class Preparation:
     def trace_row(self, s: dict, scaled: dict, wall: float) -> dict:
         """One diagnostic record of a static_state(): the scaled residuals, the box, and z,
         n_m and the number of contacts at the Coulomb cap among the non-rattlers."""
-        mu = self.contact.mu
+        mu, su = self.setup.contact.mu, self.setup
         back = ~(s["rattler"][s["ci"]] | s["rattler"][s["cj"]])
         at_cap = np.abs(s["f_t"][back]) >= (1.0 - 1e-6) * mu * s["f_n"][back]
         n_keep = max(s["n_keep"], 1)
-        return dict(step=self.steps, wall_s=wall, p_ratio=s["p"] / self.p, f_res=scaled["f"],
-                    t_res=scaled["t"], ke=scaled["k"], edot_tau_c=float(self.box[1]) * self.tau_c,
+        return dict(step=self.steps, wall_s=wall, p_ratio=s["p"] / su.p, f_res=scaled["f"],
+                    t_res=scaled["t"], ke=scaled["k"], edot_tau_c=float(self.box[1]) * su.tau_c,
                     L=self.L, n_nonrattlers=s["n_keep"], n_contacts=int(back.sum()),
                     n_sliding=int(at_cap.sum()), z=2.0 * back.sum() / n_keep,
                     n_m=at_cap.sum() / n_keep)
 
     def converged(self, s: dict) -> tuple[bool, dict]:
         """model §3 convergence test on a static_state(); returns (ok, scaled residuals)."""
-        pr = self.protocol
+        pr, p = self.setup.protocol, self.setup.p
         fn, dl = s["mean_fn"], s["mean_delta"]
-        scaled = dict(dp=abs(s["p"] - self.p) / self.p,
+        scaled = dict(dp=abs(s["p"] - p) / p,
                       f=s["f_res"] / fn if fn > 0 else np.inf,
                       t=s["t_res"] / fn if fn > 0 else np.inf,
                       k=s["ke"] / (fn * dl) if fn > 0 else np.inf)
@@ -303,7 +339,7 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                                 "non-rattler in <f_n><delta>",
                  neighbor_rebuilds=st.rebuilds,
                  p_max_over_target=st.p_max / p,
-                 dt=st.dt, tau_c=st.tau_c, delta_p=st.delta_p, kn0=contact.kn0,
+                 dt=st.setup.dt, tau_c=st.setup.tau_c, delta_p=st.setup.delta_p, kn0=contact.kn0,
                  poisson=contact.poisson, kappa=contact.kappa,
                  pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs(),
                  c_dt_used=run.c_dt, dt_halvings=len(restarts), steps_discarded=discarded,
@@ -322,7 +358,7 @@ def _relax(st: Preparation, t0: float, progress, progress_seconds: float,
            trace: list | None) -> tuple[str, dict, dict]:
     """Run one preparation to convergence or a stop; returns (stop reason, static state,
     scaled residuals) of its last configuration."""
-    protocol, p = st.protocol, st.p
+    protocol, p = st.setup.protocol, st.setup.p
     reason, last_print = "max_steps", time.perf_counter()
     while st.steps < protocol.max_steps:
         if not st.advance(min(protocol.check_every, protocol.max_steps - st.steps)):

@@ -98,23 +98,22 @@ def spectrum_measure(D, p: float, method: str, setting: float, edges, bandwidth:
     shift-invert (setting K: the K lowest non-trivial modes).
     """
     from fricjam import eigen
-    from fricjam.dos import count_grid, omega_star, omega_star_counts
+    from fricjam.dos import count_grid, omega2_at, omega_star, omega_star_counts, rescaled_frequencies
 
-    sig_edges = (np.asarray(edges, float) * p ** (1 / 6)) ** 2
+    sig_edges = omega2_at(edges, p)
     t0 = time.perf_counter()
     out = dict(kind="spectrum", method=method, setting=float(setting), n_dof=int(D.shape[0]))
     if method == "dense":
         s = eigen.spectrum(D, zero_tol)
         grid = count_grid(edges, bandwidth)
-        c = eigen.counts_from_eigenvalues(s["omega2"], s["tol"], (grid * p ** (1 / 6)) ** 2)
+        c = eigen.counts_from_eigenvalues(s["omega2"], s["tol"], omega2_at(grid, p))
         out["count_edges"] = eigen.counts_from_eigenvalues(s["omega2"], s["tol"], sig_edges)
         out["omega_star"] = omega_star_counts(grid, c, bandwidth)
-        lam = s["omega2"]
-        out["omega_star_exact"] = omega_star(np.sqrt(lam[lam > s["tol"]]) / p ** (1 / 6), bandwidth)
+        out["omega_star_exact"] = omega_star(rescaled_frequencies(s["omega2"], s["tol"], p), bandwidth)
         out["coverage_w"] = float("inf")
     elif method == "slice":
         grid = _fine_grid(edges, bandwidth, setting)
-        c = eigen.slice_counts(D, (grid * p ** (1 / 6)) ** 2, zero_tol)
+        c = eigen.slice_counts(D, omega2_at(grid, p), zero_tol)
         idx = np.searchsorted(grid, np.round(np.asarray(edges, float), 12))
         out["count_edges"] = c["count_below"][idx]
         out["omega_star"] = omega_star_counts(grid, c["count_below"], bandwidth)
@@ -124,7 +123,7 @@ def spectrum_measure(D, p: float, method: str, setting: float, edges, bandwidth:
     elif method == "shift-invert":
         tol = zero_tol * eigen.largest_eigenvalue(D)
         lam, _ = eigen.lowest_modes(D, int(setting), tol)
-        w = np.sqrt(np.maximum(lam, 0)) / p ** (1 / 6)
+        w = rescaled_frequencies(np.maximum(lam, 0), -np.inf, p)
         cov = float(w.max()) if w.size else 0.0
         ce = np.searchsorted(np.sort(w), np.asarray(edges, float)).astype(float)
         ce[np.asarray(edges) >= cov] = np.nan  # C is known only below the K-th mode
