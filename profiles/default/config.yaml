@@ -7,3 +7,7 @@ rerun-triggers: [mtime, params, input, software-env]
 keep-going: true
 printshellcmds: false
 latency-wait: 5
+# The greedy job selector: the default ILP one built and solved a PuLP/CBC problem at every
+# round and took two thirds of the main process's CPU (py-spy; benchmarks/RESULTS.md §20),
+# for a choice that priorities and 2 cores already make.
+scheduler: greedy
