@@ -24,14 +24,13 @@ preparation:
   # by their damping rate, model §3); barostat_time = 100 1.07 M at 3e-7 (35 s). Under two
   # jobs a step costs about twice as much, and a job starts in about 2 s. p = 3e-7 (the
   # approach study's smallest p, where the base protocol's dz is known at these seeds) and the
-  # costliest (protocol, p) are left out so that the study runs in about 1.5 hours here: the
-  # drag is varied at every p (0.03) or at the two high pressures (3), the dashpots and the
-  # compression at the two high pressures (the strong dashpots at the highest only), where
-  # the paper's n_m drops and turns bimodal. The rate cap binds only at high p (at 3e-7 the
-  # run is bit-identical to the base's: the compression there is gain-limited).
+  # costliest (protocol, p) are left out: the drag is varied at every p (the strong drag, the
+  # gentle preparation of the paper's first observation, too: RESULTS §20.4), the dashpots and
+  # the compression at the two high pressures (the strong dashpots at the highest only),
+  # where the paper's n_m drops and turns bimodal; the slow relaxation (barostat_time = 100)
+  # at every p as well. The rate cap binds only at high p (at 3e-7 the run is bit-identical
+  # to the base's: the compression there is gain-limited).
   pressures_of:
-    gamma_g=3: [2.4e-4, 1.0e-3]
     gamma_n+gamma_t=0.05: [2.4e-4, 1.0e-3]
     gamma_n+gamma_t=0.5: [1.0e-3]        # 2.4e-4 too: about 30 s a packing here, 20 more minutes
     barostat_rate=0.0001: [2.4e-4, 1.0e-3]
-    barostat_time=100: [2.4e-4, 1.0e-3]

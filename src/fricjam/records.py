@@ -151,6 +151,11 @@ def _values(ds: NcData, name: str):
     return ds[name].values if name in ds else None
 
 
+def _flags(ds: NcData, name: str):
+    """A flag variable (stored as int8) as booleans, or None when the file has none."""
+    return ds[name].values.astype(bool) if name in ds else None
+
+
 # ------------------------------------------------------------------------------ packing
 def packing_record(pk: Packing) -> NcData:
     """The packing file of a :class:`Packing` (names fixed by the packer issue; CF units and
@@ -196,7 +201,6 @@ def identity(ds) -> dict:
     out = {k: ds.attrs[k] for k in keys if k in ds.attrs}
     out["packing_converged"] = int(ds.attrs.get("converged", 0))
     return out
-
 
 
 # ------------------------------------------------------------------------------ classes
@@ -251,11 +255,10 @@ def classes_record(c: dict, sc: dict, ds: Packing, source: str, eps_m: float, ep
 def read_classes(path: str, scan: bool = False) -> Classes:
     """The :class:`Classes` of a classes file (its scan checked present when scan)."""
     ds = open_checked(path, "classes", CLASSES_VARS + (SCAN_VARS if scan else ()))
-    b = lambda name: None if name not in ds else ds[name].values.astype(bool)  # noqa: E731
     has_scan = all(k in ds for k in SCAN_VARS)
-    return Classes(rattler=b("rattler"), mobilization=ds["mobilization"].values,
-                   fully_mobilized=b("fully_mobilized"), backbone=b("backbone"),
-                   carries_force=b("carries_force"),
+    return Classes(rattler=_flags(ds, "rattler"), mobilization=ds["mobilization"].values,
+                   fully_mobilized=_flags(ds, "fully_mobilized"), backbone=_flags(ds, "backbone"),
+                   carries_force=_flags(ds, "carries_force"),
                    scan={k: ds[f"{k}_eps_f"].values for k in SCAN} if has_scan else None,
                    eps_f_scan=_values(ds, "eps_f") if has_scan else None, attrs=dict(ds.attrs))
 
@@ -369,7 +372,6 @@ def parse_bins(text: str):
     if not (0 <= lo < hi and n >= 1):
         raise ValueError(f"parameter 'bins' = {text!r} needs 0 <= W_MIN < W_MAX and N >= 1")
     return np.linspace(lo, hi, n + 1)
-
 
 
 __all__ = ["PACKING_VARS", "CLASSES_VARS", "SCAN", "SCAN_VARS", "DYNMAT_VARS", "MODES_VARS",
