@@ -27,10 +27,10 @@ preparation:
   # costliest (protocol, p) are left out: the drag is varied at every p (the strong drag, the
   # gentle preparation of the paper's first observation, too: RESULTS §20.4), the dashpots and
   # the compression at the two high pressures (the strong dashpots at the highest only),
-  # where the paper's n_m drops and turns bimodal; the slow relaxation (barostat_time = 100)
-  # at every p as well. The rate cap binds only at high p (at 3e-7 the run is bit-identical
-  # to the base's: the compression there is gain-limited).
+  # where the paper's n_m drops and turns bimodal. The rate cap binds only at high p (at 3e-7
+  # the run is bit-identical to the base's: the compression there is gain-limited).
   pressures_of:
     gamma_n+gamma_t=0.05: [2.4e-4, 1.0e-3]
     gamma_n+gamma_t=0.5: [1.0e-3]        # 2.4e-4 too: about 30 s a packing here, 20 more minutes
     barostat_rate=0.0001: [2.4e-4, 1.0e-3]
+    barostat_time=100: [2.4e-4, 1.0e-3]
