@@ -171,47 +171,48 @@ def _check(path: str, kind: str, found, names, required) -> None:
         raise FileFormatError(f"{path}: missing variables {missing}")
 
 
-def open_checked(path: str, kind: str, required=()) -> NcData:
-    """Read a fricjam file of the given kind fully into memory, or raise FileFormatError."""
+def _readable(path: str, read):
+    """read(path), with a missing, truncated or corrupt file raised as FileFormatError."""
     if not os.path.exists(path):
         raise FileFormatError(f"{path}: no such file")
     try:
-        data = _read_nc4(path)
+        return read(path)
     except Exception as exc:  # netCDF4 raises OSError/RuntimeError for truncated files
         raise FileFormatError(f"{path}: not a readable netCDF file "
                               f"(truncated or corrupt?): {exc}") from None
+
+
+def open_checked(path: str, kind: str, required=()) -> NcData:
+    """Read a fricjam file of the given kind fully into memory, or raise FileFormatError."""
+    data = _readable(path, _read_nc4)
     _check(path, kind, data.attrs.get("fricjam_kind"), data.variables, required)
     return data
+
+
+def _read_attrs(path: str) -> dict:
+    import netCDF4
+
+    with netCDF4.Dataset(path) as nc:
+        return {a: nc.getncattr(a) for a in nc.ncattrs()}
 
 
 def read_attrs(path: str, kind: str) -> dict:
     """The global attributes of a fricjam file of the given kind, without reading its
     variables, or raise FileFormatError."""
-    import netCDF4
-
-    if not os.path.exists(path):
-        raise FileFormatError(f"{path}: no such file")
-    try:
-        with netCDF4.Dataset(path) as nc:
-            attrs = {a: nc.getncattr(a) for a in nc.ncattrs()}
-    except Exception as exc:
-        raise FileFormatError(f"{path}: not a readable netCDF file "
-                              f"(truncated or corrupt?): {exc}") from None
+    attrs = _readable(path, _read_attrs)
     _check(path, kind, attrs.get("fricjam_kind"), (), ())
     return attrs
 
 
-def open_dataset_checked(path: str, kind: str, required=()):
-    """As :func:`open_checked`, into an ``xarray.Dataset`` (loaded into memory)."""
+def _load_dataset(path: str):
     import xarray as xr
 
-    if not os.path.exists(path):
-        raise FileFormatError(f"{path}: no such file")
-    try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            ds = ds.load()
-    except Exception as exc:
-        raise FileFormatError(f"{path}: not a readable netCDF file "
-                              f"(truncated or corrupt?): {exc}") from None
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
+
+
+def open_dataset_checked(path: str, kind: str, required=()):
+    """As :func:`open_checked`, into an ``xarray.Dataset`` (loaded into memory)."""
+    ds = _readable(path, _load_dataset)
     _check(path, kind, ds.attrs.get("fricjam_kind"), ds.variables, required)
     return ds
