@@ -25,6 +25,7 @@ import time
 import numpy as np
 
 from fricjam.contacts import pair_forces_numpy
+from fricjam.integrate import TINY
 from fricjam.pack import jammed_preparation
 from fricjam.params import ProtocolParams
 
@@ -79,6 +80,22 @@ def advance_with(mod, st, nsteps):
     st.ref = (out[3], out[4])
 
 
+def same_trajectory(cur, base):
+    """(True if the two end states are equal to the bit, the number of velocities that are
+    subnormal in base and zero in cur). Positions, angles, forces, torques, history and FIRE
+    state must match exactly; a velocity may differ only where the baseline's is below
+    2^-1022 and the current one is a zero (integrate._flush)."""
+    same = all(np.array_equal(getattr(cur, v), getattr(base, v))
+               for v in ("x", "y", "th", "fx", "fy", "tau", "ft", "fire_state"))
+    flushed = 0
+    for v in ("vx", "vy", "w"):
+        c, b = getattr(cur, v), getattr(base, v)
+        sub = (np.abs(b) < TINY) & (b != 0.0)
+        same &= bool(np.array_equal(c[~sub], b[~sub]) and np.all(c[sub] == 0.0))
+        flushed += int(sub.sum())
+    return same, flushed
+
+
 def timed(fn, st0, steps, n):
     """(thread CPU time, wall time) per particle-step in us, and the final state."""
     st = copy.deepcopy(st0)
@@ -114,11 +131,9 @@ def main():
                 (t, w), ends[k] = timed(fn, st0, a.steps, a.n)
                 per[k].append(t)
                 wall[k].append(w)
-    identical = None
+    identical, flushed = None, None
     if a.baseline:
-        e0, e1 = ends["current"], ends[f"baseline {a.baseline}"]
-        identical = all(np.array_equal(getattr(e0, v), getattr(e1, v))
-                        for v in ("x", "y", "vx", "vy", "w", "fx", "fy", "tau", "ft", "fire_state"))
+        identical, flushed = same_trajectory(ends["current"], ends[f"baseline {a.baseline}"])
     c = st0.setup.contact
     base = []
     for _ in range(a.repeats):
@@ -135,12 +150,14 @@ def main():
               f"CPU (median of {a.repeats}; min {min(v):.4f} max {max(v):.4f}), {wmed[k]:.4f} wall; "
               f"ratio to current {med[k] / med['current']:.3f}")
     print(f"NumPy forces alone {bmed:.3f} us/particle ({bmed / med['current']:.1f}x the current kernel); "
-          f"{st0.pi.size} pairs in list" + ("" if identical is None else f"; trajectories bit-identical: {identical}"))
+          f"{st0.pi.size} pairs in list" + ("" if identical is None else f"; trajectories bit-identical: {identical}"
+                                           f" ({flushed} subnormal velocities of the baseline are 0 here)"))
     res = dict(n=a.n, mu=a.mu, p=a.p, skin=a.skin, integrator=a.integrator, steps=a.steps, repeats=a.repeats,
                us_per_particle_step_median=med, us_per_particle_step_all=per,
                wall_us_per_particle_step_median=wmed, wall_us_per_particle_step_all=wall,
                numpy_forces_only_us_per_particle_median=bmed, pairs_in_list=int(st0.pi.size),
-               bit_identical_to_baseline=identical, cpu=os.cpu_count())
+               bit_identical_to_baseline=identical,
+               baseline_subnormal_velocities_flushed=flushed, cpu=os.cpu_count())
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump(res, f, indent=1)

@@ -82,3 +82,38 @@ def test_drag_dissipates(rng):
     k0 = kin(s["vx"], s["vy"], s["w"])
     out = run(s, mu=0.3, dt=0.05, steps=2000, gamma_g=0.5)
     assert kin(*out[2:5]) < 1e-4 * k0
+
+
+def test_flush_only_touches_subnormals():
+    """_flush maps |v| < 2^-1022 to a zero of v's sign and leaves everything else (NaN too)."""
+    from fricjam.integrate import TINY, _flush
+
+    assert TINY == np.finfo(float).tiny
+    for v in (1.0, -3e-300, TINY, -TINY, 0.0, np.inf):
+        assert _flush(v) == v
+    for v in (5e-324, -5e-324, 0.5 * TINY):
+        out = _flush(v)
+        assert out == 0.0 and np.signbit(out) == np.signbit(v)
+    assert np.isnan(_flush(np.nan))
+
+
+def test_free_disc_decays_to_zero_not_to_a_subnormal():
+    """Two far-apart discs under drag: without the flush a velocity decays to 5e-324 and stays
+    there (each later step pays microcode assists); with it the velocity ends at an exact
+    zero, and the positions are those of the unflushed decay (x + v dt == x for such v)."""
+    x, y = np.array([1.0, 6.0]), np.array([1.0, 6.0])
+    R = np.array([0.5, 0.5])
+    s = dict(x=x, y=y, R=R, L=12.0, m=np.pi * R**2, I=0.5 * np.pi * R**4,
+             vx=np.array([1e-3, -2e-3]), vy=np.array([3e-3, 0.0]), w=np.array([0.1, -0.2]))
+    gamma, dt, steps = 0.5, 0.1, 20000
+    xs, ys, vx, vy, w, _, _ = run(s, mu=0.3, dt=dt, steps=steps, gamma_g=gamma)
+    assert np.all(vx == 0.0) and np.all(vy == 0.0) and np.all(w == 0.0)
+    # the same decay in plain NumPy, without a flush: the kick/drift/close of integrate.py
+    h, c = 0.5 * dt, 1.0 / (1.0 + 0.5 * dt * gamma)
+    px, pvx = s["x"].copy(), s["vx"].copy()
+    for _ in range(steps):
+        pvx = pvx + h * (0.0 - gamma * pvx)
+        px = px + pvx * dt
+        pvx = (pvx + h * 0.0) * c
+    assert np.any((pvx != 0.0) & (np.abs(pvx) < np.finfo(float).tiny))  # stuck subnormal
+    np.testing.assert_array_equal(xs, px)

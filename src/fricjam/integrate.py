@@ -52,6 +52,12 @@ from fricjam.neighbors import (build_pairs, domain_history, domains, transfer_hi
                                verlet_exceeded)
 
 PARTICLE_BLOCK = 1024  # particles per task of the threaded particle pass
+# The smallest normal float64, 2^-1022. A velocity below it in magnitude is set to zero (see
+# :func:`_flush`): a rattler's velocity decays under the drag into the subnormal range and
+# sticks there (5e-324 (1 - h gamma) / (1 + h gamma) rounds back to 5e-324), and every
+# operation on it costs a microcode assist (the step at N = 1000 ran 1.5x slower after
+# 20 000 steps, benchmarks/RESULTS.md §21).
+TINY = 2.2250738585072014e-308
 
 Particles = namedtuple("Particles", "x y th vx vy w fx fy tau R inv_m inv_I")
 Particles.__doc__ = """The particle state, each field (N,) float64: positions, angle, peculiar
@@ -90,6 +96,13 @@ def _close(v, f, inv_m, h, c):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def _flush(v):
+    """v, or a zero of its sign if |v| < TINY (subnormal): the same bits as v in every
+    position, since x + v dt == x for such v and any |x| > 2e-292; NaN is kept."""
+    return np.copysign(0.0, v) if abs(v) < TINY else v
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _kick_drift_one(vx, vy, w, fx, fy, tau, inv_m, inv_I, x, y, th, rx, ry, step, fused):
     """One particle's steps 1-2 on scalars (fused: step 4 of the last step first): the kicks,
     then drift, affine rescaling and wrap. Returns (vx, vy, w, x, y, th, d2), d2 its squared
@@ -105,6 +118,7 @@ def _kick_drift_one(vx, vy, w, fx, fy, tau, inv_m, inv_I, x, y, th, rx, ry, step
         vx = _kick(vx, fx * inv_m, gamma, h)
         vy = _kick(vy, fy * inv_m, gamma, h)
         w = _kick(w, tau * inv_I, gamma, h)
+    vx, vy, w = _flush(vx), _flush(vy), _flush(w)
     x = wrap((x + vx * dt) * s, L)
     y = wrap((y + vy * dt) * s, L)
     th += w * dt
@@ -164,9 +178,9 @@ def _closing_kick(P, gamma, dt):
 def _close_all(vx, vy, w, fx, fy, tau, inv_m, inv_I, h, c):
     """The loop of :func:`_closing_kick` (arrays as arguments, as in :func:`_kick_drift`)."""
     for k in range(vx.shape[0]):
-        vx[k] = _close(vx[k], fx[k], inv_m[k], h, c)
-        vy[k] = _close(vy[k], fy[k], inv_m[k], h, c)
-        w[k] = _close(w[k], tau[k], inv_I[k], h, c)
+        vx[k] = _flush(_close(vx[k], fx[k], inv_m[k], h, c))
+        vy[k] = _flush(_close(vy[k], fy[k], inv_m[k], h, c))
+        w[k] = _flush(_close(w[k], tau[k], inv_I[k], h, c))
 
 
 @numba.njit(cache=True, error_model="numpy")
