@@ -46,55 +46,109 @@ def _append(buf_i, buf_j, n, i, j):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def build_pairs(x, y, R, L, skin):
-    """Pairs (i < j) within R_i + R_j + skin, sorted by (i, j). x, y, R: (N,). Returns (pi, pj)."""
+def _all_pairs(x, y, R, L, skin):
+    """build_pairs by an all-pairs minimum-image search (boxes of fewer than 3 cells a side)."""
     N = x.shape[0]
-    r_max = 2.0 * R.max() + skin
-    nc = int(L / r_max)
     buf_i = np.empty(8 * N + 16, np.int64)
     buf_j = np.empty(8 * N + 16, np.int64)
     n = 0
-    if nc < 3:
-        for i in range(N):
-            for j in range(i + 1, N):
-                dx = minimum_image(x[j] - x[i], L)
-                dy = minimum_image(y[j] - y[i], L)
-                cut = R[i] + R[j] + skin
-                if dx * dx + dy * dy < cut * cut:
-                    buf_i, buf_j, n = _append(buf_i, buf_j, n, i, j)
-        return buf_i[:n].copy(), buf_j[:n].copy()
-    ic = _cell_index(x, y, L, nc)
-    order = np.argsort(ic, kind="mergesort")
-    start = np.full(nc * nc + 1, 0, np.int64)
+    for i in range(N):
+        for j in range(i + 1, N):
+            dx = minimum_image(x[j] - x[i], L)
+            dy = minimum_image(y[j] - y[i], L)
+            cut = R[i] + R[j] + skin
+            if dx * dx + dy * dy < cut * cut:
+                buf_i, buf_j, n = _append(buf_i, buf_j, n, i, j)
+    return buf_i[:n].copy(), buf_j[:n].copy()
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _cells(ic, ncell):
+    """Counting sort of the discs by cell: (start (ncell+1,), order (N,)); within a cell
+    the discs are in ascending label order."""
+    N = ic.shape[0]
+    start = np.zeros(ncell + 1, np.int64)
     for k in range(N):
         start[ic[k] + 1] += 1
-    for c in range(nc * nc):
+    for c in range(ncell):
         start[c + 1] += start[c]
+    order = np.empty(N, np.int64)
+    fill = start[:-1].copy()
+    for k in range(N):
+        order[fill[ic[k]]] = k
+        fill[ic[k]] += 1
+    return start, order
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _sort_short(row, m):
+    """Insertion sort of row[:m] in place (a disc's row holds a few tens of entries)."""
+    for a in range(1, m):
+        v = row[a]
+        b = a - 1
+        while b >= 0 and row[b] > v:
+            row[b + 1] = row[b]
+            b -= 1
+        row[b + 1] = v
+
+
+@numba.njit(cache=True, error_model="numpy")
+def build_pairs(x, y, R, L, skin):
+    """Pairs (i < j) within R_i + R_j + skin, sorted by (i, j). x, y, R: (N,). Returns (pi, pj).
+
+    A periodic cell list (cells of side >= 2 R_max + skin), the candidates' coordinates
+    copied in cell order so that a cell is read contiguously; each disc's row is collected
+    from its 9 cells and sorted in place. The test is the very expression of every earlier
+    version (dx^2 + dy^2 < (R_i + R_j + skin)^2 on the minimum image), so the same pairs.
+    """
+    N = x.shape[0]
+    r_max = 2.0 * R.max() + skin
+    nc = int(L / r_max)
+    if nc < 3:
+        return _all_pairs(x, y, R, L, skin)
+    ic = _cell_index(x, y, L, nc)
+    start, order = _cells(ic, nc * nc)
+    xs, ys, Rs = x[order], y[order], R[order]
+    cap = 8 * N + 16
+    out_i = np.empty(cap, np.int64)
+    out_j = np.empty(cap, np.int64)
+    n = 0
     row = np.empty(64, np.int64)
     for i in range(N):
         cx, cy = ic[i] // nc, ic[i] % nc
+        xi, yi, Ri = x[i], y[i], R[i]
         m = 0
         for ox in range(-1, 2):
             for oy in range(-1, 2):
                 c = ((cx + ox) % nc) * nc + (cy + oy) % nc
                 for s in range(start[c], start[c + 1]):
-                    j = order[s]
-                    if j <= i:
-                        continue
-                    dx = minimum_image(x[j] - x[i], L)
-                    dy = minimum_image(y[j] - y[i], L)
-                    cut = R[i] + R[j] + skin
-                    if dx * dx + dy * dy < cut * cut:
+                    dx = minimum_image(xs[s] - xi, L)
+                    dy = minimum_image(ys[s] - yi, L)
+                    cut = Ri + Rs[s] + skin
+                    if dx * dx + dy * dy < cut * cut and order[s] > i:
                         if m == row.shape[0]:
                             bigger = np.empty(2 * m, np.int64)
                             bigger[:m] = row
                             row = bigger
-                        row[m] = j
+                        row[m] = order[s]
                         m += 1
-        srt = np.sort(row[:m])
+        _sort_short(row, m)
+        if n + m > cap:
+            cap = 2 * (n + m)
+            out_i, out_j = _grown(out_i, n, cap), _grown(out_j, n, cap)
         for k in range(m):
-            buf_i, buf_j, n = _append(buf_i, buf_j, n, i, srt[k])
-    return buf_i[:n].copy(), buf_j[:n].copy()
+            out_i[n] = i
+            out_j[n] = row[k]
+            n += 1
+    return out_i[:n].copy(), out_j[:n].copy()
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _grown(a, n, cap):
+    """A copy of a[:n] in a new array of cap entries."""
+    b = np.empty(cap, a.dtype)
+    b[:n] = a[:n]
+    return b
 
 
 @numba.njit(cache=True, error_model="numpy")
