@@ -165,15 +165,15 @@ def test_tangential_force_never_exceeds_coulomb(rng):
         assert np.any(cs.mobilization[on] > 0.999)  # the cap is actually reached
 
 
-@pytest.mark.parametrize("strips", [1, 2, 3, 5])
-def test_threaded_forces_equal_serial_to_the_bit(rng, strips):
+@pytest.mark.parametrize("strips_n", [1, 2, 3, 5])
+def test_threaded_forces_equal_serial_to_the_bit(rng, strips_n):
     """The threaded pass (one strip of the box per thread, pairs across strips evaluated in
     both) gives the serial pass's forces, torques, history and virial to the last bit, for
     any number of strips (the thread count only sets the strips)."""
     import numba
 
     from fricjam.contacts import pair_forces_threaded, pair_reff
-    from fricjam.neighbors import domain_history, domains
+    from fricjam.neighbors import domain_history, domains, strips
 
     x, y, R, L, pi, pj = random_dense(rng, n=120)
     n = x.size
@@ -186,10 +186,15 @@ def test_threaded_forces_equal_serial_to_the_bit(rng, strips):
     ft_a = ft0.copy()
     vir_a, nc_a = pair_forces(q, L, -1e-4, (pi, pj), ft_a, law, 0.1, a, np.empty(0), reff)
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-    doms = domains(x, L, pi, pj, ft0, reff, strips)
-    assert doms[2][-1] >= pi.size and (strips == 1) == (doms[2][-1] == pi.size)
-    b = tuple(np.full(n, np.nan) for _ in range(3))
-    vir_b, nc_b = pair_forces_threaded(q, L, -1e-4, law, 0.1, b, doms, np.empty(pi.size))
+    lay = strips(x, L, strips_n)
+    own_start, own, slot, _ = lay
+    assert np.array_equal(own[slot], np.arange(n)) and own_start[-1] == n
+    doms = domains(lay, pi, pj, ft0, reff)
+    assert doms[0][-1] >= pi.size and (strips_n == 1) == (doms[0][-1] == pi.size)
+    q_s = tuple(v[own] for v in q)  # the kernel's slot-ordered copies
+    b_s = tuple(np.full(n, np.nan) for _ in range(3))
+    vir_b, nc_b = pair_forces_threaded(q_s, L, -1e-4, law, 0.1, b_s, own_start, doms)
+    b = tuple(v[slot] for v in b_s)  # back to label order
     ft_b = domain_history(doms, np.full(pi.size, np.nan))
     assert (vir_a, nc_a) == (vir_b, nc_b) and nc_a > n
     for u, v in zip(a, b):

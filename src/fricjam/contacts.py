@@ -192,40 +192,37 @@ def pair_forces(q, L, edot, pairs, ft, law, dt, f, fn_pair, reff=None):
 
 
 @numba.njit(cache=True, error_model="numpy", parallel=True)
-def _domain_pass(q, L, edot, law, dt, f, domains, vr):
-    """The threaded force pass: thread t owns the discs of its strip of the box and walks its
-    own copy of every pair that touches one of them, in pair order
-    (:func:`fricjam.neighbors.domains`), adding the force to the ends it owns. A pair
-    across two strips has a copy in both,
-    evaluated by both threads from the same history with the same operations, so both
-    copies stay equal to the bit; the owner of i writes f_n r into vr[c] (0 if not in
-    contact)."""
+def _domain_pass(q, L, edot, law, dt, f, own_start, domains):
+    """The threaded force pass on slot-ordered arrays (:func:`fricjam.neighbors.strips`):
+    thread t owns the discs of its strip, one contiguous block of slots, and walks its own
+    copy of every pair that touches one of them, in pair order
+    (:func:`fricjam.neighbors.domains`), adding the force to the ends it owns. A pair across
+    two strips has a copy in both, evaluated by both threads from the same history with the
+    same operations, so both copies stay equal to the bit; each entry's f_n r goes to vre[e]
+    (0 if not in contact). No two threads write one cache line but at a block's ends."""
     x, y, vx, vy, w, R = q
     fx, fy, tau = f
-    own_start, own, sub_start, dpi, dpj, down_i, down_j, dreff, dft, dcode = domains
+    sub_start, dsi, dsj, down_i, down_j, dreff, dft, _, _, vre = domains
     for t in numba.prange(own_start.shape[0] - 1):
-        for s in range(own_start[t], own_start[t + 1]):
-            k = own[s]
+        for k in range(own_start[t], own_start[t + 1]):
             fx[k] = 0.0
             fy[k] = 0.0
             tau[k] = 0.0
         for e in range(sub_start[t], sub_start[t + 1]):
-            i = np.uint64(dpi[e])
-            j = np.uint64(dpj[e])
-            own_i = down_i[e]  # this thread owns i
+            i = np.uint64(dsi[e])
+            j = np.uint64(dsj[e])
             dx = minimum_image(x[j] - x[i], L)
             dy = minimum_image(y[j] - y[i], L)
             if not touching(dx, dy, R[i], R[j]):
                 dft[e] = 0.0
-                if own_i:
-                    vr[dcode[e]] = 0.0
+                vre[e] = 0.0
                 continue
             f_n, f_el, ft_tot, gx, gy, vrc = pair_contact(
                 dx, dy, R[i], R[j], vx[j] - vx[i], vy[j] - vy[i], w[i], w[j], dft[e], dreff[e],
                 law, edot, dt)
             dft[e] = f_el
-            if own_i:
-                vr[dcode[e]] = vrc
+            vre[e] = vrc
+            if down_i[e]:  # this thread owns i
                 fx[i] -= gx
                 fy[i] -= gy
                 tau[i] -= R[i] * ft_tot
@@ -236,21 +233,24 @@ def _domain_pass(q, L, edot, law, dt, f, domains, vr):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def pair_forces_threaded(q, L, edot, law, dt, f, domains, vr):
-    """:func:`pair_forces` on numba's threads, to the bit; the history lives in the domains'
-    copies (:func:`fricjam.neighbors.domains`, back to one array with
-    :func:`fricjam.neighbors.domain_history`).
+def pair_forces_threaded(q, L, edot, law, dt, f, own_start, domains):
+    """:func:`pair_forces` on numba's threads, to the bit, on slot-ordered copies of the
+    particle arrays (q, f; :func:`fricjam.neighbors.strips`, own_start its blocks); the
+    history lives in the domains' copies (:func:`fricjam.neighbors.domains`, back to one
+    array with :func:`fricjam.neighbors.domain_history`).
 
-    vr : (P,) scratch. Each disc sums its contacts in pair order from 0, as in the serial
-    pass (no atomic adds); the virial is then summed in pair order on one thread: every
-    result is independent of the number of threads. Returns (virial, contacts).
+    Each disc sums its contacts in pair order from 0, as in the serial pass (no atomic
+    adds); the virial is then summed in pair order on one thread: every result is
+    independent of the number of threads. Returns (virial, contacts).
     """
-    _domain_pass(q, L, edot, law, dt, f, domains, vr)
+    _domain_pass(q, L, edot, law, dt, f, own_start, domains)
+    ecode, vre = domains[8], domains[9]
     virial = 0.0
     n_contacts = 0
-    for c in range(vr.shape[0]):  # no branch: + 0 (a pair not in contact) leaves the sum's bits
-        virial += vr[c]
-        n_contacts += vr[c] != 0.0  # f_n r > 0 for a pair in contact
+    for c in range(ecode.shape[0]):  # + 0 (a pair not in contact) leaves the sum's bits
+        v = vre[ecode[c]]
+        virial += v
+        n_contacts += v != 0.0  # f_n r > 0 for a pair in contact
     return virial, n_contacts
 
 

@@ -48,10 +48,9 @@ import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache fol
 import numpy as np
 
 from fricjam.contacts import minimum_image, pair_forces, pair_forces_threaded, pair_reff
-from fricjam.neighbors import (build_pairs, domain_history, domains, transfer_history,
-                               verlet_exceeded)
+from fricjam.neighbors import (build_pairs, domain_history, domains, strips,
+                               transfer_history, verlet_exceeded)
 
-PARTICLE_BLOCK = 1024  # particles per task of the threaded particle pass
 # The smallest normal float64, 2^-1022. A velocity below it in magnitude is set to zero (see
 # :func:`_flush`): a rattler's velocity decays under the drag into the subnormal range and
 # sticks there (5e-324 (1 - h gamma) / (1 + h gamma) rounds back to 5e-324), and every
@@ -152,14 +151,14 @@ def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref_x, ref_y, st
 
 @numba.njit(cache=True, error_model="numpy", parallel=True)
 def _kick_drift_threaded(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref_x, ref_y, step,
-                         fused):
-    """:func:`_kick_drift` on numba's threads, in fixed blocks (particles are independent;
-    the maximum is exact in any order). (Arrays, not the bundle: numba's parallel loops
-    lose stores made through a tuple field.)"""
-    n = x.shape[0]
+                         fused, blocks):
+    """:func:`_kick_drift` on numba's threads over slot-ordered arrays, block t =
+    blocks[t]:blocks[t+1] the discs of thread t's strip (so a thread updates the discs whose
+    forces it computes; particles are independent, the maximum is exact in any order).
+    (Arrays, not the bundle: numba's parallel loops lose stores made through a tuple field.)"""
     dmax2 = 0.0
-    for b in numba.prange((n + PARTICLE_BLOCK - 1) // PARTICLE_BLOCK):
-        for k in range(b * PARTICLE_BLOCK, min(n, (b + 1) * PARTICLE_BLOCK)):
+    for b in numba.prange(blocks.shape[0] - 1):
+        for k in range(blocks[b], blocks[b + 1]):
             vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
                 vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k],
                 th[k], ref_x[k], ref_y[k], step, fused)
@@ -184,15 +183,16 @@ def _close_all(vx, vy, w, fx, fy, tau, inv_m, inv_I, h, c):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, threads):
-    """Steps 1-2 for every particle (:func:`_kick_drift`), threaded unless threads is None;
-    the reference positions ref = (ref_x, ref_y) rescaled by s_ref = L / L_ref."""
+def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, blocks, threads):
+    """Steps 1-2 for every particle (:func:`_kick_drift`), threaded unless threads is None
+    (blocks: the threads' blocks of slots); the reference positions ref = (ref_x, ref_y)
+    rescaled by s_ref = L / L_ref."""
     x, y, th, vx, vy, w, fx, fy, tau, _, inv_m, inv_I = P
     h = 0.5 * dt
     step = (gamma, h, 1.0 / (1.0 + h * gamma), dt, s, L, s_ref)
     if threads is not None:
         return _kick_drift_threaded(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref[0],
-                                    ref[1], step, fused)
+                                    ref[1], step, fused, blocks)
     return _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref[0], ref[1], step,
                        fused)
 
@@ -200,19 +200,54 @@ def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, threads):
 # ---------------------------------------------------------------------------------------
 # neighbours and forces: the pieces both step functions share
 # ---------------------------------------------------------------------------------------
+# The serial passes work on the Particles bundle P itself. The threaded ones work on S, a
+# copy of its arrays in slot order (:func:`fricjam.neighbors.strips`: each thread's discs in
+# one contiguous block, so the threads share no cache line they write), made at the start of
+# a chunk and at every neighbour rebuild and copied back at a rebuild and at the chunk's end;
+# the arithmetic and the order of every sum are those of the serial passes.
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _list_data(P, L, pairs, ft, threads):
-    """Per-list data of the force pass: (reff (P,), domains, vr (P,) scratch);
-    for threads None only reff, the rest empty. domains: one strip of the box per numba
-    thread with its copies of the pairs and their history (:func:`fricjam.neighbors.domains`)."""
-    reff = pair_reff(P.R, pairs[0], pairs[1])
+def _layout(P, L, ref, threads):
+    """(S, lay, ref_s): for threads None P itself, an empty layout and ref; else the
+    slot-ordered copies of P's arrays and of ref for the strips lay of the positions."""
+    if threads is None:
+        e = np.empty(0, np.int64)
+        return P, (e, e, e, e), ref
+    lay = strips(P.x, L, threads)
+    o = lay[1]
+    S = Particles(P.x[o], P.y[o], P.th[o], P.vx[o], P.vy[o], P.w[o], P.fx[o], P.fy[o], P.tau[o],
+                  P.R[o], P.inv_m[o], P.inv_I[o])
+    return S, lay, (ref[0][o], ref[1][o])
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _restore(S, lay, P, ref_s, threads):
+    """The state of S back into P's arrays (label order); returns ref_s in label order."""
+    if threads is None:
+        return ref_s
+    own = lay[1]
+    rx, ry = np.empty(own.shape[0]), np.empty(own.shape[0])
+    for s in range(own.shape[0]):
+        k = own[s]
+        P.x[k], P.y[k], P.th[k] = S.x[s], S.y[s], S.th[s]
+        P.vx[k], P.vy[k], P.w[k] = S.vx[s], S.vy[s], S.w[s]
+        P.fx[k], P.fy[k], P.tau[k] = S.fx[s], S.fy[s], S.tau[s]
+        rx[k], ry[k] = ref_s[0][s], ref_s[1][s]
+    return rx, ry
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _list_data(S, L, pairs, ft, lay, threads):
+    """Per-list data of the force pass: (reff (P,), domains); for threads None the domains
+    are empty. domains: each thread's copies of the pairs that touch its strip, with their
+    history and the pass's scratch (:func:`fricjam.neighbors.domains`)."""
+    R = S.R if threads is None else S.R[lay[2]]  # R in label order
+    reff = pair_reff(R, pairs[0], pairs[1])
     if threads is not None:
-        doms = domains(P.x, L, pairs[0], pairs[1], ft, reff, threads)
-        return reff, doms, np.empty(ft.shape[0])
+        return reff, domains(lay, pairs[0], pairs[1], ft, reff)
     e, z, o = np.empty(0, np.int64), np.empty(0), np.empty(0, np.bool_)
-    return reff, (e, e, e, e, e, o, o, z, z, e), z
+    return reff, (e, e, e, o, o, z, z, e, e, z)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -224,14 +259,14 @@ def _history(ft, lists, threads):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _forces(P, L, edot, pairs, ft, law, dt, lists, threads):
-    """Forces and torques into P (fx, fy, tau); returns the virial sum_c f_n r. The history
+def _forces(S, L, edot, pairs, ft, law, dt, lists, lay, threads):
+    """Forces and torques into S (fx, fy, tau); returns the virial sum_c f_n r. The history
     advances in ft (serial) or in the domains' copies (threaded; see :func:`_history`)."""
-    reff, doms, vr = lists
-    q = (P.x, P.y, P.vx, P.vy, P.w, P.R)
-    f = (P.fx, P.fy, P.tau)
+    reff, doms = lists
+    q = (S.x, S.y, S.vx, S.vy, S.w, S.R)
+    f = (S.fx, S.fy, S.tau)
     if threads is not None:
-        virial, _ = pair_forces_threaded(q, L, edot, law, dt, f, doms, vr)
+        virial, _ = pair_forces_threaded(q, L, edot, law, dt, f, lay[0], doms)
     else:
         virial, _ = pair_forces(q, L, edot, pairs, ft, law, dt, f, np.empty(0), reff)
     return virial
@@ -247,50 +282,54 @@ def _barostat(p, edot, K):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _neighbours_and_forces(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step,
-                           threads):
-    """Step 3: rebuild the list if the Verlet test asks (history carried over), then the
-    forces; records the step in stats. Returns (pairs, ft, ref, lists, L_ref, virial)."""
-    L, edot, L_ref = box[0], box[1], box[2]
-    if verlet_exceeded(dmax2, L, L_ref, R_max, K.skin):
-        npi, npj = build_pairs(P.x, P.y, P.R, L, K.skin)
-        ft = transfer_history(pairs[0], pairs[1], _history(ft, lists, threads), npi, npj,
-                              P.x.shape[0])
-        pairs = (npi, npj)
-        ref, L_ref = (P.x.copy(), P.y.copy()), L
-        lists = _list_data(P, L, pairs, ft, threads)
+def _rebuild(P, S, lay, box, pairs, ft, ref_s, lists, K, threads):
+    """A neighbour rebuild (history carried over by pair), in label order on P, then the new
+    layout. Returns (S, lay, pairs, ft, ref_s, lists)."""
+    L = box[0]
+    _restore(S, lay, P, ref_s, threads)
+    npi, npj = build_pairs(P.x, P.y, P.R, L, K.skin)
+    ft = transfer_history(pairs[0], pairs[1], _history(ft, lists, threads), npi, npj,
+                          P.x.shape[0])
+    pairs = (npi, npj)
+    box[2] = L
+    S, lay, ref_s = _layout(P, L, (P.x.copy(), P.y.copy()), threads)
+    return S, lay, pairs, ft, ref_s, _list_data(S, L, pairs, ft, lay, threads)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _force_step(P, S, lay, box, pairs, ft, ref_s, lists, K, dt, dmax2, R_max, stats, step,
+                threads):
+    """Steps 3 and 5, shared by both step functions: rebuild the list if the Verlet test
+    asks, the forces, then the barostat; after a non-finite force the closing kick instead,
+    with stats[3] = 1 (the caller stops). Records the step in stats. Returns
+    (S, lay, pairs, ft, ref_s, lists)."""
+    L, edot = box[0], box[1]
+    if verlet_exceeded(dmax2, L, box[2], R_max, K.skin):
+        S, lay, pairs, ft, ref_s, lists = _rebuild(P, S, lay, box, pairs, ft, ref_s, lists, K,
+                                                   threads)
         stats[2] += 1
-    virial = _forces(P, L, edot, pairs, ft, K.law, dt, lists, threads)
+    virial = _forces(S, L, edot, pairs, ft, K.law, dt, lists, lay, threads)
     p = virial / (2.0 * L * L)
     stats[0] = step + 1
     if p > stats[4]:
         stats[4] = p
     stats[1] = p
-    return pairs, ft, ref, lists, L_ref, virial
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _force_step(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step, threads):
-    """Steps 3 and 5, shared by both step functions: neighbours and forces, then the
-    barostat; after a non-finite force the closing kick instead, with stats[3] = 1 (the
-    caller stops). Returns (pairs, ft, ref, lists)."""
-    pairs, ft, ref, lists, box[2], virial = _neighbours_and_forces(
-        P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max, stats, step, threads)
     if not np.isfinite(virial):
-        _closing_kick(P, K.gamma_g, dt)
+        _closing_kick(S, K.gamma_g, dt)
         stats[3] = 1.0
     else:
         box[1] = _barostat(stats[1], box[1], K)
-    return pairs, ft, ref, lists
+    return S, lay, pairs, ft, ref_s, lists
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _drift_step(P, box, K, dt, ref, fused, threads):
+def _drift_step(S, box, K, dt, ref_s, fused, lay, threads):
     """Steps 1-2 with the box: L <- L e^(edot dt), then :func:`kick_drift` in the rescaled
     box; returns the largest squared non-affine displacement since the last build."""
     s = np.exp(box[1] * dt)
     box[0] *= s
-    return kick_drift(P, K.gamma_g, dt, s, box[0], ref, box[0] / box[2], fused, threads)
+    return kick_drift(S, K.gamma_g, dt, s, box[0], ref_s, box[0] / box[2], fused, lay[0],
+                      threads)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -306,21 +345,23 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     largest pressure of any step].
     """
     stats = np.zeros(5)
-    lists = _list_data(P, box[0], pairs, ft, threads)
+    S, lay, ref_s = _layout(P, box[0], ref, threads)
+    lists = _list_data(S, box[0], pairs, ft, lay, threads)
     R_max = P.R.max()
     dt = K.dt
     dmax2 = 0.0
     for step in range(nsteps):
         if step == 0:
-            dmax2 = _drift_step(P, box, K, dt, ref, False, threads)
-        pairs, ft, ref, lists = _force_step(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max,
-                                            stats, step, threads)
+            dmax2 = _drift_step(S, box, K, dt, ref_s, False, lay, threads)
+        S, lay, pairs, ft, ref_s, lists = _force_step(P, S, lay, box, pairs, ft, ref_s, lists,
+                                                      K, dt, dmax2, R_max, stats, step, threads)
         if stats[3]:
             break
         if step == nsteps - 1:
-            _closing_kick(P, K.gamma_g, dt)
+            _closing_kick(S, K.gamma_g, dt)
         else:
-            dmax2 = _drift_step(P, box, K, dt, ref, True, threads)
+            dmax2 = _drift_step(S, box, K, dt, ref_s, True, lay, threads)
+    ref = _restore(S, lay, P, ref_s, threads)
     return pairs, _history(ft, lists, threads), ref, stats
 
 
@@ -330,20 +371,32 @@ def run_chunk_fire(nsteps, P, box, pairs, ft, ref, K, fire_state, threads):
     update of :func:`fire_mix` on the velocities and the adaptive dt, at most dt_max.
     fire_state : float64 (4,) [dt, alpha, n_pos, dt_max], updated."""
     stats = np.zeros(5)
-    lists = _list_data(P, box[0], pairs, ft, threads)
+    S, lay, ref_s = _layout(P, box[0], ref, threads)
+    lists = _list_data(S, box[0], pairs, ft, lay, threads)
     R_max = P.R.max()
     m = 1.0 / P.inv_m
     I = 1.0 / P.inv_I
     for step in range(nsteps):
         dt = fire_state[0]
-        dmax2 = _drift_step(P, box, K, dt, ref, False, threads)
-        pairs, ft, ref, lists = _force_step(P, box, pairs, ft, ref, lists, K, dt, dmax2, R_max,
-                                            stats, step, threads)
+        dmax2 = _drift_step(S, box, K, dt, ref_s, False, lay, threads)
+        S, lay, pairs, ft, ref_s, lists = _force_step(P, S, lay, box, pairs, ft, ref_s, lists,
+                                                      K, dt, dmax2, R_max, stats, step, threads)
         if stats[3]:
             break
-        _closing_kick(P, K.gamma_g, dt)
-        fire_mix(P, m, I, fire_state)
+        _closing_kick(S, K.gamma_g, dt)
+        _fire_step_mix(S, m, I, fire_state, lay, threads)
+    ref = _restore(S, lay, P, ref_s, threads)
     return pairs, _history(ft, lists, threads), ref, stats
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _fire_step_mix(S, m, I, fire_state, lay, threads):
+    """:func:`fire_mix` on S: m, I (N,) in label order, permuted to S's slots when threaded."""
+    if threads is None:
+        _fire_mix(S.vx, S.vy, S.w, S.fx, S.fy, S.tau, m, I, fire_state, None)
+    else:
+        o = lay[1]
+        _fire_mix(S.vx, S.vy, S.w, S.fx, S.fy, S.tau, m[o], I[o], fire_state, lay[2])
 
 
 FIRE_N_MIN, FIRE_F_INC, FIRE_F_DEC, FIRE_ALPHA0, FIRE_F_ALPHA = 5, 1.1, 0.5, 0.1, 0.99
@@ -357,19 +410,35 @@ def fire_mix(P, m, I, state):
     after FIRE_N_MIN such steps, grow dt (<= dt_max) and shrink alpha; else stop every
     particle, halve dt and reset alpha. state: float64 (4,) = [dt, alpha, n_pos, dt_max].
     """
-    _fire_mix(P.vx, P.vy, P.w, P.fx, P.fy, P.tau, m, I, state)
+    _fire_mix(P.vx, P.vy, P.w, P.fx, P.fy, P.tau, m, I, state, None)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _fire_mix(vx, vy, w, fx, fy, tau, m, I, state):
-    """The loops of :func:`fire_mix` (arrays as arguments, as in :func:`_kick_drift`)."""
+def _fire_sums(vx, vy, w, fx, fy, tau, m, I, at):
+    """FIRE's sums (F.v, |v|_M^2, |F|_M^-1^2) in label order: disc k at at[k] (at None: at k),
+    so that they have the same bits whatever the layout."""
     P = 0.0
     v2 = 0.0
     f2 = 0.0
-    for k in range(vx.shape[0]):
-        P += fx[k] * vx[k] + fy[k] * vy[k] + tau[k] * w[k]
-        v2 += m[k] * (vx[k] * vx[k] + vy[k] * vy[k]) + I[k] * w[k] * w[k]
-        f2 += (fx[k] * fx[k] + fy[k] * fy[k]) / m[k] + tau[k] * tau[k] / I[k]
+    if at is None:
+        for k in range(vx.shape[0]):
+            P += fx[k] * vx[k] + fy[k] * vy[k] + tau[k] * w[k]
+            v2 += m[k] * (vx[k] * vx[k] + vy[k] * vy[k]) + I[k] * w[k] * w[k]
+            f2 += (fx[k] * fx[k] + fy[k] * fy[k]) / m[k] + tau[k] * tau[k] / I[k]
+    else:
+        for k in range(vx.shape[0]):
+            s = at[k]
+            P += fx[s] * vx[s] + fy[s] * vy[s] + tau[s] * w[s]
+            v2 += m[s] * (vx[s] * vx[s] + vy[s] * vy[s]) + I[s] * w[s] * w[s]
+            f2 += (fx[s] * fx[s] + fy[s] * fy[s]) / m[s] + tau[s] * tau[s] / I[s]
+    return P, v2, f2
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _fire_mix(vx, vy, w, fx, fy, tau, m, I, state, at):
+    """The loops of :func:`fire_mix` (arrays as arguments, as in :func:`_kick_drift`); the
+    sums by :func:`_fire_sums` (at: the slots of a threaded layout, or None)."""
+    P, v2, f2 = _fire_sums(vx, vy, w, fx, fy, tau, m, I, at)
     if P > 0.0:
         a = state[1]
         c = a * np.sqrt(v2 / f2) if f2 > 0.0 else 0.0
@@ -388,5 +457,3 @@ def _fire_mix(vx, vy, w, fx, fy, tau, m, I, state):
         state[0] = state[0] * FIRE_F_DEC
         state[1] = FIRE_ALPHA0
         state[2] = 0.0
-
-

@@ -186,16 +186,12 @@ def verlet_exceeded(dmax2, L, L0, R_max, skin):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def domains(x, L, pi, pj, ft, reff, T):
-    """One strip of the box per thread for the threaded force pass: (own_start (T+1,), own,
-    sub_start (T+1,), dpi, dpj, down_i, down_j, dreff, dft, dcode).
-
-    Disc k belongs to strip floor(T x_k / L); own[own_start[t]:own_start[t+1]] are the discs
-    of strip t. Entries sub_start[t]:sub_start[t+1] are strip t's copies of the pairs that
-    touch one of its discs, ascending: i, j, whether strip t owns i and j (bool), effective
-    radius, history, and code = c (the pair's index in the list). Any assignment gives the
-    same forces; strips keep the pairs in two copies few.
-    """
+def strips(x, L, T):
+    """The threaded kernel's layout: one strip of the box per thread, disc k in strip
+    floor(T x_k / L). Returns (own_start (T+1,), own (N,), slot (N,), strip (N,)): the discs
+    of strip t are own[own_start[t]:own_start[t+1]] in ascending label order, and disc k
+    is stored at slot[k] (own[slot[k]] == k) in the kernel's slot-ordered copies of the
+    particle arrays, so that each thread's discs lie in one contiguous block."""
     N = x.shape[0]
     strip = np.empty(N, np.int64)
     own_start = np.zeros(T + 1, np.int64)
@@ -205,10 +201,29 @@ def domains(x, L, pi, pj, ft, reff, T):
     for t in range(T):
         own_start[t + 1] += own_start[t]
     own = np.empty(N, np.int64)
+    slot = np.empty(N, np.int64)
     fill = own_start[:-1].copy()
     for k in range(N):
         own[fill[strip[k]]] = k
+        slot[k] = fill[strip[k]]
         fill[strip[k]] += 1
+    return own_start, own, slot, strip
+
+
+@numba.njit(cache=True, error_model="numpy")
+def domains(lay, pi, pj, ft, reff):
+    """Each strip's copies of the pairs for the threaded force pass: (sub_start (T+1,), dsi,
+    dsj, down_i, down_j, dreff, dft, dcode, ecode (P,), vre).
+
+    lay: :func:`strips`. Entries sub_start[t]:sub_start[t+1] are strip t's copies of the
+    pairs that touch one of its discs, in pair order: the slots of i and j, whether strip t
+    owns i and j (bool), effective radius, history, and code = c (the pair's index in the
+    list); ecode[c] is the entry of pair c in the strip that owns i, where the pass writes
+    its f_n r (vre, one per entry, so each thread writes its own block). Any assignment
+    gives the same forces; strips keep the pairs in two copies few.
+    """
+    own_start, slot, strip = lay[0], lay[2], lay[3]
+    T = own_start.shape[0] - 1
     sub_start = np.zeros(T + 1, np.int64)
     for c in range(pi.shape[0]):
         a, b = strip[pi[c]], strip[pj[c]]
@@ -218,9 +233,10 @@ def domains(x, L, pi, pj, ft, reff, T):
     for t in range(T):
         sub_start[t + 1] += sub_start[t]
     m = sub_start[T]
-    dpi, dpj, dcode = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
+    dsi, dsj, dcode = np.empty(m, np.int64), np.empty(m, np.int64), np.empty(m, np.int64)
     down_i, down_j = np.empty(m, np.bool_), np.empty(m, np.bool_)
     dreff, dft = np.empty(m), np.empty(m)
+    ecode = np.empty(pi.shape[0], np.int64)
     fill = sub_start[:-1].copy()
     for c in range(pi.shape[0]):
         i, j = pi[c], pj[c]
@@ -228,18 +244,19 @@ def domains(x, L, pi, pj, ft, reff, T):
         for n_copy in range(1 if a == b else 2):  # a pair inside one strip: one copy
             t = a if n_copy == 0 else b
             e = fill[t]
-            dpi[e], dpj[e], dreff[e], dft[e], dcode[e] = i, j, reff[c], ft[c], c
+            dsi[e], dsj[e], dreff[e], dft[e], dcode[e] = slot[i], slot[j], reff[c], ft[c], c
             down_i[e] = t == a
             down_j[e] = t == b
+            if t == a:
+                ecode[c] = e
             fill[t] += 1
-    return own_start, own, sub_start, dpi, dpj, down_i, down_j, dreff, dft, dcode
+    return sub_start, dsi, dsj, down_i, down_j, dreff, dft, dcode, ecode, np.empty(m)
 
 
 @numba.njit(cache=True, error_model="numpy")
 def domain_history(doms, ft):
     """The history of the domains' pair copies back into ft (P,), from the owner of i."""
-    down_i, dft, dcode = doms[5], doms[8], doms[9]
-    for e in range(dft.shape[0]):
-        if down_i[e]:
-            ft[dcode[e]] = dft[e]
+    dft, ecode = doms[6], doms[8]
+    for c in range(ft.shape[0]):
+        ft[c] = dft[ecode[c]]
     return ft
