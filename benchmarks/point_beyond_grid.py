@@ -70,6 +70,10 @@ def main(argv=None):
           f"packings: dz, w* = {point_text(ds, 0, 0)} (raw estimate {float(ds['omega_star_raw'].values[t, 0, 0]):.4f}, "
           f"resolution {float(ds['omega_star_resolution'].values[t, 0, 0]):.4f})")
     pts = resolved_points(datasets(a.results))
+    if len(pts) < 3:
+        print(f"no study line here: {len(pts)} resolved points in {a.results}/finite_size/N*/dataset.nc "
+              "(run the finite-size study first); the point alone is above")
+        return
     x, y = np.array([q[1] for q in pts]), np.array([q[2] for q in pts])
     r = line_at(x, y, dz, value)
     f = r["fit"]
