@@ -54,8 +54,8 @@ from fricjam.neighbors import (build_pairs, domain_history, domains, strips,
 # The smallest normal float64, 2^-1022. A velocity below it in magnitude is set to zero (see
 # :func:`_flush`): a rattler's velocity decays under the drag into the subnormal range and
 # sticks there (5e-324 (1 - h gamma) / (1 + h gamma) rounds back to 5e-324), and every
-# operation on it costs a microcode assist (the step at N = 1000 ran 1.5x slower after
-# 20 000 steps, benchmarks/RESULTS.md §21).
+# operation on it costs a microcode assist (the step at N = 1000 ran up to 1.7x slower
+# after 20 000 steps, benchmarks/RESULTS.md §21.1).
 TINY = 2.2250738585072014e-308
 
 Particles = namedtuple("Particles", "x y th vx vy w fx fy tau R inv_m inv_I")
@@ -96,8 +96,8 @@ def _close(v, f, inv_m, h, c):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def _flush(v):
-    """v, or a zero of its sign if |v| < TINY (subnormal): the same bits as v in every
-    position, since x + v dt == x for such v and any |x| > 2e-292; NaN is kept."""
+    """v, or a zero of its sign if |v| < TINY (subnormal); NaN is kept. Positions keep their
+    bits: x + v dt == x for such v whenever |x| > 2e-292."""
     return np.copysign(0.0, v) if abs(v) < TINY else v
 
 
