@@ -238,11 +238,11 @@ def _restore(S, lay, P, ref_s, threads):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _list_data(S, L, pairs, ft, lay, threads):
+def _list_data(R, pairs, ft, lay, threads):
     """Per-list data of the force pass: (reff (P,), domains); for threads None the domains
-    are empty. domains: each thread's copies of the pairs that touch its strip, with their
-    history and the pass's scratch (:func:`fricjam.neighbors.domains`)."""
-    R = S.R if threads is None else S.R[lay[2]]  # R in label order
+    are empty. R: the radii in label order. domains: each thread's copies of the pairs that
+    touch its strip, with their history and the pass's scratch
+    (:func:`fricjam.neighbors.domains`)."""
     reff = pair_reff(R, pairs[0], pairs[1])
     if threads is not None:
         return reff, domains(lay, pairs[0], pairs[1], ft, reff)
@@ -293,7 +293,7 @@ def _rebuild(P, S, lay, box, pairs, ft, ref_s, lists, K, threads):
     pairs = (npi, npj)
     box[2] = L
     S, lay, ref_s = _layout(P, L, (P.x.copy(), P.y.copy()), threads)
-    return S, lay, pairs, ft, ref_s, _list_data(S, L, pairs, ft, lay, threads)
+    return S, lay, pairs, ft, ref_s, _list_data(P.R, pairs, ft, lay, threads)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -346,7 +346,7 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     """
     stats = np.zeros(5)
     S, lay, ref_s = _layout(P, box[0], ref, threads)
-    lists = _list_data(S, box[0], pairs, ft, lay, threads)
+    lists = _list_data(P.R, pairs, ft, lay, threads)
     R_max = P.R.max()
     dt = K.dt
     dmax2 = 0.0
@@ -372,7 +372,7 @@ def run_chunk_fire(nsteps, P, box, pairs, ft, ref, K, fire_state, threads):
     fire_state : float64 (4,) [dt, alpha, n_pos, dt_max], updated."""
     stats = np.zeros(5)
     S, lay, ref_s = _layout(P, box[0], ref, threads)
-    lists = _list_data(S, box[0], pairs, ft, lay, threads)
+    lists = _list_data(P.R, pairs, ft, lay, threads)
     R_max = P.R.max()
     m = 1.0 / P.inv_m
     I = 1.0 / P.inv_I
