@@ -222,19 +222,27 @@ def _layout(P, L, ref, threads):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _restore(S, lay, P, ref_s, threads):
-    """The state of S back into P's arrays (label order); returns ref_s in label order."""
+def _restore(S, lay, P, threads):
+    """The state of S back into P's arrays (label order); nothing for threads None."""
     if threads is None:
-        return ref_s
+        return
     own = lay[1]
-    rx, ry = np.empty(own.shape[0]), np.empty(own.shape[0])
     for s in range(own.shape[0]):
         k = own[s]
         P.x[k], P.y[k], P.th[k] = S.x[s], S.y[s], S.th[s]
         P.vx[k], P.vy[k], P.w[k] = S.vx[s], S.vy[s], S.w[s]
         P.fx[k], P.fy[k], P.tau[k] = S.fx[s], S.fy[s], S.tau[s]
-        rx[k], ry[k] = ref_s[0][s], ref_s[1][s]
-    return rx, ry
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _finish(S, lay, P, ref_s, threads):
+    """At a chunk's end: the state back into P; returns the reference positions in label
+    order."""
+    _restore(S, lay, P, threads)
+    if threads is None:
+        return ref_s
+    slot = lay[2]
+    return ref_s[0][slot], ref_s[1][slot]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -286,7 +294,7 @@ def _rebuild(P, S, lay, box, pairs, ft, ref_s, lists, K, threads):
     """A neighbour rebuild (history carried over by pair), in label order on P, then the new
     layout. Returns (S, lay, pairs, ft, ref_s, lists)."""
     L = box[0]
-    _restore(S, lay, P, ref_s, threads)
+    _restore(S, lay, P, threads)
     npi, npj = build_pairs(P.x, P.y, P.R, L, K.skin)
     ft = transfer_history(pairs[0], pairs[1], _history(ft, lists, threads), npi, npj,
                           P.x.shape[0])
@@ -361,7 +369,7 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
             _closing_kick(S, K.gamma_g, dt)
         else:
             dmax2 = _drift_step(S, box, K, dt, ref_s, True, lay, threads)
-    ref = _restore(S, lay, P, ref_s, threads)
+    ref = _finish(S, lay, P, ref_s, threads)
     return pairs, _history(ft, lists, threads), ref, stats
 
 
@@ -385,7 +393,7 @@ def run_chunk_fire(nsteps, P, box, pairs, ft, ref, K, fire_state, threads):
             break
         _closing_kick(S, K.gamma_g, dt)
         _fire_step_mix(S, m, I, fire_state, lay, threads)
-    ref = _restore(S, lay, P, ref_s, threads)
+    ref = _finish(S, lay, P, ref_s, threads)
     return pairs, _history(ft, lists, threads), ref, stats
 
 

@@ -127,9 +127,7 @@ def build_pairs(x, y, R, L, skin):
                     cut = Ri + Rs[s] + skin
                     if dx * dx + dy * dy < cut * cut and order[s] > i:
                         if m == row.shape[0]:
-                            bigger = np.empty(2 * m, np.int64)
-                            bigger[:m] = row
-                            row = bigger
+                            row = _grown(row, m, 2 * m)
                         row[m] = order[s]
                         m += 1
         _sort_short(row, m)
@@ -194,19 +192,11 @@ def strips(x, L, T):
     particle arrays, so that each thread's discs lie in one contiguous block."""
     N = x.shape[0]
     strip = np.empty(N, np.int64)
-    own_start = np.zeros(T + 1, np.int64)
     for k in range(N):
         strip[k] = min(T - 1, int(x[k] / L * T))
-        own_start[strip[k] + 1] += 1
-    for t in range(T):
-        own_start[t + 1] += own_start[t]
-    own = np.empty(N, np.int64)
+    own_start, own = _cells(strip, T)
     slot = np.empty(N, np.int64)
-    fill = own_start[:-1].copy()
-    for k in range(N):
-        own[fill[strip[k]]] = k
-        slot[k] = fill[strip[k]]
-        fill[strip[k]] += 1
+    slot[own] = np.arange(N)
     return own_start, own, slot, strip
 
 
