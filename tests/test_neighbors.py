@@ -1,7 +1,9 @@
 """Neighbour list against brute force; history transfer; the Verlet criterion."""
 import numpy as np
 
-from fricjam.neighbors import build_pairs, transfer_history, verlet_exceeded
+import pytest
+
+from fricjam.neighbors import build_pairs, build_pairs_threaded, transfer_history, verlet_exceeded
 
 
 def brute(x, y, R, L, skin):
@@ -25,6 +27,22 @@ def test_cell_list_equals_brute_force(rng):
         assert set(zip(pi.tolist(), pj.tolist())) == brute(x, y, R, L, 0.3)
         key = pi * n + pj
         assert np.all(np.diff(key) > 0)  # sorted by (i, j), no duplicates
+
+
+@pytest.mark.parametrize("blocks", [1, 2, 3, 7])
+def test_threaded_build_equals_serial(rng, blocks):
+    """build_pairs_threaded gives build_pairs' arrays for any number of blocks: a loose and
+    a dense box, the all-pairs fallback, and a crowded box whose blocks outgrow their
+    regions (more than 8 pairs per disc: the serial pass takes over)."""
+    for n, L, skin in [(500, 30.0, 0.3), (2000, 42.0, 0.3), (20, 4.0, 0.3), (400, 12.0, 1.5)]:
+        x, y = rng.uniform(0, L, (2, n))
+        R = rng.uniform(0.4, 0.6, n)
+        want = build_pairs(x, y, R, L, skin)
+        got = build_pairs_threaded(x, y, R, L, skin, blocks)
+        for a, b in zip(want, got):
+            assert a.dtype == b.dtype
+            np.testing.assert_array_equal(a, b)
+    assert want[0].size > 8 * n  # the last box did outgrow the regions
 
 
 def test_history_transfer_by_pair():

@@ -172,3 +172,19 @@ def test_threads_same_across_a_restart(tmp_path, monkeypatch):
 def test_bad_thread_count_named():
     with pytest.raises(ValueError, match="'threads'"):
         prepare(16, 0, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None, threads=0)
+
+
+def test_overlap_removal_modulo_is_pythons():
+    """remove_overlaps' _mod is Python's v % L to the bit, signed zeros and the values that
+    round onto L included (its fast path only for 0 < v < L)."""
+    import numba
+
+    from fricjam.pack import _mod
+
+    mod = numba.njit(lambda v, L: _mod(v, L))
+    L = 37.25
+    tiny = np.nextafter(0.0, 1.0)
+    for v in [0.0, -0.0, tiny, -tiny, -1e-300, 1e-300, L, -L, np.nextafter(L, 0), 0.5 * L,
+              L + 0.3, 2 * L + 0.1, -0.7, -L - 0.2, -3.1 * L, np.nextafter(-L, 0)]:
+        want, got = v % L, mod(v, L)
+        assert got == want and np.signbit(got) == np.signbit(want), v

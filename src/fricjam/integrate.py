@@ -28,8 +28,9 @@ rate never exceeds ``rate`` and falls to zero at the target, and its gain is sca
 overlap so that one step never strains the box by more than a small fraction of delta_p
 (a gain fixed in strain rate makes the box oscillate every step at low p).
 
-With ``threads`` an integer (None: the serial passes) the particle pass and the pair forces
-run on numba's threads (``numba.set_num_threads``), every reduction in a fixed order (maxima
+With ``threads`` an integer (None: the serial passes) the particle pass, the pair forces
+and most of a neighbour rebuild (the list's rows, the layout's copies, the domains) run on
+numba's threads (``numba.set_num_threads``), every reduction in a fixed order (maxima
 exact, each disc's forces summed in pair order, the virial in pair order on one thread): the
 state after any number of steps is the same to the bit for every number of threads
 (tests/test_pack.py, tests/test_contacts.py).
@@ -48,8 +49,8 @@ import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache fol
 import numpy as np
 
 from fricjam.contacts import minimum_image, pair_forces, pair_forces_threaded, pair_reff
-from fricjam.neighbors import (build_pairs, domain_history, domains, strips,
-                               transfer_history, verlet_exceeded)
+from fricjam.neighbors import (build_pairs, build_pairs_threaded, domain_history, domains,
+                               strips, transfer_history, verlet_exceeded)
 
 # The smallest normal float64, 2^-1022. A velocity below it in magnitude is set to zero (see
 # :func:`_flush`): a rattler's velocity decays under the drag into the subnormal range and
@@ -207,6 +208,15 @@ def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, blocks, threads):
 # the arithmetic and the order of every sum are those of the serial passes.
 
 
+@numba.njit(cache=True, error_model="numpy", parallel=True)
+def _take(a, o):
+    """a[o] on numba's threads (a gather: every entry written once, so the same array)."""
+    b = np.empty(o.shape[0], a.dtype)
+    for s in numba.prange(o.shape[0]):
+        b[s] = a[o[s]]
+    return b
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _layout(P, L, ref, threads):
     """(S, lay, ref_s): for threads None P itself, an empty layout and ref; else the
@@ -216,9 +226,21 @@ def _layout(P, L, ref, threads):
         return P, (e, e, e, e), ref
     lay = strips(P.x, L, threads)
     o = lay[1]
-    S = Particles(P.x[o], P.y[o], P.th[o], P.vx[o], P.vy[o], P.w[o], P.fx[o], P.fy[o], P.tau[o],
-                  P.R[o], P.inv_m[o], P.inv_I[o])
-    return S, lay, (ref[0][o], ref[1][o])
+    S = Particles(_take(P.x, o), _take(P.y, o), _take(P.th, o), _take(P.vx, o), _take(P.vy, o),
+                  _take(P.w, o), _take(P.fx, o), _take(P.fy, o), _take(P.tau, o), _take(P.R, o),
+                  _take(P.inv_m, o), _take(P.inv_I, o))
+    return S, lay, (_take(ref[0], o), _take(ref[1], o))
+
+
+@numba.njit(cache=True, error_model="numpy", parallel=True)
+def _scatter(x, y, th, vx, vy, w, fx, fy, tau, sx, sy, sth, svx, svy, sw, sfx, sfy, stau, own):
+    """The loop of :func:`_restore` on numba's threads (arrays, not the bundles: numba's
+    parallel loops lose stores made through a tuple field)."""
+    for s in numba.prange(own.shape[0]):
+        k = own[s]
+        x[k], y[k], th[k] = sx[s], sy[s], sth[s]
+        vx[k], vy[k], w[k] = svx[s], svy[s], sw[s]
+        fx[k], fy[k], tau[k] = sfx[s], sfy[s], stau[s]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -226,12 +248,8 @@ def _restore(S, lay, P, threads):
     """The state of S back into P's arrays (label order); nothing for threads None."""
     if threads is None:
         return
-    own = lay[1]
-    for s in range(own.shape[0]):
-        k = own[s]
-        P.x[k], P.y[k], P.th[k] = S.x[s], S.y[s], S.th[s]
-        P.vx[k], P.vy[k], P.w[k] = S.vx[s], S.vy[s], S.w[s]
-        P.fx[k], P.fy[k], P.tau[k] = S.fx[s], S.fy[s], S.tau[s]
+    _scatter(P.x, P.y, P.th, P.vx, P.vy, P.w, P.fx, P.fy, P.tau,
+             S.x, S.y, S.th, S.vx, S.vy, S.w, S.fx, S.fy, S.tau, lay[1])
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -295,12 +313,17 @@ def _rebuild(P, S, lay, box, pairs, ft, ref_s, lists, K, threads):
     layout. Returns (S, lay, pairs, ft, ref_s, lists)."""
     L = box[0]
     _restore(S, lay, P, threads)
-    npi, npj = build_pairs(P.x, P.y, P.R, L, K.skin)
+    if threads is None:
+        npi, npj = build_pairs(P.x, P.y, P.R, L, K.skin)
+    else:
+        npi, npj = build_pairs_threaded(P.x, P.y, P.R, L, K.skin, threads)
     ft = transfer_history(pairs[0], pairs[1], _history(ft, lists, threads), npi, npj,
                           P.x.shape[0])
     pairs = (npi, npj)
     box[2] = L
-    S, lay, ref_s = _layout(P, L, (P.x.copy(), P.y.copy()), threads)
+    S, lay, ref_s = _layout(P, L, (P.x, P.y), threads)  # threaded: ref_s are new arrays
+    if threads is None:
+        ref_s = (P.x.copy(), P.y.copy())
     return S, lay, pairs, ft, ref_s, _list_data(P.R, pairs, ft, lay, threads)
 
 

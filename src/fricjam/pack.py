@@ -102,6 +102,15 @@ def _moved(x, y, rx, ry, L):
     return np.sqrt(d2)
 
 
+@numba.njit(cache=True, inline="always")
+def _mod(v, L):
+    """v % L (Python's float modulo) to the bit, without its fmod for 0 < v < L, where
+    v % L == v (a push keeps most discs inside the box: the sweeps ran 20 % faster)."""
+    if v > 0.0 and v < L:
+        return v
+    return v % L
+
+
 @numba.njit(cache=True)
 def remove_overlaps(x, y, R, L, target, max_sweeps):
     """Push overlapping discs apart (Gauss-Seidel projection) until max overlap <= target.
@@ -129,10 +138,10 @@ def remove_overlaps(x, y, R, L, target, max_sweeps):
                 worst = d
             if d > 0:
                 push = 0.5 * 1.05 * d / max(r, 1e-12)
-                x[i] = (x[i] - push * dx) % L
-                y[i] = (y[i] - push * dy) % L
-                x[j] = (x[j] + push * dx) % L
-                y[j] = (y[j] + push * dy) % L
+                x[i] = _mod(x[i] - push * dx, L)
+                y[i] = _mod(y[i] - push * dy, L)
+                x[j] = _mod(x[j] + push * dx, L)
+                y[j] = _mod(y[j] + push * dy, L)
         if worst <= target:
             return sweep
     return max_sweeps + 1
