@@ -204,11 +204,12 @@ def _domain_pass(q, L, edot, law, dt, f, own_start, domains):
     fx, fy, tau = f
     sub_start, dsi, dsj, down_i, down_j, dreff, dft, _, _, vre = domains
     for t in numba.prange(own_start.shape[0] - 1):
-        for k in range(own_start[t], own_start[t + 1]):
+        # unsigned indices: no negative-index fix-up on the accesses (integrate._take)
+        for k in range(np.uint64(own_start[t]), np.uint64(own_start[t + 1])):
             fx[k] = 0.0
             fy[k] = 0.0
             tau[k] = 0.0
-        for e in range(sub_start[t], sub_start[t + 1]):
+        for e in range(np.uint64(sub_start[t]), np.uint64(sub_start[t + 1])):
             i = np.uint64(dsi[e])
             j = np.uint64(dsj[e])
             dx = minimum_image(x[j] - x[i], L)
@@ -248,7 +249,7 @@ def pair_forces_threaded(q, L, edot, law, dt, f, own_start, domains):
     virial = 0.0
     n_contacts = 0
     for c in range(ecode.shape[0]):  # + 0 (a pair not in contact) leaves the sum's bits
-        v = vre[ecode[c]]
+        v = vre[np.uint64(ecode[c])]
         virial += v
         n_contacts += v != 0.0  # f_n r > 0 for a pair in contact
     return virial, n_contacts

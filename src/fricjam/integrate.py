@@ -159,11 +159,10 @@ def _kick_drift_threaded(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref_x, 
     (Arrays, not the bundle: numba's parallel loops lose stores made through a tuple field.)"""
     dmax2 = 0.0
     for b in numba.prange(blocks.shape[0] - 1):
-        for k in range(blocks[b], blocks[b + 1]):
-            vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
-                vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k],
-                th[k], ref_x[k], ref_y[k], step, fused)
-            dmax2 = max(dmax2, d2)
+        s = slice(blocks[b], blocks[b + 1])  # the serial pass on the block's views
+        d2 = _kick_drift(x[s], y[s], th[s], vx[s], vy[s], w[s], fx[s], fy[s], tau[s],
+                         inv_m[s], inv_I[s], ref_x[s], ref_y[s], step, fused)
+        dmax2 = max(dmax2, d2)
     return dmax2
 
 
@@ -210,10 +209,14 @@ def kick_drift(P, gamma, dt, s, L, ref, s_ref, fused, blocks, threads):
 
 @numba.njit(cache=True, error_model="numpy", parallel=True)
 def _take(a, o):
-    """a[o] on numba's threads (a gather: every entry written once, so the same array)."""
+    """a[o] on numba's threads (a gather: every entry written once, so the same array).
+
+    Indices are made unsigned here and in every threaded loop: numba fixes up a negative
+    signed index on each array access, and a loop from a block's start (not from 0) over
+    signed indices ran 3.4x slower than over unsigned ones (benchmarks/RESULTS.md §22)."""
     b = np.empty(o.shape[0], a.dtype)
     for s in numba.prange(o.shape[0]):
-        b[s] = a[o[s]]
+        b[s] = a[np.uint64(o[s])]
     return b
 
 
@@ -237,7 +240,7 @@ def _scatter(x, y, th, vx, vy, w, fx, fy, tau, sx, sy, sth, svx, svy, sw, sfx, s
     """The loop of :func:`_restore` on numba's threads (arrays, not the bundles: numba's
     parallel loops lose stores made through a tuple field)."""
     for s in numba.prange(own.shape[0]):
-        k = own[s]
+        k = np.uint64(own[s])
         x[k], y[k], th[k] = sx[s], sy[s], sth[s]
         vx[k], vy[k], w[k] = svx[s], svy[s], sw[s]
         fx[k], fy[k], tau[k] = sfx[s], sfy[s], stau[s]

@@ -83,7 +83,7 @@ def _touching(x, y, R, L, pi, pj):
     operations) of build_pairs(..., skin=0), so the same pairs in the same order."""
     keep = np.empty(pi.shape[0], np.bool_)
     for c in range(pi.shape[0]):
-        i, j = pi[c], pj[c]
+        i, j = np.uint64(pi[c]), np.uint64(pj[c])
         dx = minimum_image(x[j] - x[i], L)
         dy = minimum_image(y[j] - y[i], L)
         cut = R[i] + R[j] + 0.0
@@ -129,7 +129,7 @@ def remove_overlaps(x, y, R, L, target, max_sweeps):
         pi, pj = _touching(x, y, R, L, vi, vj)
         worst = 0.0
         for c in range(pi.shape[0]):
-            i, j = pi[c], pj[c]
+            i, j = np.uint64(pi[c]), np.uint64(pj[c])  # unsigned: no negative-index fix-up
             dx = minimum_image(x[j] - x[i], L)
             dy = minimum_image(y[j] - y[i], L)
             r = np.sqrt(dx * dx + dy * dy)
