@@ -117,3 +117,68 @@ def test_free_disc_decays_to_zero_not_to_a_subnormal():
         pvx = (pvx + h * 0.0) * c
     assert np.any((pvx != 0.0) & (np.abs(pvx) < np.finfo(float).tiny))  # stuck subnormal
     np.testing.assert_array_equal(xs, px)
+
+
+def _kick_drift_scalar():
+    """The particle pass as one scalar loop per particle (wrap, minimum_image and _flush on
+    each), compiled here: the reference for the vectorized integrate._kick_drift."""
+    import numba
+
+    from fricjam.contacts import minimum_image
+    from fricjam.integrate import _close, _flush, _kick, wrap
+
+    @numba.njit(error_model="numpy")
+    def ref(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, rx, ry, step, fused):
+        gamma, h, c, dt, s, L, s_ref = step
+        dmax2 = 0.0
+        for k in range(x.shape[0]):
+            if fused:
+                a = _kick(_close(vx[k], fx[k], inv_m[k], h, c), fx[k] * inv_m[k], gamma, h)
+                b = _kick(_close(vy[k], fy[k], inv_m[k], h, c), fy[k] * inv_m[k], gamma, h)
+                e = _kick(_close(w[k], tau[k], inv_I[k], h, c), tau[k] * inv_I[k], gamma, h)
+            else:
+                a = _kick(vx[k], fx[k] * inv_m[k], gamma, h)
+                b = _kick(vy[k], fy[k] * inv_m[k], gamma, h)
+                e = _kick(w[k], tau[k] * inv_I[k], gamma, h)
+            vx[k], vy[k], w[k] = _flush(a), _flush(b), _flush(e)
+            x[k] = wrap((x[k] + vx[k] * dt) * s, L)
+            y[k] = wrap((y[k] + vy[k] * dt) * s, L)
+            th[k] += w[k] * dt
+            ddx = minimum_image(x[k] - rx[k] * s_ref, L)
+            ddy = minimum_image(y[k] - ry[k] * s_ref, L)
+            dmax2 = max(dmax2, ddx * ddx + ddy * ddy)
+        return dmax2
+
+    return ref
+
+
+def test_particle_pass_equals_scalar_reference(rng):
+    """integrate._kick_drift (vectorized loops, the rare cases redone after) gives the scalar
+    pass's bits on every array and the same maximum: positions on and beyond the box's edges
+    (-0.0, -1e-17, L, 2.5 L, values that round onto L), subnormal, signed-zero, NaN and
+    infinite velocities, reference positions half a box away, fused or not, box rescaled
+    up, down or not at all."""
+    from fricjam.integrate import _kick_drift
+
+    ref = _kick_drift_scalar()
+    n, L = 2000, 31.7
+    for fused in (True, False):
+        for s in (1.0, 1.0000001, 0.9999999):
+            x, y = rng.uniform(0, L, (2, n))
+            x[:8] = [L - 1e-17, -1e-17, 0.0, -0.0, L, 2.5 * L, -1.5 * L, np.nextafter(L, 0)]
+            y[:4] = [3 * L, -2.5 * L, np.nextafter(L, 0), -5e-324]
+            th, vx, vy, w = rng.normal(size=n), *(1e-3 * rng.normal(size=(3, n)))
+            vx[8:12] = [1e-310, -1e-310, 0.0, -0.0]
+            vy[8], w[9] = np.nan, np.inf
+            fx, fy, tau = 1e-4 * rng.normal(size=(3, n))
+            fx[10] = 1e-320
+            inv_m, inv_I = rng.uniform(1, 3, n), rng.uniform(3, 9, n)
+            rx, ry = (x + 0.05 * rng.normal(size=n)) % L, (y + 0.05 * rng.normal(size=n)) % L
+            rx[12:20] = (x[12:20] + 0.5 * L) % L
+            a = [x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, rx, ry]
+            b = [v.copy() for v in a]
+            step = (0.3, 0.01, 1.0 / (1.0 + 0.01 * 0.3), 0.02, s, L, 1.00001)
+            da, db = ref(*a, step, fused), _kick_drift(*b, step, fused)
+            assert da == db or (np.isnan(da) and np.isnan(db))
+            for u, v in zip(a, b):
+                np.testing.assert_array_equal(u.view(np.int64), v.view(np.int64))

@@ -99,55 +99,83 @@ def _close(v, f, inv_m, h, c):
 def _flush(v):
     """v, or a zero of its sign if |v| < TINY (subnormal); NaN is kept. Positions keep their
     bits: x + v dt == x for such v whenever |x| > 2e-292."""
-    return np.copysign(0.0, v) if abs(v) < TINY else v
+    z = np.copysign(0.0, v)  # both sides first: a select, which LLVM vectorizes
+    return z if abs(v) < TINY else v
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def _kick_drift_one(vx, vy, w, fx, fy, tau, inv_m, inv_I, x, y, th, rx, ry, step, fused):
-    """One particle's steps 1-2 on scalars (fused: step 4 of the last step first): the kicks,
-    then drift, affine rescaling and wrap. Returns (vx, vy, w, x, y, th, d2), d2 its squared
-    non-affine displacement from (rx, ry) rescaled by s_ref. step = (gamma, h = dt/2,
-    c = 1/(1 + h gamma), dt, s, L, s_ref). (Scalars in and out: arrays passed to a helper
-    inside a loop cost numba a reference count per call.)"""
-    gamma, h, c, dt, s, L, s_ref = step
-    if fused:
-        vx = _kick(_close(vx, fx, inv_m, h, c), fx * inv_m, gamma, h)
-        vy = _kick(_close(vy, fy, inv_m, h, c), fy * inv_m, gamma, h)
-        w = _kick(_close(w, tau, inv_I, h, c), tau * inv_I, gamma, h)
-    else:
-        vx = _kick(vx, fx * inv_m, gamma, h)
-        vy = _kick(vy, fy * inv_m, gamma, h)
-        w = _kick(w, tau * inv_I, gamma, h)
-    vx, vy, w = _flush(vx), _flush(vy), _flush(w)
-    x = wrap((x + vx * dt) * s, L)
-    y = wrap((y + vy * dt) * s, L)
-    th += w * dt
-    ddx = minimum_image(x - rx * s_ref, L)
-    ddy = minimum_image(y - ry * s_ref, L)
-    return vx, vy, w, x, y, th, ddx * ddx + ddy * ddy
+def _wrap_once(u, L):
+    """The first stage of :func:`wrap`: u - L if u >= L, u + L if u < 0, else u."""
+    return u - L if u >= L else (u + L if u < 0.0 else u)
 
 
 @numba.njit(cache=True, error_model="numpy")
 def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref_x, ref_y, step, fused):
-    """Steps 1-2 for every particle in one pass (fused: step 4 of the last step first, the
-    same operations in the same order as two passes); returns the largest squared
-    non-affine displacement since the last neighbour build. step: as in
-    :func:`_kick_drift_one`. (Arrays as arguments: unpacked from the Particles bundle in
-    the loop's own function, the pass ran 12 % slower.)"""
-    dmax2 = 0.0
-    if fused:  # two loops, each with a constant `fused`: no branch inside
-        for k in range(x.shape[0]):
-            vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
-                vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k],
-                th[k], ref_x[k], ref_y[k], step, True)
-            dmax2 = max(dmax2, d2)
+    """Steps 1-2 for every particle (fused: step 4 of the last step first): the kicks, then
+    drift, affine rescaling and wrap; returns the largest squared non-affine displacement
+    from (ref_x, ref_y) rescaled by s_ref since the last neighbour build. step = (gamma,
+    h = dt/2, c = 1/(1 + h gamma), dt, s, L, s_ref).
+
+    Each particle gets the operations of one scalar pass (_flush, wrap, minimum_image; the
+    reference in tests/test_integrate.py), in loops LLVM vectorizes: the kicks, then the
+    drift with the common case of wrap and minimum_image only, every particle that needs
+    more (a coordinate still outside [0, L) after one shift, a displacement beyond L/2)
+    flagged and redone exactly afterwards, then the maximum in particle order. The same bits,
+    2.2x faster at N = 1000 (benchmarks/RESULTS.md §22). (Arrays as arguments: unpacked from
+    the Particles bundle in the loop's own function, the pass ran 12 % slower.)"""
+    gamma, h, c, dt, s, L, s_ref = step
+    n = x.shape[0]
+    if fused:  # loops with a constant `fused`: no branch inside
+        for k in range(n):
+            vx[k] = _flush(_kick(_close(vx[k], fx[k], inv_m[k], h, c), fx[k] * inv_m[k], gamma, h))
+            vy[k] = _flush(_kick(_close(vy[k], fy[k], inv_m[k], h, c), fy[k] * inv_m[k], gamma, h))
+        for k in range(n):
+            w[k] = _flush(_kick(_close(w[k], tau[k], inv_I[k], h, c), tau[k] * inv_I[k], gamma, h))
+            th[k] += w[k] * dt
     else:
-        for k in range(x.shape[0]):
-            vx[k], vy[k], w[k], x[k], y[k], th[k], d2 = _kick_drift_one(
-                vx[k], vy[k], w[k], fx[k], fy[k], tau[k], inv_m[k], inv_I[k], x[k], y[k],
-                th[k], ref_x[k], ref_y[k], step, False)
-            dmax2 = max(dmax2, d2)
+        for k in range(n):
+            vx[k] = _flush(_kick(vx[k], fx[k] * inv_m[k], gamma, h))
+            vy[k] = _flush(_kick(vy[k], fy[k] * inv_m[k], gamma, h))
+        for k in range(n):
+            w[k] = _flush(_kick(w[k], tau[k] * inv_I[k], gamma, h))
+            th[k] += w[k] * dt
+    d2 = np.empty(n)
+    redo = np.empty(n, np.uint8)  # bit 1: x, bit 2: y needs the rest of wrap; any: redo d2
+    hl = 0.5 * L
+    flagged = 0
+    for k in range(n):
+        ux = (x[k] + vx[k] * dt) * s
+        uy = (y[k] + vy[k] * dt) * s
+        xk, yk = _wrap_once(ux, L), _wrap_once(uy, L)
+        dx, dy = xk - ref_x[k] * s_ref, yk - ref_y[k] * s_ref
+        bx = ((ux >= L) & (xk >= L)) | ((ux < 0.0) & (xk < 0.0))  # wrap's second stage
+        by = ((uy >= L) & (yk >= L)) | ((uy < 0.0) & (yk < 0.0))
+        far = (dx > hl) | (dx < -hl) | (dy > hl) | (dy < -hl)  # minimum_image's division
+        x[k], y[k] = xk, yk
+        d2[k] = dx * dx + dy * dy
+        redo[k] = np.uint8(bx) | np.uint8(2 * by) | np.uint8(4 * far)
+        flagged += bx | by | far
+    if flagged:
+        _redo(x, y, ref_x, ref_y, L, s_ref, d2, redo)
+    dmax2 = 0.0
+    for k in range(n):
+        dmax2 = max(dmax2, d2[k])
     return dmax2
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _redo(x, y, ref_x, ref_y, L, s_ref, d2, redo):
+    """The flagged particles of :func:`_kick_drift`: wrap's second stage where bit 1 (x) or
+    2 (y) of redo is set, then d2 with minimum_image."""
+    for k in range(x.shape[0]):
+        if redo[k]:
+            if redo[k] & 1:
+                x[k] = x[k] - L * np.floor(x[k] / L)
+            if redo[k] & 2:
+                y[k] = y[k] - L * np.floor(y[k] / L)
+            dx = minimum_image(x[k] - ref_x[k] * s_ref, L)
+            dy = minimum_image(y[k] - ref_y[k] * s_ref, L)
+            d2[k] = dx * dx + dy * dy
 
 
 @numba.njit(cache=True, error_model="numpy", parallel=True)
