@@ -20,11 +20,11 @@ def pack_runtime(wildcards):
 
 
 # Threads of one packing (fricjam pack --threads: the same packing to the bit for any count).
-# benchmarks/bench_threads.py here (2 cores): 2 threads are slower than 1 at N = 1000 (x0.66)
-# and faster from N = 4000 (x1.2-1.3 at 4000-64000). Threads only pay when cores would
-# otherwise idle (one large packing, a cluster node): with more packings than cores, one
-# thread each keeps every core busy at full efficiency, hence the default of 1
-# (--config pack_threads=2 or more for the large ones).
+# benchmarks/bench_threads.py here (2 cores, benchmarks/RESULTS.md §22.5): 2 threads are
+# slower than 1 at N = 1000 (x0.74) and faster from N = 4000 (x1.08, x1.37 at 16000, x1.53 at
+# 64000). Threads only pay when cores would otherwise idle (one large packing, a cluster
+# node): with more packings than cores, one thread each keeps every core busy at full
+# efficiency, hence the default of 1 (--config pack_threads=2 or more for the large ones).
 PACK_THREADS_FROM_N = 4000
 
 
