@@ -121,7 +121,7 @@ def _kick_drift(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, ref_x, ref_y, st
     drift with the common case of wrap and minimum_image only, every particle that needs
     more (a coordinate still outside [0, L) after one shift, a displacement beyond L/2)
     flagged and redone exactly afterwards, then the maximum in particle order. The same bits,
-    2.2x faster at N = 1000 (benchmarks/RESULTS.md §22). (Arrays as arguments: unpacked from
+    2.1x faster at N = 1000 (benchmarks/RESULTS.md §22.2). (Arrays as arguments: unpacked from
     the Particles bundle in the loop's own function, the pass ran 12 % slower.)"""
     gamma, h, c, dt, s, L, s_ref = step
     n = x.shape[0]
@@ -241,7 +241,7 @@ def _take(a, o):
 
     Indices are made unsigned here and in every threaded loop: numba fixes up a negative
     signed index on each array access, and a loop from a block's start (not from 0) over
-    signed indices ran 3.4x slower than over unsigned ones (benchmarks/RESULTS.md §22)."""
+    signed indices ran 3.5x slower than over unsigned ones (benchmarks/RESULTS.md §22.1)."""
     b = np.empty(o.shape[0], a.dtype)
     for s in numba.prange(o.shape[0]):
         b[s] = a[np.uint64(o[s])]

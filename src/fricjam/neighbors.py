@@ -118,7 +118,7 @@ def _row(i, x, y, R, L, skin, nc, ic, start, order, xs, ys, Rs, row):
     for ox in range(-1, 2):
         for oy in range(-1, 2):
             c = np.uint64(((cx + ox) % nc) * nc + (cy + oy) % nc)
-            # unsigned indices: no negative-index fix-up on the accesses (1.3x here)
+            # unsigned indices: no negative-index fix-up on the accesses (1.1x here)
             for s in range(np.uint64(start[c]), np.uint64(start[c + np.uint64(1)])):
                 dx = minimum_image(xs[s] - xi, L)
                 dy = minimum_image(ys[s] - yi, L)
