@@ -3,7 +3,11 @@
 The finite-size study is the full mu x p product at each N (configs/finite_size.yaml). A single
 point beyond it (for example N = 16000, mu = 1000, p = 1.41e-6, the cheapest way to a resolved
 w* at dz < 0.1) is made by asking Snakemake for its files under the same config, so that its
-spectra use the study's bins and the bandwidth of that N:
+spectra use the study's bins and the bandwidth of that N. The points listed under the config's
+finite_size.beyond_grid are part of the study: each gets a one-point dataset
+(results/finite_size/beyond/N{N}/mu{mu}/p{p}/dataset.nc) and a star on fig5, read against the
+band of fig5's censored per-packing fit. This script reads any point against the pooled
+straight line of RESULTS 12.3 instead:
 
     snakemake -j2 --configfile configs/finite_size.yaml --rerun-triggers mtime input -- \\
         results/modes/slip/N16000/mu1000/p1.41e-06/seed{0,1}.nc \\

@@ -1,8 +1,9 @@
 # The finite-size study: does w* converge with N once resolved, and does the w*(dz) line hold
 # near the isostaticity line (dz <= 0.1)? Slip spectra (by slicing above N = 1000) and the
 # classification at N = 256, 1000, 4000, 16000; seeds so that each (mu, p) pools >= 16000
-# discs (63, 16, 4, 2); p = 1.41e-6 up to N = 4000. Writes results/finite_size/ only (per-N
-# datasets and fig5); the per-packing files are shared with the other studies.
+# discs (63, 16, 4, 2); p = 1.41e-6 up to N = 4000, and at N = 16000 for mu = 1000 only (a point
+# beyond the grid, on fig5 beside the fit). Writes results/finite_size/ only (per-N datasets, the
+# point's dataset and fig5); the per-packing files are shared with the other studies.
 #   snakemake -j2 --configfile configs/finite_size.yaml
 study: finite_size
 mu: [0.001, 0.3, 1000]
@@ -12,6 +13,9 @@ finite_size:
   pooled_discs: 16000
   low_pressure: 1.41e-6
   low_pressure_max_n: 4000
+  # N = 16000 only at mu = 1000, the cheapest resolved w* below dz = 0.1 (RESULTS 21.5, 22.6)
+  beyond_grid:
+    - {n_discs: 16000, mu: 1000, p: 1.41e-6}
 dos:
   method: auto
   zero_tol: 1.0e-9

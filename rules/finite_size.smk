@@ -1,6 +1,7 @@
 # The finite-size study (config study: finite_size, configs/finite_size.yaml): per-N datasets
-# of slip spectra and classification in results/finite_size/, and fig5. The packings are the
-# shared per-packing files (their paths carry N), so nothing of the default study is touched.
+# of slip spectra and classification in results/finite_size/, a one-point dataset for each point
+# beyond the grid (finite_size.beyond_grid), and fig5. The packings are the shared per-packing
+# files (their paths carry N), so nothing of the default study is touched.
 rule dataset_at_n:
     input:
         classes=lambda wc: fs_files("classes", int(wc.N)),
@@ -25,9 +26,34 @@ rule dataset_at_n:
         "--settings '{params.settings}' --out {output} 2> {log}"
 
 
+rule dataset_beyond_grid:
+    input:
+        classes=lambda wc: fs_beyond_files("classes", int(wc.N), wc.mu, wc.p),
+        modes=lambda wc: fs_beyond_files("modes", int(wc.N), wc.mu, wc.p, "slip"),
+    output:
+        f"{FS_DIR}/beyond/N{{N}}/mu{{mu}}/p{{p}}/dataset.nc",
+    log:
+        "logs/finite_size/beyond/N{N}/mu{mu}/p{p}/dataset.log",
+    benchmark:
+        "benchmarks/snakemake/finite_size/beyond/N{N}/mu{mu}/p{p}/dataset.tsv"
+    params:
+        settings=lambda wc: fs_beyond_settings(int(wc.N), wc.mu, wc.p),
+        version=STAGES["dataset"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam dataset --classes {input.classes} --modes {input.modes} "
+        "--settings '{params.settings}' --out {output} 2> {log}"
+
+
 rule fig5:
     input:
-        lambda wc: [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]],
+        datasets=lambda wc: [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]],
+        beyond=lambda wc: [fs_beyond_dataset(*k) for k in fs_beyond()],
     output:
         pdf=report(f"{FS_DIR}/figures/fig5.pdf", caption="../report/fig5.rst", category="Finite size"),
         png=f"{FS_DIR}/figures/fig5.png",
@@ -44,4 +70,5 @@ rule fig5:
     conda:
         "../envs/fricjam.yaml"
     shell:
-        "python -m fricjam figure fig5 --datasets {input} --out {output.pdf} {output.png} 2> {log}"
+        "python -m fricjam figure fig5 --datasets {input.datasets} --beyond {input.beyond} "
+        "--out {output.pdf} {output.png} 2> {log}"

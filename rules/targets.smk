@@ -46,9 +46,35 @@ def fs_settings(n):
                            bootstrap=d["bootstrap"], config=config))
 
 
+def fs_beyond():
+    """The points beyond the grid (finite_size.beyond_grid): {(N, mu, p): seeds}, mu and p as
+    in the per-packing paths; seeds default to fs_seeds(N)."""
+    out = {}
+    for b in FS.get("beyond_grid", []):
+        n = int(b["n_discs"])
+        out[(n, fnum(b["mu"]), fnum(b["p"]))] = int(b.get("seeds", fs_seeds(n)))
+    return out
+
+
+def fs_beyond_dataset(n, mu, p):
+    return f"{FS_DIR}/beyond/N{n}/mu{mu}/p{p}/dataset.nc"
+
+
+def fs_beyond_files(stage, n, mu, p, treatment=None):
+    return [point(stage, mu, p, s, treatment, n=n) for s in range(fs_beyond()[(n, mu, p)])]
+
+
+def fs_beyond_settings(n, mu, p):
+    d = config["dos"]
+    return json.dumps(dict(mu=[float(mu)], p=[float(p)], seeds=fs_beyond()[(n, mu, p)], N=n,
+                           dos_bins=d["bins"], omega_star_bandwidth=bandwidth(n),
+                           bootstrap=d["bootstrap"], beyond_grid=True, config=config))
+
+
 def finite_size_targets():
     figs = [f"{FS_DIR}/figures/fig5.{ext}" for ext in ("pdf", "png")]
-    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + figs
+    beyond = [fs_beyond_dataset(*k) for k in fs_beyond()]
+    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs
 
 
 # --- approach (rules/approach.smk) -----

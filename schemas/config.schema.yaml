@@ -71,6 +71,18 @@ properties:
       pooled_discs: {type: integer, minimum: 8, description: "seeds per N = max(2, ceil(pooled_discs / N))"}
       low_pressure: {type: number, exclusiveMinimum: 0, description: "an extra pressure for the smaller N"}
       low_pressure_max_n: {type: integer, minimum: 8}
+      beyond_grid:
+        type: array
+        description: "single (N, mu, p) points outside the grid: each a one-point dataset, drawn on fig5 beside (not in) the fit"
+        items:
+          type: object
+          additionalProperties: false
+          required: [n_discs, mu, p]
+          properties:
+            n_discs: {type: integer, minimum: 8}
+            mu: {type: number, minimum: 0}
+            p: {type: number, exclusiveMinimum: 0}
+            seeds: {type: integer, minimum: 2, description: "default max(2, ceil(pooled_discs / N)); the bootstrap needs two"}
   n_discs: {type: integer, minimum: 8, description: "discs per packing (below 8 the box is smaller than twice the contact range)"}
   mu:
     type: array

@@ -17,7 +17,8 @@ pytestmark = pytest.mark.workflow
 FINITE = """study: finite_size
 mu: [0.3]
 pressures: [1.0e-3]
-finite_size: {n_discs: [24, 32], pooled_discs: 48, low_pressure: 1.0e-4, low_pressure_max_n: 24}
+finite_size: {n_discs: [24, 32], pooled_discs: 48, low_pressure: 1.0e-4, low_pressure_max_n: 24,
+              beyond_grid: [{n_discs: 32, mu: 0.3, p: 1.0e-4}]}
 dos: {method: auto, zero_tol: 1.0e-9, bins: {w_min: 0.0, w_max: 3.0, n: 30}, omega_star_bandwidth: 0.1,
       bandwidth_ref_n: 24, bootstrap: 20}
 """
@@ -52,7 +53,12 @@ def test_finite_size_study(workdir):
         assert ds.sizes["seed"] == seeds and ds.sizes["p"] == n_p  # the low pressure only at N = 24
         assert np.all(np.isfinite(ds["dz"].values))
         assert ds.attrs["omega_star_bandwidth"] == pytest.approx(0.1 * min(1, np.sqrt(24 / n)))  # h ~ 1/L above 24
+    one = xr.open_dataset(fs / "beyond" / "N32" / "mu0.3" / "p0.0001" / "dataset.nc")  # the point beyond the grid
+    assert one.sizes["mu"] == 1 and one.sizes["p"] == 1 and one.sizes["seed"] == 2
+    assert float(one["p"].values[0]) == pytest.approx(1e-4) and np.all(np.isfinite(one["dz"].values))
     assert (fs / "figures" / "fig5.png").stat().st_size > 1000
+    log = (workdir / "logs" / "finite_size" / "fig5.log").read_text()
+    assert "beyond the grid: N = 32, mu = 0.3, p = 0.0001" in log
     assert not (workdir / "results" / "dataset.nc").exists()  # the paper study is not touched
 
 

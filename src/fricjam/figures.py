@@ -390,15 +390,17 @@ def fig4(packing, classes, modes, outs, amplitude=None, mode=None, choice=""):
                 n_broken_mobilized=n_bm, window=(sc["c0"], side))
 
 
-def fig5(datasets, outs):
+def fig5(datasets, outs, beyond=()):
     """The finite-size study: (a) slip w* against N per (mu, p) with bootstrap intervals, upper
     limits open and the resolution limit dashed; (b) w* against mean dz over all N, resolved
     filled, one linear fit over the resolved points with its 95 % band. datasets: one study
-    dataset per N (attribute config with N)."""
+    dataset per N (attribute config with N). beyond: one-point datasets outside the grid, drawn
+    as stars in both panels and tested against the fit's band at their dz, not fitted."""
     from fricjam.dataset import fit_points, packing_points
     from fricjam.finite_size import n_of, point_rows
 
     rows = point_rows(datasets)
+    extra = point_rows(beyond)
     h = {n_of(ds): float(ds.attrs["omega_star_bandwidth"]) for ds in datasets}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8), gridspec_kw=dict(wspace=0.28))
     keys = sorted({(r["mu"], r["p"]) for r in rows})
@@ -414,8 +416,11 @@ def fig5(datasets, outs):
             else:
                 ax.plot(r["N"], r["res"], "v", mfc="none", color=col, ms=4)
         ax.plot([], [], mk + "-", color=col, label=f"$\\mu={mu:g}$, $p={p:.3g}$")
+    for r in extra:
+        k = keys.index((r["mu"], r["p"])) if (r["mu"], r["p"]) in keys else len(keys)
+        _beyond_marker(ax, r["N"], r, f"C{k % 10}")
     ax.set_xscale("log")
-    ns = sorted({r["N"] for r in rows})
+    ns = sorted({r["N"] for r in rows + extra})
     ax.set_xticks(ns, [str(v) for v in ns])
     ax.xaxis.set_minor_locator(plt.NullLocator())
     ax.set_xlabel("$N$")
@@ -436,7 +441,9 @@ def fig5(datasets, outs):
         bx.plot([], [], MARKERS[k % len(MARKERS)], color=f"C{k}", label=f"N = {n}")
     pts = packing_points(datasets)
     xx = np.linspace(0, 1.05 * max([r["dz"] for r in rows] + [0.1]), 41)
-    f = fit_points(pts, band_at=xx)
+    f = fit_points(pts, band_at=np.concatenate([xx, [r["dz"] for r in extra]]))
+    tested = _beyond_against_band(bx, extra, f, xx.size, ns)
+    f.update(band_dz=f["band_dz"][:xx.size], band_low=f["band_low"][:xx.size], band_high=f["band_high"][:xx.size])
     r1, r0 = pts["resolved"] == 1, pts["resolved"] == 0
     bx.plot(pts["dz"][r1], pts["w"][r1], ".", color="0.5", alpha=0.2, ms=3, zorder=0)
     bx.plot(pts["dz"][r0], pts["limit"][r0], "v", mfc="none", color="0.5", alpha=0.2, ms=2.5, zorder=0)
@@ -454,7 +461,38 @@ def fig5(datasets, outs):
     bx.set_title("(b) all N: resolved filled, upper limits open", fontsize=7, loc="left")
     bx.legend(fontsize=5)
     _save(fig, outs)
-    return dict(rows=rows, fit=f)
+    return dict(rows=rows, fit=f, beyond=tested)
+
+
+def _beyond_marker(ax, x, r, col):
+    """A point beyond the grid at abscissa x: a star with its interval, or an open star at its
+    resolution limit when unresolved."""
+    if r["flag"] == 1:
+        ax.errorbar(x, r["w"], yerr=[[max(r["w"] - r["lo"], 0)], [max(r["hi"] - r["w"], 0)]],
+                    xerr=r["dz_se"] if x == r["dz"] else None, fmt="*", color=col, ms=8, capsize=2,
+                    mec="k", mew=0.5, zorder=5)
+    else:
+        ax.plot(x, r["res"], "*", mfc="none", color=col, ms=8, zorder=5)
+
+
+def _beyond_against_band(bx, extra, f, n_grid, ns):
+    """Draw each point beyond the grid on panel (b) and read the fit's 95 % band at its dz (band
+    entries n_grid onwards): the rows with line, band_low, band_high and where (below, inside,
+    above the band, or no fit; unresolved points: the limit against the band)."""
+    out = []
+    for k, r in enumerate(extra):
+        lo, hi = float(f["band_low"][n_grid + k]), float(f["band_high"][n_grid + k])
+        line = f["slope"] * r["dz"] + f["intercept"]
+        v = r["w"] if r["flag"] == 1 else r["res"]
+        where = ("no fit" if not (np.isfinite(lo) and np.isfinite(hi)) else
+                 "below" if v < lo else "inside" if v <= hi else "above")
+        _beyond_marker(bx, r["dz"], r, f"C{ns.index(r['N'])}")
+        w = f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
+        bx.plot([], [], "*", color=f"C{ns.index(r['N'])}", mec="k", mew=0.5, ms=6,
+                label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}: "
+                      f"dz = {r['dz']:.3f}, w* = {w}\nfit there {line:.4f}, band [{lo:.4f}, {hi:.4f}]: {where}")
+        out.append(dict(r, line=float(line), band_low=lo, band_high=hi, where=where))
+    return out
 
 
 def fig_approach(ds, outs):

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 
 import numpy as np
 
@@ -76,7 +77,13 @@ def run_figure(a):
     if a.name == "fig5":
         if not a.datasets:
             raise ValueError("fig5 needs --datasets (one study dataset per N)")
-        figures.fig5([open_dataset_checked(d, "dataset") for d in a.datasets], outs)
+        r = figures.fig5([open_dataset_checked(d, "dataset") for d in a.datasets], outs,
+                         beyond=[open_dataset_checked(d, "dataset") for d in a.beyond])
+        for b in r["beyond"]:
+            print(f"fig5, beyond the grid: N = {b['N']}, mu = {b['mu']:g}, p = {b['p']:.3g}: dz = {b['dz']:.4f}, "
+                  f"w* = {b['w']:.4f} [{b['lo']:.4f}, {b['hi']:.4f}] (resolved {b['flag']}, limit {b['res']:.4f}); "
+                  f"fit there {b['line']:.4f} [{b['band_low']:.4f}, {b['band_high']:.4f}]: {b['where']}",
+                  file=sys.stderr)
         return 0
     if a.name == "fig_approach":
         if not a.dataset:
@@ -144,6 +151,8 @@ def add_commands(sub):
     p.add_argument("name", choices=FIGURES)
     p.add_argument("--dataset")
     p.add_argument("--datasets", nargs="*", default=[], help="fig5: one dataset per N")
+    p.add_argument("--beyond", nargs="*", default=[],
+                   help="fig5: one-point datasets beyond the grid, drawn beside the fit, not in it")
     p.add_argument("--packing")
     p.add_argument("--classes")
     p.add_argument("--modes")
