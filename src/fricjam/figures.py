@@ -400,7 +400,7 @@ def fig5(datasets, outs, beyond=()):
     from fricjam.finite_size import n_of, point_rows
 
     rows = point_rows(datasets)
-    extra = point_rows(beyond)
+    extra = [dict(r, h=float(ds.attrs["omega_star_bandwidth"])) for ds in beyond for r in point_rows([ds])]
     h = {n_of(ds): float(ds.attrs["omega_star_bandwidth"]) for ds in datasets}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8), gridspec_kw=dict(wspace=0.28))
     keys = sorted({(r["mu"], r["p"]) for r in rows})
@@ -458,8 +458,10 @@ def fig5(datasets, outs, beyond=()):
         bx.fill_between(xx, f["band_low"], f["band_high"], color="0.85")
     bx.set_xlabel("$z - 3 - n_m$")
     bx.set_ylabel(r"$\tilde\omega^*$")
-    bx.set_title("(b) all N: resolved filled, upper limits open", fontsize=7, loc="left")
-    bx.legend(fontsize=5)
+    grid_ns = ", ".join(str(v) for v in sorted({n_of(ds) for ds in datasets}))
+    bx.set_title(f"(b) fitted: N = {grid_ns}; resolved filled, upper limits open"
+                 + ("; stars beyond the grid" if extra else ""), fontsize=7, loc="left")
+    bx.legend(fontsize=5, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     _save(fig, outs)
     return dict(rows=rows, fit=f, beyond=tested)
 
@@ -489,7 +491,8 @@ def _beyond_against_band(bx, extra, f, n_grid, ns):
         _beyond_marker(bx, r["dz"], r, f"C{ns.index(r['N'])}")
         w = f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
         bx.plot([], [], "*", color=f"C{ns.index(r['N'])}", mec="k", mew=0.5, ms=6,
-                label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}: "
+                label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}"
+                      + (f" (h = {r['h']:.3g})" if "h" in r else "") + ": "
                       f"dz = {r['dz']:.3f}, w* = {w}\nfit there {line:.4f}, band [{lo:.4f}, {hi:.4f}]: {where}")
         out.append(dict(r, line=float(line), band_low=lo, band_high=hi, where=where))
     return out
