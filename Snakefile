@@ -49,3 +49,11 @@ rule all:
     input:
         study_targets(),
     default_target: True
+
+
+onsuccess:
+    cancel_scheduler_timers()
+
+
+onerror:
+    cancel_scheduler_timers()

@@ -14,6 +14,7 @@ rule classify:
         rule=config["classify"].get("rattler_rule", "degree"),
         version=STAGES["classify"],
     threads: 1
+    priority: CHAIN_PRIORITY
     resources:
         mem_mb=1000,  # 0.3 s and 150 MB at N = 1000; a few seconds at N = 64000
         runtime=5,

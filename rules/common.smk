@@ -118,3 +118,17 @@ def dataset_settings():
     return json.dumps(dict(mu=config["mu"], p=config["pressures"], seeds=config["seeds"], N=N,
                            dos_bins=d["bins"], omega_star_bandwidth=bandwidth(N),
                            bootstrap=d["bootstrap"], config=config))
+
+
+def cancel_scheduler_timers():
+    """Cancel the threading.Timer threads Snakemake's scheduler leaves behind, so that snakemake
+    exits when its last job ends. Each scheduling round that ends with jobs still waiting
+    starts a timer that reruns the round after max-jobs-per-timespan's timespan
+    (profiles/default sets a long one, benchmarks/RESULTS.md §23); once the workflow has
+    ended nothing waits for them, but as non-daemon threads they would hold the interpreter
+    open until they fire."""
+    import threading
+
+    for t in threading.enumerate():
+        if isinstance(t, threading.Timer):
+            t.cancel()

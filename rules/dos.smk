@@ -13,6 +13,7 @@ rule dos:
         spectrum=spectrum_args,
         version=STAGES["dos"],
     threads: 1
+    priority: CHAIN_PRIORITY
     resources:
         mem_mb=dos_mem_mb,
         runtime=dos_runtime,

@@ -15,6 +15,7 @@ rule dynmat:
         soft=FIGC["soft_scale"],
         version=STAGES["dynmat"],
     threads: 1
+    priority: CHAIN_PRIORITY
     resources:
         mem_mb=2000,  # 0.3 s at N = 1000; the COO assembly of N = 64000 needs about 1 GB
         runtime=10,

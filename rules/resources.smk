@@ -38,6 +38,13 @@ def pack_priority(wildcards):
     return int(10 * -math.log10(float(wildcards.p)) + 10 * math.log10(int(wildcards.N)))
 
 
+# The per-packing chain (classify, dynmat, dos) runs as soon as its input is there, before any
+# packing still waiting: so few of its jobs are ever ready at once, and Snakemake's main process,
+# which sizes every input of every ready job at each scheduling round, stays light
+# (benchmarks/RESULTS.md §23). Above every pack_priority (at most 10 (6 + 5) = 110).
+CHAIN_PRIORITY = 1000
+
+
 DOF_PER_DISC = 2.8  # x, y, theta of the non-rattlers: about 2.8 per disc at N = 1000
 
 

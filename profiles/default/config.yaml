@@ -11,3 +11,10 @@ latency-wait: 5
 # round and took two thirds of the main process's CPU (py-spy; benchmarks/RESULTS.md §20),
 # for a choice that priorities and 2 cores already make.
 scheduler: greedy
+# Snakemake reruns its whole selection round one timespan after every round that ended with jobs
+# still waiting, and each such rerun ends the same way while packings queue: so every job event
+# adds one more periodic round, and with the default 100/1s they grew to 130 rounds a second
+# (benchmarks/RESULTS.md §23). The limit below never binds here (at most 10 000 job starts a
+# minute); its timespan is that period. The Snakefile's onsuccess / onerror cancel the timers
+# left when the workflow ends, so snakemake still exits with its last job.
+max-jobs-per-timespan: "10000/60s"
