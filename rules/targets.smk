@@ -39,11 +39,13 @@ def fs_files(stage, n, treatment=None):
             for s in range(fs_seeds(n))]
 
 
-def fs_settings(n):
+def fs_settings(n, mu=None, p=None, seeds=None, **extra):
+    """fricjam dataset --settings at N: the grid's mu, pressures and seeds unless given."""
     d = config["dos"]
-    return json.dumps(dict(mu=config["mu"], p=fs_pressures(n), seeds=fs_seeds(n), N=n,
+    return json.dumps(dict(mu=config["mu"] if mu is None else mu, p=fs_pressures(n) if p is None else p,
+                           seeds=fs_seeds(n) if seeds is None else seeds, N=n,
                            dos_bins=d["bins"], omega_star_bandwidth=bandwidth(n),
-                           bootstrap=d["bootstrap"], config=config))
+                           bootstrap=d["bootstrap"], **extra, config=config))
 
 
 def fs_beyond():
@@ -65,10 +67,7 @@ def fs_beyond_files(stage, n, mu, p, treatment=None):
 
 
 def fs_beyond_settings(n, mu, p):
-    d = config["dos"]
-    return json.dumps(dict(mu=[float(mu)], p=[float(p)], seeds=fs_beyond()[(n, mu, p)], N=n,
-                           dos_bins=d["bins"], omega_star_bandwidth=bandwidth(n),
-                           bootstrap=d["bootstrap"], beyond_grid=True, config=config))
+    return fs_settings(n, [float(mu)], [float(p)], fs_beyond()[(n, mu, p)], beyond_grid=True)
 
 
 def finite_size_targets():

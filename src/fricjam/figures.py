@@ -466,13 +466,12 @@ def fig5(datasets, outs, beyond=()):
     return dict(rows=rows, fit=f, beyond=tested)
 
 
-def _beyond_marker(ax, x, r, col):
+def _beyond_marker(ax, x, r, col, xerr=None):
     """A point beyond the grid at abscissa x: a star with its interval, or an open star at its
     resolution limit when unresolved."""
     if r["flag"] == 1:
         ax.errorbar(x, r["w"], yerr=[[max(r["w"] - r["lo"], 0)], [max(r["hi"] - r["w"], 0)]],
-                    xerr=r["dz_se"] if x == r["dz"] else None, fmt="*", color=col, ms=8, capsize=2,
-                    mec="k", mew=0.5, zorder=5)
+                    xerr=xerr, fmt="*", color=col, ms=8, capsize=2, mec="k", mew=0.5, zorder=5)
     else:
         ax.plot(x, r["res"], "*", mfc="none", color=col, ms=8, zorder=5)
 
@@ -481,14 +480,15 @@ def _beyond_against_band(bx, extra, f, n_grid, ns):
     """Draw each point beyond the grid on panel (b) and read the fit's 95 % band at its dz (band
     entries n_grid onwards): the rows with line, band_low, band_high and where (below, inside,
     above the band, or no fit; unresolved points: the limit against the band)."""
+    from fricjam.finite_size import against_band
+
     out = []
     for k, r in enumerate(extra):
         lo, hi = float(f["band_low"][n_grid + k]), float(f["band_high"][n_grid + k])
         line = f["slope"] * r["dz"] + f["intercept"]
         v = r["w"] if r["flag"] == 1 else r["res"]
-        where = ("no fit" if not (np.isfinite(lo) and np.isfinite(hi)) else
-                 "below" if v < lo else "inside" if v <= hi else "above")
-        _beyond_marker(bx, r["dz"], r, f"C{ns.index(r['N'])}")
+        where = against_band(v, lo, hi)
+        _beyond_marker(bx, r["dz"], r, f"C{ns.index(r['N'])}", xerr=r["dz_se"])
         w = f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
         bx.plot([], [], "*", color=f"C{ns.index(r['N'])}", mec="k", mew=0.5, ms=6,
                 label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}"

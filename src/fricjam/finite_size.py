@@ -13,7 +13,8 @@ The finite-size study writes one study dataset per N (``results/finite_size/N{N}
 * :func:`resolved_points` and :func:`unresolved_near_line` select rows: the resolved ones, and
   the unresolved ones (upper limits) with dz <= max_dz.
 * :func:`point_text` writes one point as text (tables of the scripts).
-* :func:`line_at` fits a line to points and reads it, with its 95 % bootstrap band, at one dz.
+* :func:`line_at` fits a line to points and reads it, with its 95 % bootstrap band, at one dz;
+  :func:`against_band` says where a value lies against such a band.
 * :func:`censored_fits` is the censored per-packing fit (:mod:`fricjam.linearity`, as the
   datasets make it) over groups of N: all N, N >= 1000 and each N.
 
@@ -98,8 +99,15 @@ def line_at(x, y, dz: float, value: float) -> dict:
 
     f = linear_fit(x, y)
     lo, hi = (float(b[0]) for b in fit_band(x, y, [dz]))
-    where = "below" if value < lo else "inside" if value <= hi else "above"
-    return dict(fit=f, line=f["slope"] * dz + f["intercept"], lo=lo, hi=hi, where=where)
+    return dict(fit=f, line=f["slope"] * dz + f["intercept"], lo=lo, hi=hi, where=against_band(value, lo, hi))
+
+
+def against_band(value: float, lo: float, hi: float) -> str:
+    """Where value lies against the band [lo, hi]: "below", "inside", "above", or "no fit"
+    where the band is not finite."""
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return "no fit"
+    return "below" if value < lo else "inside" if value <= hi else "above"
 
 
 def censored_fits(dss: dict) -> list[tuple[str, dict]]:
@@ -113,4 +121,4 @@ def censored_fits(dss: dict) -> list[tuple[str, dict]]:
 
 
 __all__ = ["datasets", "point_rows", "resolved_points", "unresolved_near_line", "line_at",
-           "censored_fits", "n_of", "point_text"]
+           "against_band", "censored_fits", "n_of", "point_text"]
