@@ -54,14 +54,16 @@ def _figures_source():
                   ast.get_source_segment(src, node) or "") for node in ast.parse(src).body)
 
 
-def figure_hash(name):
+def figure_hash(name, *modules):
     """Hash of one figure's function in figures.py plus the module's shared code (helpers
-    named _*, imports, constants): editing one figure reruns only that figure."""
+    named _*, imports, constants) and of the library modules whose analysis it draws (file
+    names under src/fricjam): editing one figure reruns only that figure."""
     h = hashlib.sha256()
     for fn, segment in _figures_source():
         if fn is None or fn == name or fn.startswith("_"):
             h.update(segment.encode())
-    h.update((SRC / "cli" / "study.py").read_bytes())
+    for m in ("cli/study.py",) + modules:
+        h.update((SRC / m).read_bytes())
     return h.hexdigest()[:16]
 
 

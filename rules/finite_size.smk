@@ -62,7 +62,7 @@ rule fig5:
     benchmark:
         "benchmarks/snakemake/finite_size/fig5.tsv"
     params:
-        code=figure_hash("fig5"),
+        code=figure_hash("fig5", "finite_size.py", "linearity.py"),  # its fit and the points' reading
     threads: 1
     resources:
         mem_mb=1000,

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.finite_size import line_at, point_rows, point_text, resolved_points, unresolved_near_line
+from fricjam.finite_size import (line_at, point_rows, point_text, read_beyond, resolved_points,
+                                 unresolved_near_line)
 
 
 def fake(n, dz, w, resolved):
@@ -46,24 +47,13 @@ def test_line_at_reads_the_line_and_its_band():
 
 
 def test_beyond_the_grid_is_read_against_the_band():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from fricjam.figures import _beyond_against_band
-
     rows = [dict(N=16000, mu=1000.0, p=1.41e-6, flag=1, w=w, lo=w - 0.0005, hi=w + 0.0005, res=0.005,
                  dz=0.07, dz_se=0.001) for w in (0.0075, 0.0150, 0.0300)]
     rows.append(dict(rows[0], flag=0, w=np.nan, res=0.004))  # an upper limit below the band
     f = dict(slope=0.1, intercept=0.007, band_low=np.array([0.0, 0.0, 0.012, 0.012, 0.012, 0.012]),
              band_high=np.array([1.0, 1.0, 0.016, 0.016, 0.016, 0.016]))
-    fig, bx = plt.subplots()
-    out = _beyond_against_band(bx, rows, f, 2, [16000])  # band entries 2.. belong to the rows
-    plt.close(fig)
+    out = read_beyond(f, rows, 2)  # band entries 2.. belong to the rows
     assert [r["where"] for r in out] == ["below", "inside", "above", "below"]
     assert out[0]["line"] == pytest.approx(0.014) and out[0]["band_low"] == 0.012
     f_nan = dict(f, band_low=np.full(6, np.nan), band_high=np.full(6, np.nan))
-    fig, bx = plt.subplots()
-    assert _beyond_against_band(bx, rows[:1], f_nan, 2, [16000])[0]["where"] == "no fit"
-    plt.close(fig)
+    assert read_beyond(f_nan, rows[:1], 2)[0]["where"] == "no fit"

@@ -59,6 +59,14 @@ def test_finite_size_study(workdir):
     assert (fs / "figures" / "fig5.png").stat().st_size > 1000
     log = (workdir / "logs" / "finite_size" / "fig5.log").read_text()
     assert "beyond the grid: N = 32, mu = 0.3, p = 0.0001" in log
+    # the study's page: the fit and the point's reading are fig5's, number for number
+    from fricjam.report import page
+
+    text = page("finite_size", str(workdir / "results"))
+    verdict = log[log.index("fit there") + len("fit there "):].split("\n")[0]  # "x [lo, hi]: where"
+    line, where = verdict.split(": ")
+    assert f"| {line} | {where} |" in text
+    assert "| 32 | 0.3 | 0.0001 |" in text and "## dz and w* per (mu, p) and N" in text
     assert not (workdir / "results" / "dataset.nc").exists()  # the paper study is not touched
 
 

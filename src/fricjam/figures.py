@@ -396,11 +396,12 @@ def fig5(datasets, outs, beyond=()):
     filled, one linear fit over the resolved points with its 95 % band. datasets: one study
     dataset per N (attribute config with N). beyond: one-point datasets outside the grid, drawn
     as stars in both panels and tested against the fit's band at their dz, not fitted."""
-    from fricjam.dataset import fit_points, packing_points
-    from fricjam.finite_size import n_of, point_rows
+    from fricjam.finite_size import fit_and_beyond, n_of, point_rows
 
     rows = point_rows(datasets)
-    extra = [dict(r, h=float(ds.attrs["omega_star_bandwidth"])) for ds in beyond for r in point_rows([ds])]
+    xx = np.linspace(0, 1.05 * max([r["dz"] for r in rows] + [0.1]), 41)
+    fb = fit_and_beyond(datasets, beyond, band_dz=xx)
+    pts, f, extra = fb["points"], fb["fit"], fb["beyond"]
     h = {n_of(ds): float(ds.attrs["omega_star_bandwidth"]) for ds in datasets}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8), gridspec_kw=dict(wspace=0.28))
     keys = sorted({(r["mu"], r["p"]) for r in rows})
@@ -439,11 +440,7 @@ def fig5(datasets, outs, beyond=()):
                 color=f"C{ns.index(r['N'])}", ms=4)
     for k, n in enumerate(ns):
         bx.plot([], [], MARKERS[k % len(MARKERS)], color=f"C{k}", label=f"N = {n}")
-    pts = packing_points(datasets)
-    xx = np.linspace(0, 1.05 * max([r["dz"] for r in rows] + [0.1]), 41)
-    f = fit_points(pts, band_at=np.concatenate([xx, [r["dz"] for r in extra]]))
-    tested = _beyond_against_band(bx, extra, f, xx.size, ns)
-    f.update(band_dz=f["band_dz"][:xx.size], band_low=f["band_low"][:xx.size], band_high=f["band_high"][:xx.size])
+    _draw_beyond(bx, extra, ns)
     r1, r0 = pts["resolved"] == 1, pts["resolved"] == 0
     bx.plot(pts["dz"][r1], pts["w"][r1], ".", color="0.5", alpha=0.2, ms=3, zorder=0)
     bx.plot(pts["dz"][r0], pts["limit"][r0], "v", mfc="none", color="0.5", alpha=0.2, ms=2.5, zorder=0)
@@ -463,7 +460,7 @@ def fig5(datasets, outs, beyond=()):
                  + ("; stars beyond the grid" if extra else ""), fontsize=7, loc="left")
     bx.legend(fontsize=5, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     _save(fig, outs)
-    return dict(rows=rows, fit=f, beyond=tested)
+    return dict(rows=rows, fit=f, beyond=extra)
 
 
 def _beyond_marker(ax, x, r, col, xerr=None):
@@ -476,26 +473,17 @@ def _beyond_marker(ax, x, r, col, xerr=None):
         ax.plot(x, r["res"], "*", mfc="none", color=col, ms=8, zorder=5)
 
 
-def _beyond_against_band(bx, extra, f, n_grid, ns):
-    """Draw each point beyond the grid on panel (b) and read the fit's 95 % band at its dz (band
-    entries n_grid onwards): the rows with line, band_low, band_high and where (below, inside,
-    above the band, or no fit; unresolved points: the limit against the band)."""
-    from fricjam.finite_size import against_band
-
-    out = []
-    for k, r in enumerate(extra):
-        lo, hi = float(f["band_low"][n_grid + k]), float(f["band_high"][n_grid + k])
-        line = f["slope"] * r["dz"] + f["intercept"]
-        v = r["w"] if r["flag"] == 1 else r["res"]
-        where = against_band(v, lo, hi)
-        _beyond_marker(bx, r["dz"], r, f"C{ns.index(r['N'])}", xerr=r["dz_se"])
+def _draw_beyond(bx, tested, ns):
+    """Each point beyond the grid on panel (b), with its reading against the fit's band
+    (:func:`fricjam.finite_size.fit_and_beyond`) in the legend."""
+    for r in tested:
+        col = f"C{ns.index(r['N'])}"
+        _beyond_marker(bx, r["dz"], r, col, xerr=r["dz_se"])
         w = f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
-        bx.plot([], [], "*", color=f"C{ns.index(r['N'])}", mec="k", mew=0.5, ms=6,
+        bx.plot([], [], "*", color=col, mec="k", mew=0.5, ms=6,
                 label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}"
-                      + (f" (h = {r['h']:.3g})" if "h" in r else "") + ": "
-                      f"dz = {r['dz']:.3f}, w* = {w}\nfit there {line:.4f}, band [{lo:.4f}, {hi:.4f}]: {where}")
-        out.append(dict(r, line=float(line), band_low=lo, band_high=hi, where=where))
-    return out
+                      f" (h = {r['h']:.3g}): dz = {r['dz']:.3f}, w* = {w}\nfit there {r['line']:.4f}, "
+                      f"band [{r['band_low']:.4f}, {r['band_high']:.4f}]: {r['where']}")
 
 
 def fig_approach(ds, outs):

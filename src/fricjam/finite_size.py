@@ -4,7 +4,8 @@ Contract
 --------
 The finite-size study writes one study dataset per N (``results/finite_size/N{N}/dataset.nc``,
 :func:`fricjam.dataset.build_dataset`). This module reads them and returns numbers; figures
-(:func:`fricjam.figures.fig5`) draw them and ``benchmarks/summarize_finite_size.py`` prints them.
+(:func:`fricjam.figures.fig5`) draw them and the study's page (:func:`fricjam.report.finite_size_page`)
+prints them.
 
 * :func:`datasets` reads every per-N dataset of a results folder, {N: dataset} in order of N.
 * :func:`point_rows` gives one row per (N, mu, p) with a resolution flag: the pooled slip w*
@@ -17,6 +18,9 @@ The finite-size study writes one study dataset per N (``results/finite_size/N{N}
   :func:`against_band` says where a value lies against such a band.
 * :func:`censored_fits` is the censored per-packing fit (:mod:`fricjam.linearity`, as the
   datasets make it) over groups of N: all N, N >= 1000 and each N.
+* :func:`fit_and_beyond` is fig5's fit over every N with its 95 % band, and each point beyond
+  the grid (``finite_size.beyond_grid``, one-point datasets) read against that band at its dz
+  (:func:`read_beyond`): what fig5 draws and the study's page (:mod:`fricjam.report`) prints.
 
 w* and its limits are dimensionless (w = omega / p^(1/6)); dz = z - 3 - n_m.
 """
@@ -110,15 +114,58 @@ def against_band(value: float, lo: float, hi: float) -> str:
     return "below" if value < lo else "inside" if value <= hi else "above"
 
 
-def censored_fits(dss: dict) -> list[tuple[str, dict]]:
-    """(label, fit) of the censored per-packing fit over all N, N >= 1000 and each N."""
+def censored_fits(dss: dict, all_n: bool = True) -> list[tuple[str, dict]]:
+    """(label, fit) of the censored per-packing fit over all N (unless not all_n), N >= 1000
+    and each N."""
     from fricjam.dataset import fit_points, packing_points
 
-    groups = [("all N", list(dss.values()))]
-    groups += [("N >= 1000", [ds for n, ds in dss.items() if n >= 1000])] if len(dss) > 1 else []
+    groups = [("all N", list(dss.values()))] if all_n else []
+    big = [ds for n, ds in dss.items() if n >= 1000]
+    groups += [("N >= 1000", big)] if big and len(big) < len(dss) else []  # only where it differs
     groups += [(f"N = {n}", [ds]) for n, ds in dss.items()]
     return [(label, fit_points(packing_points(g))) for label, g in groups if g]
 
 
-__all__ = ["datasets", "point_rows", "resolved_points", "unresolved_near_line", "line_at",
-           "against_band", "censored_fits", "n_of", "point_text"]
+def beyond_datasets(results: str = "results") -> list:
+    """The one-point datasets of the points beyond the grid under a results folder
+    (results/finite_size/beyond/N*/mu*/p*/dataset.nc), in order of their paths."""
+    pattern = os.path.join(results, FS_DIR, "beyond", "N*", "mu*", "p*", "dataset.nc")
+    return [open_dataset_checked(f, "dataset") for f in sorted(glob.glob(pattern))]
+
+
+def fit_and_beyond(datasets, beyond=(), band_dz=()) -> dict:
+    """fig5's censored per-packing fit over the study datasets (one per N), its 95 % band at
+    band_dz, and the points beyond the grid read against the band at their dz.
+
+    Returns dict(points=the per-packing arrays (fricjam.dataset.packing_points), fit=the fit with
+    band_dz / band_low / band_high at band_dz, beyond=one row per point of the beyond datasets:
+    point_rows' keys, its bandwidth h, and line, band_low, band_high, where (:func:`read_beyond`)).
+    The bootstrap is seeded and its resamples do not depend on band_dz, so the band at a point's
+    dz is the same whatever else is asked."""
+    from fricjam.dataset import fit_points, packing_points
+
+    extra = [dict(r, h=float(ds.attrs["omega_star_bandwidth"])) for ds in beyond for r in point_rows([ds])]
+    xx = np.asarray(band_dz, float)
+    pts = packing_points(list(datasets))
+    f = fit_points(pts, band_at=np.concatenate([xx, [r["dz"] for r in extra]]))
+    rows = read_beyond(f, extra, xx.size)
+    f.update(band_dz=xx, band_low=f["band_low"][:xx.size], band_high=f["band_high"][:xx.size])
+    return dict(points=pts, fit=f, beyond=rows)
+
+
+def read_beyond(f: dict, extra: list, n_grid: int) -> list:
+    """Each point beyond the grid (point_rows rows, extra[k] at band entry n_grid + k of fit f)
+    with the line's value at its dz, the band there and where its w* (an unresolved point: its
+    upper limit) lies against the band (:func:`against_band`)."""
+    out = []
+    for k, r in enumerate(extra):
+        lo, hi = float(f["band_low"][n_grid + k]), float(f["band_high"][n_grid + k])
+        v = r["w"] if r["flag"] == 1 else r["res"]
+        out.append(dict(r, line=float(f["slope"] * r["dz"] + f["intercept"]), band_low=lo, band_high=hi,
+                        where=against_band(v, lo, hi)))
+    return out
+
+
+__all__ = ["datasets", "beyond_datasets", "point_rows", "resolved_points", "unresolved_near_line",
+           "line_at", "against_band", "censored_fits", "fit_and_beyond", "read_beyond", "n_of",
+           "point_text"]

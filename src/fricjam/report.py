@@ -12,7 +12,12 @@ page names the file and the command that made it. Studies and the file each page
 * ``approach``: ``results/approach/approach.nc`` - dz against p per mu and the power-law fits;
 * ``preparation``: ``results/preparation/preparation.nc`` - per protocol and (mu, p): n_m, dz
   (mean +- SE), the median steps and wall time per packing, the two-mode test at the paper's
-  bimodal example, and the protocol closest to the line.
+  bimodal example, and the protocol closest to the line;
+* ``finite_size``: the results folder - its per-N datasets (``finite_size/N*/dataset.nc``) and
+  the one-point datasets beyond the grid (``finite_size/beyond/...``): the censored per-packing
+  fit over all N, N >= 1000 and each N, the points beyond the grid against fig5's band (the
+  numbers fig5 prints), per (mu, p) and N dz and slip w*, z and n_m, w* at h/2, h, 2h, straight
+  lines through the pooled points (a description) and the packings' steps and wall times.
 
 Units: as in the files (p in k_n0, w in units of p^(1/6), wall times in s on the machine
 that ran the study, so a page's times are that machine's).
@@ -22,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
-             preparation="results/preparation/preparation.nc")
+             preparation="results/preparation/preparation.nc", finite_size="results")
 KINDS = dict(paper="dataset", approach="approach", preparation="preparation")
 
 
@@ -175,16 +180,145 @@ def preparation_page(ds) -> str:
     return "\n".join(lines) + "\n"
 
 
-PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_page)
+# ------------------------------------------------------------------------------ finite size
+def _fs_packings(dss) -> list[str]:
+    rows = []
+    for n, ds in dss.items():
+        for j in np.argsort(-ds["p"].values):
+            st, wt, cv = (ds[k].values[:, j, :] for k in ("steps", "wall_time_s", "converged"))
+            have = np.isfinite(wt)
+            steps = ", ".join(f"{np.nanmedian(st[i]) / 1e3:.0f} k" for i in range(st.shape[0]))
+            rows.append((n, f"{float(ds['p'].values[j]):.3g}", int(have.sum()), steps, f"{np.nanmedian(wt):.1f}",
+                         f"{np.nanmax(wt):.0f}", f"{int(np.nansum(cv))}/{int(have.sum())}"))
+    return _table(("N", "p", "packings", "median steps (per mu)", "median wall s", "max wall s", "converged"), rows)
+
+
+def _fs_index(ds, mu, p):
+    i = [k for k, m in enumerate(ds["mu"].values) if np.isclose(m, mu)]
+    j = [k for k, q in enumerate(ds["p"].values) if np.isclose(q, p)]
+    return (i[0], j[0]) if i and j else None
+
+
+def _fs_grid(dss, cell, header) -> list[str]:
+    """One row per (mu, p) of any N, one column per N: cell(ds, i, j), "-" where N lacks it."""
+    mus = sorted({float(m) for ds in dss.values() for m in ds["mu"].values})
+    ps = sorted({float(p) for ds in dss.values() for p in ds["p"].values}, reverse=True)
+    rows = []
+    for mu in mus:
+        for p in ps:
+            at = [(_fs_index(ds, mu, p), ds) for ds in dss.values()]
+            rows.append([f"{mu:g}", f"{p:.3g}"] + [cell(ds, *ij) if ij else "-" for ij, ds in at])
+    return _table(["mu", "p"] + [header(n, ds) for n, ds in dss.items()], rows)
+
+
+def _fs_bandwidths(dss) -> list[str]:
+    rows = []
+    for n, ds in dss.items():
+        t = list(ds["treatment"].values).index("slip")
+        h = float(ds.attrs["omega_star_bandwidth"])
+        for i, mu in enumerate(ds["mu"].values):
+            for j in np.argsort(-ds["p"].values):
+                v = [float(ds[k].values[t, i, j]) for k in ("omega_star_h_half", "omega_star_raw", "omega_star_h_double")]
+                ok = int(ds["omega_star_resolved"].values[t, i, j]) == 1
+                rows.append([n, f"{mu:g}", f"{float(ds['p'].values[j]):.3g}", f"{h:.3g}"] + [f"{x:.4f}" for x in v]
+                            + ["yes" if ok else "no"])
+    return _table(("N", "mu", "p", "h", "w*(h/2)", "w*(h)", "w*(2h)", "resolved"), rows)
+
+
+def _fs_fit_row(label, f) -> list:
+    iv = lambda k, d=3: f"{f[k]:.{d}f} [{f[k + '_low']:.{d}f}, {f[k + '_high']:.{d}f}]"  # noqa: E731
+    return [label, f"{f['n_resolved']} + {f['n_upper_limits']}", iv("slope"), iv("intercept", 4),
+            f"{f['intercept_zero_pvalue']:.2g}", iv("quadratic"), iv("mu_slope", 4), iv("p_slope", 4),
+            iv("intrinsic_scatter", 4), f"{f['chi2_reduced']:.1f}", f"{f['r2']:.2f}"]
+
+
+def _fs_lines(dss) -> list[str]:
+    """Least squares through the pooled resolved points (all N, N >= 1000), and each upper limit
+    with dz <= 0.1 at N >= 1000 against the all-N line's band there."""
+    from fricjam.dos import linear_fit
+    from fricjam.finite_size import line_at, resolved_points, unresolved_near_line
+
+    pts = resolved_points(dss)
+    out = []
+    big = [q for q in pts if q[0] >= 1000]
+    for label, sel in [("all N", pts)] + ([("N >= 1000", big)] if 0 < len(big) < len(pts) else []):
+        f, dz = linear_fit([q[1] for q in sel], [q[2] for q in sel]), [q[1] for q in sel]
+        out.append(f"- {label}: {f['n_points']} resolved points (dz {min(dz, default=np.nan):.3f}-"
+                   f"{max(dz, default=np.nan):.3f}): a = {f['slope']:.3f} [{f['slope_low']:.3f}, "
+                   f"{f['slope_high']:.3f}], b = {f['intercept']:.4f} [{f['intercept_low']:.4f}, "
+                   f"{f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
+    out.append(f"- resolved points with dz <= 0.1: {sum(1 for q in pts if q[1] <= 0.1)}; with dz <= 0.2: "
+               f"{sum(1 for q in pts if q[1] <= 0.2)}")
+    x, y = [q[1] for q in pts], [q[2] for q in pts]
+    for n, mu, p, dz, lim in [q for q in unresolved_near_line(dss) if q[0] >= 1000]:
+        r = line_at(x, y, dz, lim)
+        out.append(f"- unresolved, N = {n}, mu = {mu:g}, p = {p:.3g}, dz = {dz:.3f}: w* < {lim:.4f}; the all-N "
+                   f"line there {r['line']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]: the limit is {r['where']} the band")
+    return out
+
+
+def finite_size_page(dss: dict, beyond=()) -> str:
+    """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
+    one-point datasets beyond the grid."""
+    from fricjam.finite_size import censored_fits, fit_and_beyond, point_text
+
+    version = next(iter(dss.values())).attrs.get("fricjam_version", "?")
+    fb = fit_and_beyond(dss.values(), beyond)
+    fits = [("all N (fig5)", fb["fit"])] + censored_fits(dss, all_n=False)
+    lines = ["# Results: the finite_size study", "",
+             "Generated by `python -m fricjam report finite_size --out docs/results/finite_size.md` from "
+             f"`results/finite_size/N*/dataset.nc` (N = {', '.join(map(str, dss))}) and "
+             f"{len(beyond)} point(s) beyond the grid (`results/finite_size/beyond/`), fricjam {version}; "
+             "regenerate after the study reruns. dz: mean ± standard error over converged seeds; w*: slip, "
+             "pooled, with its 95 % bootstrap interval, or \"< x\" (the resolution limit) where unresolved; "
+             "h: the w* bandwidth of each N.", "",
+             "## The law w* = a dz + b (censored per-packing fit, 95 % bootstrap intervals)", ""]
+    lines += _table(("N fitted", "resolved + upper limits", "slope a", "intercept b", "p(b = 0)", "quadratic c",
+                     "per decade of mu", "per decade of p", "intrinsic scatter", "chi^2/dof", "R^2"),
+                    [_fs_fit_row(label, f) for label, f in fits]) + [""]
+    if fb["beyond"]:
+        lines += ["## Points beyond the grid (not fitted; against the all-N fit's 95 % band, as on fig5)", ""]
+        rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", f"{r['h']:.3g}", f"{r['dz']:.4f} ± {r['dz_se']:.4f}",
+                 f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}",
+                 f"{r['line']:.4f} [{r['band_low']:.4f}, {r['band_high']:.4f}]", r["where"]) for r in fb["beyond"]]
+        lines += _table(("N", "mu", "p", "h", "dz", "w*", "fit there [band]", "w* against the band"), rows) + [""]
+    lines += ["## dz and w* per (mu, p) and N", ""]
+    lines += _fs_grid(dss, point_text, lambda n, ds: f"N = {n} (h = {float(ds.attrs['omega_star_bandwidth']):.3g})")
+    lines += ["", "## z and n_m (means over converged seeds)", ""]
+    lines += _fs_grid(dss, lambda ds, i, j: f"{float(ds['z_mean'].values[i, j]):.3f}, "
+                                            f"{float(ds['n_m_mean'].values[i, j]):.3f}",
+                      lambda n, ds: f"z, n_m at N = {n}")
+    lines += ["", "## w* at half, once and twice the bandwidth h (the smoothing's bias)", ""] + _fs_bandwidths(dss)
+    lines += ["", "## Straight lines through the pooled resolved points (least squares, a description)", ""]
+    lines += _fs_lines(dss)
+    lines += ["", "## Packings: steps and wall time (on the machine that ran them)", ""] + _fs_packings(dss)
+    return "\n".join(lines) + "\n"
+
+
+def _finite_size_from(results: str) -> str:
+    from fricjam.finite_size import beyond_datasets, datasets
+
+    dss = datasets(results)
+    if not dss:
+        raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
+                                "snakemake -j2 --configfile configs/finite_size.yaml first")
+    return finite_size_page(dss, beyond_datasets(results))
+
+
+PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_page,
+             finite_size=finite_size_page)
 
 
 def page(study: str, path: str | None = None) -> str:
-    """The Markdown page of one study, read from its result file (FILES[study] by default)."""
+    """The Markdown page of one study, read from its result file (FILES[study] by default; for
+    finite_size, the results folder)."""
     from fricjam.ncio import open_dataset_checked
 
     if study not in PAGES:
         raise ValueError(f"report: unknown study {study!r} (one of {', '.join(PAGES)})")
+    if study == "finite_size":  # a folder of datasets, not one file
+        return _finite_size_from(path or FILES[study])
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 
-__all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page"]
+__all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page", "finite_size_page"]
