@@ -1,6 +1,7 @@
 """The other studies end to end on tiny grids: the finite-size study (per-N datasets and fig5)
 and the approach to the line (dz against p with its fit), each writing only its own folder."""
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -63,9 +64,9 @@ def test_finite_size_study(workdir):
     from fricjam.report import page
 
     text = page("finite_size", str(workdir / "results"))
-    verdict = log[log.index("fit there") + len("fit there "):].split("\n")[0]  # "x [lo, hi]: where"
-    line, where = verdict.split(": ")
-    assert f"| {line} | {where} |" in text
+    readings = re.findall(r"fit there (\S+ \[\S+, \S+\]): ([a-z ]+?)(?:;|\n|$)", log)  # all N, then N = 32's own
+    assert len(readings) == 2
+    assert "| " + " | ".join(f"{line} | {where}" for line, where in readings) + " |" in text
     assert "| 32 | 0.3 | 0.0001 |" in text and "## dz and w* per (mu, p) and N" in text
     assert not (workdir / "results" / "dataset.nc").exists()  # the paper study is not touched
 

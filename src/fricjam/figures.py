@@ -483,7 +483,9 @@ def _draw_beyond(bx, tested, ns):
         bx.plot([], [], "*", color=col, mec="k", mew=0.5, ms=6,
                 label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}"
                       f" (h = {r['h']:.3g}): dz = {r['dz']:.3f}, w* = {w}\nfit there {r['line']:.4f}, "
-                      f"band [{r['band_low']:.4f}, {r['band_high']:.4f}]: {r['where']}")
+                      f"band [{r['band_low']:.4f}, {r['band_high']:.4f}]: {r['where']}; N = {r['N']}'s own fit "
+                      f"there {r['own_line']:.4f} [{r['own_band_low']:.4f}, {r['own_band_high']:.4f}]: "
+                      f"{r['own_where']}")
 
 
 def fig_approach(ds, outs):

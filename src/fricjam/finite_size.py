@@ -20,7 +20,8 @@ prints them.
   datasets make it) over groups of N: all N, N >= 1000 and each N.
 * :func:`fit_and_beyond` is fig5's fit over every N with its 95 % band, and each point beyond
   the grid (``finite_size.beyond_grid``, one-point datasets) read against that band at its dz
-  (:func:`read_beyond`): what fig5 draws and the study's page (:mod:`fricjam.report`) prints.
+  (:func:`read_beyond`), and against the fit of the grid at its own N (the same smoothing
+  width): what fig5 draws and the study's page (:mod:`fricjam.report`) prints.
 
 w* and its limits are dimensionless (w = omega / p^(1/6)); dz = z - 3 - n_m.
 """
@@ -135,11 +136,15 @@ def beyond_datasets(results: str = "results") -> list:
 
 def fit_and_beyond(datasets, beyond=(), band_dz=()) -> dict:
     """fig5's censored per-packing fit over the study datasets (one per N), its 95 % band at
-    band_dz, and the points beyond the grid read against the band at their dz.
+    band_dz, and the points beyond the grid read against the band at their dz; and, like for
+    like (the same N, so the same bandwidth h), against the fit of the grid's datasets at the
+    point's own N alone.
 
     Returns dict(points=the per-packing arrays (fricjam.dataset.packing_points), fit=the fit with
     band_dz / band_low / band_high at band_dz, beyond=one row per point of the beyond datasets:
-    point_rows' keys, its bandwidth h, and line, band_low, band_high, where (:func:`read_beyond`)).
+    point_rows' keys, its bandwidth h, line, band_low, band_high, where (:func:`read_beyond`)
+    and the same against the own-N fit as own_line, own_band_low, own_band_high, own_where
+    (NaN and "no fit" where the grid has no dataset at that N).
     The bootstrap is seeded and its resamples do not depend on band_dz, so the band at a point's
     dz is the same whatever else is asked."""
     from fricjam.dataset import fit_points, packing_points
@@ -150,6 +155,14 @@ def fit_and_beyond(datasets, beyond=(), band_dz=()) -> dict:
     f = fit_points(pts, band_at=np.concatenate([xx, [r["dz"] for r in extra]]))
     rows = read_beyond(f, extra, xx.size)
     f.update(band_dz=xx, band_low=f["band_low"][:xx.size], band_high=f["band_high"][:xx.size])
+    by_n = {n_of(ds): ds for ds in datasets}
+    for r in rows:  # like for like: the fit of the grid at the point's own N (the same h)
+        r.update(own_line=np.nan, own_band_low=np.nan, own_band_high=np.nan, own_where="no fit")
+    for n in sorted({r["N"] for r in rows} & set(by_n)):
+        own = [r for r in rows if r["N"] == n]
+        g = fit_points(packing_points([by_n[n]]), band_at=[r["dz"] for r in own])
+        for r, q in zip(own, read_beyond(g, own, 0)):
+            r.update({f"own_{k}": q[k] for k in ("line", "band_low", "band_high", "where")})
     return dict(points=pts, fit=f, beyond=rows)
 
 

@@ -277,11 +277,15 @@ def finite_size_page(dss: dict, beyond=()) -> str:
                      "per decade of mu", "per decade of p", "intrinsic scatter", "chi^2/dof", "R^2"),
                     [_fs_fit_row(label, f) for label, f in fits]) + [""]
     if fb["beyond"]:
-        lines += ["## Points beyond the grid (not fitted; against the all-N fit's 95 % band, as on fig5)", ""]
+        lines += ["## Points beyond the grid (not fitted; read against the 95 % bands of the all-N fit, as on "
+                  "fig5, and of the fit at the point's own N, whose smoothing width h is the point's)", ""]
         rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", f"{r['h']:.3g}", f"{r['dz']:.4f} ± {r['dz_se']:.4f}",
                  f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}",
-                 f"{r['line']:.4f} [{r['band_low']:.4f}, {r['band_high']:.4f}]", r["where"]) for r in fb["beyond"]]
-        lines += _table(("N", "mu", "p", "h", "dz", "w*", "fit there [band]", "w* against the band"), rows) + [""]
+                 f"{r['line']:.4f} [{r['band_low']:.4f}, {r['band_high']:.4f}]", r["where"],
+                 f"{r['own_line']:.4f} [{r['own_band_low']:.4f}, {r['own_band_high']:.4f}]", r["own_where"])
+                for r in fb["beyond"]]
+        lines += _table(("N", "mu", "p", "h", "dz", "w*", "all-N fit there [band]", "w* against it",
+                         "own-N fit there [band]", "w* against it"), rows) + [""]
     lines += ["## dz and w* per (mu, p) and N", ""]
     lines += _fs_grid(dss, point_text, lambda n, ds: f"N = {n} (h = {float(ds.attrs['omega_star_bandwidth']):.3g})")
     lines += ["", "## z and n_m (means over converged seeds)", ""]

@@ -82,7 +82,9 @@ def run_figure(a):
         for b in r["beyond"]:
             print(f"fig5, beyond the grid: N = {b['N']}, mu = {b['mu']:g}, p = {b['p']:.3g}: dz = {b['dz']:.4f}, "
                   f"w* = {b['w']:.4f} [{b['lo']:.4f}, {b['hi']:.4f}] (resolved {b['flag']}, limit {b['res']:.4f}); "
-                  f"fit there {b['line']:.4f} [{b['band_low']:.4f}, {b['band_high']:.4f}]: {b['where']}",
+                  f"fit there {b['line']:.4f} [{b['band_low']:.4f}, {b['band_high']:.4f}]: {b['where']}; "
+                  f"N = {b['N']}'s own fit there {b['own_line']:.4f} [{b['own_band_low']:.4f}, "
+                  f"{b['own_band_high']:.4f}]: {b['own_where']}",
                   file=sys.stderr)
         return 0
     if a.name == "fig_approach":
