@@ -476,13 +476,14 @@ def _beyond_marker(ax, x, r, col, xerr=None):
 def _draw_beyond(bx, tested, ns):
     """Each point beyond the grid on panel (b), with its reading against the fit's band
     (:func:`fricjam.finite_size.fit_and_beyond`) in the legend."""
+    from fricjam.finite_size import w_text
+
     for r in tested:
         col = f"C{ns.index(r['N'])}"
         _beyond_marker(bx, r["dz"], r, col, xerr=r["dz_se"])
-        w = f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
         bx.plot([], [], "*", color=col, mec="k", mew=0.5, ms=6,
                 label=f"beyond the grid, not fitted: N = {r['N']}, $\\mu$ = {r['mu']:g}, p = {r['p']:.3g}"
-                      f" (h = {r['h']:.3g}): dz = {r['dz']:.3f}, w* = {w}\nfit there {r['line']:.4f}, "
+                      f" (h = {r['h']:.3g}): dz = {r['dz']:.3f}, w* = {w_text(r)}\nfit there {r['line']:.4f}, "
                       f"band [{r['band_low']:.4f}, {r['band_high']:.4f}]: {r['where']}; N = {r['N']}'s own fit "
                       f"there {r['own_line']:.4f} [{r['own_band_low']:.4f}, {r['own_band_high']:.4f}]: "
                       f"{r['own_where']}")

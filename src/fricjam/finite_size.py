@@ -13,7 +13,7 @@ prints them.
   error (what fig5 (a) and (b) draw).
 * :func:`resolved_points` and :func:`unresolved_near_line` select rows: the resolved ones, and
   the unresolved ones (upper limits) with dz <= max_dz.
-* :func:`point_text` writes one point as text (tables of the scripts).
+* :func:`point_text` writes one point of a dataset as text, :func:`w_text` one row's w*.
 * :func:`line_at` fits a line to points and reads it, with its 95 % bootstrap band, at one dz;
   :func:`against_band` says where a value lies against such a band.
 * :func:`censored_fits` is the censored per-packing fit (:mod:`fricjam.linearity`, as the
@@ -84,6 +84,11 @@ def point_text(ds, i: int, j: int) -> str:
         w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
         return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
     return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
+
+
+def w_text(r: dict) -> str:
+    """A point_rows row's w* as text: "w [lo, hi]", or "< limit" when unresolved."""
+    return f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
 
 
 def resolved_points(dss) -> list[tuple]:
@@ -181,4 +186,4 @@ def read_beyond(f: dict, extra: list, n_grid: int) -> list:
 
 __all__ = ["datasets", "beyond_datasets", "point_rows", "resolved_points", "unresolved_near_line",
            "line_at", "against_band", "censored_fits", "fit_and_beyond", "read_beyond", "n_of",
-           "point_text"]
+           "point_text", "w_text"]

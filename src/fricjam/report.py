@@ -15,8 +15,8 @@ page names the file and the command that made it. Studies and the file each page
   bimodal example, and the protocol closest to the line;
 * ``finite_size``: the results folder - its per-N datasets (``finite_size/N*/dataset.nc``) and
   the one-point datasets beyond the grid (``finite_size/beyond/...``): the censored per-packing
-  fit over all N, N >= 1000 and each N, the points beyond the grid against fig5's band (the
-  numbers fig5 prints), per (mu, p) and N dz and slip w*, z and n_m, w* at h/2, h, 2h, straight
+  fit over all N, N >= 1000 and each N, the points beyond the grid against the bands of the
+  all-N fit and of the fit at their own N (the numbers fig5 prints), per (mu, p) and N dz and slip w*, z and n_m, w* at h/2, h, 2h, straight
   lines through the pooled points (a description) and the packings' steps and wall times.
 
 Units: as in the files (p in k_n0, w in units of p^(1/6), wall times in s on the machine
@@ -260,7 +260,7 @@ def _fs_lines(dss) -> list[str]:
 def finite_size_page(dss: dict, beyond=()) -> str:
     """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
     one-point datasets beyond the grid."""
-    from fricjam.finite_size import censored_fits, fit_and_beyond, point_text
+    from fricjam.finite_size import censored_fits, fit_and_beyond, point_text, w_text
 
     version = next(iter(dss.values())).attrs.get("fricjam_version", "?")
     fb = fit_and_beyond(dss.values(), beyond)
@@ -280,7 +280,7 @@ def finite_size_page(dss: dict, beyond=()) -> str:
         lines += ["## Points beyond the grid (not fitted; read against the 95 % bands of the all-N fit, as on "
                   "fig5, and of the fit at the point's own N, whose smoothing width h is the point's)", ""]
         rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", f"{r['h']:.3g}", f"{r['dz']:.4f} ± {r['dz_se']:.4f}",
-                 f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}",
+                 w_text(r),
                  f"{r['line']:.4f} [{r['band_low']:.4f}, {r['band_high']:.4f}]", r["where"],
                  f"{r['own_line']:.4f} [{r['own_band_low']:.4f}, {r['own_band_high']:.4f}]", r["own_where"])
                 for r in fb["beyond"]]
