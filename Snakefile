@@ -48,6 +48,7 @@ include: "rules/finite_size.smk"
 include: "rules/approach.smk"
 include: "rules/speed_error.smk"
 include: "rules/preparation.smk"
+include: "rules/claims.smk"
 
 
 rule all:

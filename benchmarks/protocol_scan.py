@@ -18,23 +18,8 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from fricjam.classify import classify
 from fricjam.contactset import build_contact_set
 from fricjam.pack import prepare
-from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, ContactParams, ProtocolParams
-
-
-def parse_variant(text):
-    """'default', a preset name (fricjam.params.PROTOCOL_PRESETS), or k=v,k=v overrides (a
-    preset name may lead the list: 'founding,barostat_time=3')."""
-    if text == "default":
-        return {}
-    out = {}
-    items = text.split(",")
-    if items[0] in PROTOCOL_PRESETS:
-        out.update(PROTOCOL_PRESETS[items.pop(0)])
-    for item in items:
-        k, v = item.split("=")
-        kind = type(PROTOCOL_DEFAULTS[k]) if PROTOCOL_DEFAULTS[k] is not None else float
-        out[k] = v if kind is str else kind(float(v))
-    return out
+from fricjam.params import ContactParams, ProtocolParams
+from fricjam.preparation import parse_variant
 
 
 def run_one(n, mu, p, seed, overrides, variant=None, eps_f=0.0):

@@ -165,3 +165,12 @@ PREP_FIGS = PREPARATION_FIGURES
 def preparation_targets():
     return [f"{PREP_DIR}/preparation.nc"] + [f"{PREP_DIR}/figures/{f}.{e}" for f in PREP_FIGS
                                              for e in ("pdf", "png")]
+
+
+# --- claims (rules/claims.smk) -----
+def claims_inputs():
+    """What the ledger reads beyond the default target, at the smallest p: the frictionless
+    treatment's spectra and the lowest eigenvectors of every packing (fricjam.claims)."""
+    return dict(dataset="results/dataset.nc",
+                frictionless=[point("modes", mu, P_MIN, s, "frictionless") for mu in MUS for s in SEEDS],
+                vectors=[point("vectors", mu, P_MIN, s, "slip") for mu in MUS for s in SEEDS])

@@ -280,3 +280,22 @@ def test_bad_command_line_config_refused_before_any_job(study, entry, key):
     r = smk(study, "-n", "--config", entry, check=False)
     assert r.returncode != 0 and "Job stats" not in r.stdout
     assert re.search(rf"\b{key}\b", r.stdout + r.stderr), r.stdout[-1500:] + r.stderr[-1500:]
+
+
+def test_claims_target_builds_the_ledger(study):
+    """`snakemake claims` computes only what the ledger adds to the default study (the
+    frictionless spectra and the eigenvectors at the smallest p) and writes a page with every
+    claim, its test and a verdict from fricjam.claims.VERDICTS."""
+    from fricjam.claims import CLAIMS, VERDICTS
+
+    jobs = planned(study, "claims")
+    n = 2 * 2  # mu x seeds at the smallest p
+    assert jobs == {"dynmat": n, "dos": n, "vectors": n - 1, "claims": 1}  # fig4's vectors exist
+    smk(study, "-j2", "claims")
+    text = (study / "results" / "claims" / "claims.md").read_text()
+    ledger = [l for l in text.split("## The ledger")[1].split("\n## ")[0].splitlines() if l.startswith("| ") and l[2].isdigit()]
+    assert len(ledger) == len(CLAIMS)
+    assert all(l.split(" | ")[2] in VERDICTS for l in ledger)
+    for k in range(1, len(CLAIMS) + 1):
+        assert f"\n## {k}. " in text and text.split(f"\n## {k}. ")[1].count("**Test.**") >= 1
+    assert planned(study) == {}  # the default target is untouched

@@ -36,6 +36,7 @@ n_m, z and dz are dimensionless (per non-rattler); steps count time steps; wall 
 """
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -449,7 +450,60 @@ def high_p_drop(ds, protocol: str, mu: float, n: int | None = None):
     return float(m[top] - m[k]), float(np.hypot(e[top], e[k]))
 
 
+
+# ------------------------------------------------------------------------------ protocol scans
+def parse_variant(text: str) -> dict:
+    """A protocol scan's variant name as ProtocolParams overrides: 'default' (none), a preset
+    name (fricjam.params.PROTOCOL_PRESETS) or k=v,k=v overrides, which a preset name may lead
+    ('founding,barostat_time=3'); benchmarks/protocol_scan.py names its records so."""
+    from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
+
+    if text == "default":
+        return {}
+    out = {}
+    items = text.split(",")
+    if items[0] in PROTOCOL_PRESETS:
+        out.update(PROTOCOL_PRESETS[items.pop(0)])
+    for item in items:
+        k, v = item.split("=")
+        if k not in PROTOCOL_DEFAULTS:
+            raise ValueError(f"protocol variant {text!r}: {k!r} is not a protocol key")
+        kind = type(PROTOCOL_DEFAULTS[k]) if PROTOCOL_DEFAULTS[k] is not None else float
+        out[k] = v if kind is str else kind(float(v))
+    return out
+
+
+def scan_rows(paths, eps_f: float) -> list[dict]:
+    """The per-packing rows of protocol-scan records (JSON lines of benchmarks/protocol_scan.py)
+    in the form :func:`preparation_table` takes; a record classified with another force
+    threshold than eps_f is refused (ValueError naming the file)."""
+    rows = []
+    for path in paths:
+        with open(path) as f:
+            for line in f:
+                r = json.loads(line)
+                if r.get("eps_f", 0.0) != eps_f:
+                    raise ValueError(f"{path}: a record classified with eps_f = {r.get('eps_f', 0.0)}, "
+                                     f"not {eps_f}")
+                rows.append(dict(protocol=r["variant"], N=r["n"], mu=r["mu"], p=r["p"], seed=r["seed"],
+                                 converged=r["converged"], z=r["z"], n_m=r["n_m"], dz=r["dz"],
+                                 steps=r["steps"], wall_time_s=r["wall_time_s"],
+                                 n_nonrattlers=r["n_nonrattlers"], eps_f=eps_f, rule="degree"))
+    return rows
+
+
+def scan_table(paths, eps_f: float):
+    """:func:`preparation_table` of protocol-scan records (:func:`scan_rows`), each variant's
+    protocol from its name (:func:`parse_variant`)."""
+    from fricjam.params import PROTOCOL_DEFAULTS
+
+    rows = scan_rows(paths, eps_f)
+    names = sorted({r["protocol"] for r in rows}, key=lambda v: (v != "default", v))
+    return preparation_table(rows, {v: parse_variant(v) for v in names}, dict(PROTOCOL_DEFAULTS))
+
+
 __all__ = ["preparation_table", "observations", "largest_gap", "two_populations", "drag_families",
            "damping_slope",
            "difference", "high_p_drop", "BASE", "axis_keys", "axis_fixed", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
-           "build_preparation", "closest_protocol", "intermediate_mu", "smallest_n"]
+           "build_preparation", "closest_protocol", "intermediate_mu", "smallest_n", "parse_variant",
+           "scan_rows", "scan_table"]

@@ -13,6 +13,8 @@ page names the file and the command that made it. Studies and the file each page
 * ``preparation``: ``results/preparation/preparation.nc`` - per protocol and (mu, p): n_m, dz
   (mean +- SE), the median steps and wall time per packing, the two-mode test at the paper's
   bimodal example, and the protocol closest to the line;
+* ``claims``: the results folder - every claim of the paper with its test and verdict
+  (:mod:`fricjam.claims`), from the default study and whichever other studies have run;
 * ``finite_size``: the results folder - its per-N datasets (``finite_size/N*/dataset.nc``) and
   the one-point datasets beyond the grid (``finite_size/beyond/...``): the censored per-packing
   fit over all N, N >= 1000 and each N, the points beyond the grid against the bands of the
@@ -25,11 +27,12 @@ that ran the study, so a page's times are that machine's).
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
-             preparation="results/preparation/preparation.nc", finite_size="results")
+             preparation="results/preparation/preparation.nc", finite_size="results", claims="results")
 KINDS = dict(paper="dataset", approach="approach", preparation="preparation")
 
 
@@ -417,8 +420,16 @@ def _finite_size_from(results: str) -> str:
     return finite_size_page(dss, beyond_datasets(results))
 
 
+def _claims_from(results: str) -> str:
+    from fricjam.claims import claims_page
+
+    if not os.path.exists(f"{results}/dataset.nc"):
+        raise FileNotFoundError(f"report claims: no {results}/dataset.nc; run snakemake -j2 claims first")
+    return claims_page(results)
+
+
 PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_page,
-             finite_size=finite_size_page)
+             finite_size=finite_size_page, claims=_claims_from)
 
 
 def page(study: str, path: str | None = None) -> str:
@@ -430,6 +441,8 @@ def page(study: str, path: str | None = None) -> str:
         raise ValueError(f"report: unknown study {study!r} (one of {', '.join(PAGES)})")
     if study == "finite_size":  # a folder of datasets, not one file
         return _finite_size_from(path or FILES[study])
+    if study == "claims":  # every study's files under the results folder (fricjam.claims)
+        return _claims_from(path or FILES[study])
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 

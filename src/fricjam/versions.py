@@ -31,6 +31,7 @@ APPROACH_VERSION = 1  # the approach table (fricjam.approach)
 SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
 LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
 PREPARATION_VERSION = 1  # the preparation table (fricjam.preparation)
+CLAIMS_VERSION = 1  # the ledger of the paper's claims (fricjam.claims, fricjam.measures)
 
 DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)
 
@@ -46,4 +47,4 @@ def pack_version(protocol: dict):
 STAGES = dict(pack=PACK_VERSION, classify=CLASSIFY_VERSION, dynmat=DYNMAT_VERSION,
               dos=DOS_VERSION, dataset=DATASET_VERSION, approach=APPROACH_VERSION,
               speed_error=SPEED_ERROR_VERSION, lammps=LAMMPS_VERSION,
-              preparation=PREPARATION_VERSION)
+              preparation=PREPARATION_VERSION, claims=CLAIMS_VERSION)

@@ -144,9 +144,9 @@ def add_commands(sub):
     p.set_defaults(run=run_preparation)
 
     p = sub.add_parser("report", help="a study's results page in Markdown (fricjam.report)")
-    p.add_argument("study", choices=("paper", "approach", "preparation", "finite_size"))
+    p.add_argument("study", choices=("paper", "approach", "preparation", "finite_size", "claims"))
     p.add_argument("--file", default=None, help="the study's result file (default: its path under results/; "
-                   "finite_size: the results folder, default results)")
+                   "finite_size and claims: the results folder, default results)")
     p.add_argument("--out", default="-", help="Markdown file to write (default: stdout)")
     p.set_defaults(run=run_report)
 
