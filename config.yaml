@@ -33,6 +33,7 @@ protocol:
   # scan at mu = 0.001, p = 2.4e-4, benchmarks/RESULTS.md §26); null: the target pressure, the
   # same reduced protocol at every p (preset scaled_damping, gamma_g 0.3, the earlier default).
   damping_p_ref: 2.4e-4
+  barostat_time_ref_n: null  # N at which tau_p = barostat_time (null: at every N); set: tau_p ~ L (issue #29)
 
 # --- classification (model §4) ------------------------------------------------------------
 classify:

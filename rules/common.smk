@@ -97,6 +97,8 @@ def all_figures():
 def protocol_args(overrides=None):
     out = [f"--poisson {config['contact']['poisson']}"]
     for k, v in {**config["protocol"], **(overrides or {})}.items():
+        if v is None and k != "damping_p_ref":  # unset optional keys: not passed, as before they existed
+            continue
         out.append(f"--{k.replace('_', '-')} {'target' if v is None else v}")  # None: damping_p_ref
     return " ".join(out)
 

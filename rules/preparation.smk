@@ -1,4 +1,5 @@
-# The preparation study (config study: preparation, configs/preparation.yaml): the protocol's
+# The preparation study (config study: preparation, configs/preparation.yaml; and the intensive
+# study, config study: intensive, the same design over box sizes into results/intensive/): the protocol's
 # damping and compression as axes (fricjam.preparation.protocol_design: each axis varied
 # alone from the base protocol), every packing classified with the study's contact rule, one
 # table results/preparation/preparation.nc over (protocol, N, mu, p, seed) with the protocol
@@ -10,9 +11,9 @@ rule prep_pack:
         packing=f"{PREP_DIR}/packings/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
         classes=f"{PREP_DIR}/classes/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
     log:
-        "logs/preparation/pack/{variant}/N{N}/mu{mu}/p{p}/seed{seed}.log",
+        f"logs/{PREP_STUDY}/pack/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        "benchmarks/snakemake/preparation/pack/{variant}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        f"benchmarks/snakemake/{PREP_STUDY}/pack/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         protocol=lambda wc: protocol_args(PROTOCOLS[wc.variant]),
         eps_m=config["classify"]["eps_m"],
@@ -41,11 +42,11 @@ rule preparation_table:
         classes=prep_files("classes"),
         packings=prep_files("packings"),
     output:
-        f"{PREP_DIR}/preparation.nc",
+        PREP_TABLE,
     log:
-        "logs/preparation/table.log",
+        f"logs/{PREP_STUDY}/table.log",
     benchmark:
-        "benchmarks/snakemake/preparation/table.tsv"
+        f"benchmarks/snakemake/{PREP_STUDY}/table.tsv"
     params:
         settings=json.dumps(PREP_SETTINGS),
         root=lambda wc, output: os.path.dirname(output[0]),  # results/preparation
@@ -63,15 +64,15 @@ rule preparation_table:
 
 rule prep_figure:
     input:
-        f"{PREP_DIR}/preparation.nc",
+        PREP_TABLE,
     output:
         pdf=report(f"{PREP_DIR}/figures/{{fig}}.pdf", caption="../report/{fig}.rst",
                    category="Preparation"),
         png=f"{PREP_DIR}/figures/{{fig}}.png",
     log:
-        "logs/preparation/{fig}.log",
+        f"logs/{PREP_STUDY}/{{fig}}.log",
     benchmark:
-        "benchmarks/snakemake/preparation/{fig}.tsv"
+        f"benchmarks/snakemake/{PREP_STUDY}/{{fig}}.tsv"
     wildcard_constraints:
         fig="|".join(PREP_FIGS),
     params:

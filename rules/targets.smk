@@ -11,7 +11,7 @@ def study_targets():
         return approach_targets()
     if STUDY == "speed_error":
         return se_targets()
-    if STUDY == "preparation":
+    if STUDY in ("preparation", "intensive"):
         return preparation_targets()
     return ["results/dataset.nc"] + all_figures()
 
@@ -140,11 +140,15 @@ def se_targets():
 
 
 # --- preparation (rules/preparation.smk) -----
-from fricjam.paths import PREPARATION_FIGURES
+from fricjam.paths import INTENSIVE_FIGURES, PREPARATION_FIGURES
 from fricjam.preparation import protocol_design, protocol_values, study_files
 
+# The intensive study (configs/intensive.yaml) is a preparation study over box sizes: the same
+# rules, its own folder, table name and figure.
 PREP = config.get("preparation", {})
-PREP_DIR = "results/preparation"
+PREP_STUDY = "intensive" if STUDY == "intensive" else "preparation"
+PREP_DIR = f"results/{PREP_STUDY}"
+PREP_TABLE = f"{PREP_DIR}/{PREP_STUDY}.nc"
 # The axes' keys are checked here, before any job is planned (ValueError naming the key).
 PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("extra", {})) if PREP else {}
 # The study's settings: the one list of its points (fricjam.preparation.study_points), for the
@@ -152,19 +156,18 @@ PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("
 PREP_SETTINGS = dict(base=config["protocol"], tree=TREE, protocols=PROTOCOLS, n_discs=N, mu=config["mu"],
                      pressures=config["pressures"], seeds=config["seeds"],
                      pressures_of=PREP.get("pressures_of", {}), large=PREP.get("large"),
-                     bootstrap=config["dos"]["bootstrap"])
+                     bootstrap=config["dos"]["bootstrap"], **({"sizes": PREP["sizes"]} if PREP.get("sizes") else {}))
 
 
 def prep_files(kind):
     return study_files(PREP_SETTINGS, kind, PREP_DIR) if PREP else []
 
 
-PREP_FIGS = PREPARATION_FIGURES
+PREP_FIGS = INTENSIVE_FIGURES if PREP_STUDY == "intensive" else PREPARATION_FIGURES
 
 
 def preparation_targets():
-    return [f"{PREP_DIR}/preparation.nc"] + [f"{PREP_DIR}/figures/{f}.{e}" for f in PREP_FIGS
-                                             for e in ("pdf", "png")]
+    return [PREP_TABLE] + [f"{PREP_DIR}/figures/{f}.{e}" for f in PREP_FIGS for e in ("pdf", "png")]
 
 
 # --- claims (rules/claims.smk) -----

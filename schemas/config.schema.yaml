@@ -5,8 +5,8 @@ additionalProperties: false
 required: [n_discs, mu, pressures, seeds, contact, protocol, classify, dos]
 properties:
   study:
-    enum: [paper, finite_size, approach, speed_error, preparation]
-    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, the speed-against-error report, or the preparation study"
+    enum: [paper, finite_size, approach, speed_error, preparation, intensive]
+    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, the speed-against-error report, the preparation study, or the intensive study (z and n_m against N per protocol, configs/intensive.yaml)"
   preparation:
     type: object
     additionalProperties: false
@@ -33,6 +33,17 @@ properties:
           n_discs: {type: integer, minimum: 8}
           seeds: {type: integer, minimum: 1}
           protocols: {type: array, minItems: 1, items: {type: string}}
+      sizes:
+        type: array
+        description: "more box sizes, each with its seeds, for every protocol (or those listed): the intensive study"
+        items:
+          type: object
+          additionalProperties: false
+          required: [n_discs, seeds]
+          properties:
+            n_discs: {type: integer, minimum: 8}
+            seeds: {type: integer, minimum: 1}
+            protocols: {type: array, minItems: 1, items: {type: string}}
   speed_error:
     type: object
     additionalProperties: false
@@ -120,6 +131,7 @@ properties:
       max_steps: {type: integer, minimum: 1}
       skin: {type: number, minimum: 0.05, maximum: 1}
       check_every: {type: integer, minimum: 1}
+      barostat_time_ref_n: {type: [integer, "null"], minimum: 1, description: "box size N at which tau_p = barostat_time; tau_p grows as (N / barostat_time_ref_n)^(1/2), as the box side; null: barostat_time at every N"}
       damping_p_ref: {type: [number, "null"], exclusiveMinimum: 0, description: "pressure whose contact sets the units of gamma_g, gamma_n and gamma_t (one physical damping at every p, model §3); null: the target pressure"}
   classify:
     type: object

@@ -240,3 +240,35 @@ def test_cli_damping_p_ref_recorded(tmp_path):
     assert main(["pack", "--n", "20", "--mu", "0.5", "--p", "1e-3", "--seed", "3",
                  "--damping-p-ref", "1e-4", "--out", str(out)]) == 0
     assert xr.open_dataset(out).attrs["damping_p_ref"] == 1e-4
+
+
+def test_barostat_time_at_its_reference_size_is_todays_protocol():
+    """barostat_time_ref_n = N gives tau_p = barostat_time at that N: the unset protocol to the
+    bit (the file records the key, an unset one does not)."""
+    a = prepare(24, 5, ContactParams(mu=0.3), 1e-3, ProtocolParams(), progress=None)
+    b = prepare(24, 5, ContactParams(mu=0.3), 1e-3, ProtocolParams(barostat_time_ref_n=24), progress=None)
+    assert "barostat_time_ref_n" not in a.attrs and b.attrs["barostat_time_ref_n"] == 24
+    _same_packing(a, b, skip=("wall_time_s", "barostat_time_ref_n"))
+
+
+def test_barostat_time_grows_as_the_box_side():
+    """tau_p = barostat_time (N / N_ref)^(1/2) ~ L: the barostat's gain (2/3) delta_p / tau_p
+    halves from N_ref to 4 N_ref; unset, it is the same at every N."""
+    from fricjam.pack import Setup
+
+    pr = ProtocolParams(barostat_time_ref_n=1000)
+    gain = {n: Setup.of(n, 0, ContactParams(mu=0.3), 1e-4, pr).consts.gain for n in (250, 1000, 4000)}
+    assert gain[1000] == pytest.approx(2 * gain[4000], rel=1e-14)
+    assert gain[250] == pytest.approx(2 * gain[1000], rel=1e-14)
+    flat = {n: Setup.of(n, 0, ContactParams(mu=0.3), 1e-4, ProtocolParams()).consts.gain for n in (250, 4000)}
+    assert flat[250] == flat[4000] == gain[1000]
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(ValueError, match="barostat_time_ref_n"):
+            ProtocolParams(barostat_time_ref_n=bad)
+
+
+def test_cli_barostat_time_ref_n(tmp_path):
+    out = tmp_path / "pk.nc"
+    assert main(["pack", "--n", "20", "--mu", "0.5", "--p", "1e-3", "--seed", "3",
+                 "--barostat-time-ref-n", "80", "--out", str(out)]) == 0
+    assert xr.open_dataset(out).attrs["barostat_time_ref_n"] == 80

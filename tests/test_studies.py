@@ -139,3 +139,40 @@ def test_preparation_refuses_a_non_protocol_axis(workdir):
                        capture_output=True, text=True, env=ENV)
     assert r.returncode != 0
     assert "'eps_f' is not a protocol parameter" in r.stdout + r.stderr
+
+
+INTENSIVE = """study: intensive
+n_discs: 16
+mu: [0.3]
+pressures: [1.0e-3]
+seeds: 3
+preparation:
+  axes: {barostat_time_ref_n: [16]}
+  extra: {scaled: {gamma_g: 0.3, damping_p_ref: null}}
+  sizes: [{n_discs: 32, seeds: 2}]
+"""
+
+
+def test_intensive_study(workdir):
+    """The intensive study: every protocol at every size, its table, page and figure; a
+    barostat time referred to N = 16 is the base protocol to the bit at N = 16."""
+    run(workdir, INTENSIVE)
+    from fricjam.ncio import open_dataset_checked
+    from fricjam.report import page
+
+    out = workdir / "results" / "intensive"
+    ds = open_dataset_checked(str(out / "intensive.nc"), "preparation")
+    assert list(ds["protocol"].values) == ["base", "barostat_time_ref_n=16", "scaled"]
+    assert ds.sizes == {"protocol": 3, "N": 2, "mu": 1, "p": 1, "seed": 3}
+    assert np.all(ds["n_seeds"].sel(N=32).values == 2) and np.all(ds["n_seeds"].sel(N=16).values == 3)
+    at16 = ds.sel(N=16)
+    np.testing.assert_array_equal(at16["z"].sel(protocol="base").values,
+                                  at16["z"].sel(protocol="barostat_time_ref_n=16").values)
+    # the mobilization near the threshold is measured per packing, below z's count of contacts
+    ok = np.isfinite(ds["n_near"].values)
+    assert ok.sum() == np.isfinite(ds["z"].values).sum() and np.all(ds["n_near"].values[ok] <= ds["z"].values[ok])
+    assert np.all((ds["m_mean"].values[ok] >= 0) & (ds["m_mean"].values[ok] <= 1 + 1e-12))
+    assert (out / "figures" / "fig_intensive.png").stat().st_size > 1000
+    text = page("intensive", str(out / "intensive.nc"))
+    assert "## N-independence" in text and "## Candidate causes" in text and "barostat_time_ref_n=16" in text
+    assert not (workdir / "results" / "preparation").exists() and not (workdir / "results" / "dataset.nc").exists()

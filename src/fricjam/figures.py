@@ -660,3 +660,34 @@ def fig_prep_nm_mu(ds, outs):
     ax.legend(fontsize=5.5)
     _save(fig, outs)
     return out
+
+
+def fig_intensive(ds, outs):
+    """The intensive study: n_m (top row) and z (bottom row) against N, one column per
+    (mu, p), one line per protocol (mean and standard error over seeds); flat lines are an
+    intensive protocol."""
+    pts = [(float(mu), float(p)) for mu in ds["mu"].values for p in ds["p"].values]
+    names = [str(v) for v in ds["protocol"].values]
+    ns = ds["N"].values
+    fig, axes = plt.subplots(2, len(pts), figsize=(2.4 * len(pts), 4.6), squeeze=False)
+    out = {}
+    for c, (mu, p) in enumerate(pts):
+        for r, q in enumerate(("n_m", "z")):
+            ax = axes[r][c]
+            for k, name in enumerate(names):
+                s = ds.sel(protocol=name, mu=mu, p=p)
+                m, e = s[f"{q}_mean"].values, s[f"{q}_se"].values
+                ax.errorbar(ns * (1 + 0.03 * (k - len(names) / 2)), m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-",
+                            ms=3, lw=0.7, capsize=1.5, color=f"C{k}", label=name if (r, c) == (0, 0) else None)
+                out[(name, q, mu, p)] = m
+            ax.set_xscale("log")
+            ax.set_xlabel("$N$")
+            if r == 0:
+                ax.set_title(f"$\\mu = {mu:g}$, $p = {p:.3g}$", fontsize=8)
+            if c == 0:
+                ax.set_ylabel({"n_m": "$n_m$", "z": "$z$"}[q] + " (mean $\\pm$ SE)")
+    fig.subplots_adjust(wspace=0.45, hspace=0.35)
+    fig.legend(fontsize=6, loc="upper center", ncol=min(len(names), 4), bbox_to_anchor=(0.5, 1.06))
+    fig.suptitle(f"{int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out", fontsize=7, y=-0.02)
+    _save(fig, outs)
+    return out

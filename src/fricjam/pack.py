@@ -202,7 +202,7 @@ class Setup:
         law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, gamma_n, gamma_t)))
         consts = Consts(law, *map(float, (
             gamma_g, dt, p, protocol.barostat_rate / tau_c,
-            (2.0 / 3.0) * delta_p / (protocol.barostat_time * tau_c), protocol.skin)))
+            (2.0 / 3.0) * delta_p / (protocol.pressure_time(n) * tau_c), protocol.skin)))
         return cls(n, seed, contact, p, protocol, threads, tau_c, delta_p, dt, gamma_g, gamma_n,
                    gamma_t, consts)
 

@@ -77,6 +77,11 @@ PROTOCOL_DEFAULTS = dict(
     # even split of the bimodal n_m there at N = 1000 (9 of 16 seeds at n_m = 0;
     # benchmarks/RESULTS.md §26).
     damping_p_ref=2.4e-4,
+    # The box size at which tau_p = barostat_time (None: at every size). When set, the
+    # pressure's relaxation time grows with the box side L ~ N^(1/2), tau_p = barostat_time
+    # (N / barostat_time_ref_n)^(1/2), as the time sound takes to cross the box (issue #29's
+    # test of the barostat as a cause of an N-dependent n_m; model §3).
+    barostat_time_ref_n=None,
 )
 
 
@@ -140,6 +145,7 @@ class ProtocolParams:
     skin: float = PROTOCOL_DEFAULTS["skin"]
     check_every: int = PROTOCOL_DEFAULTS["check_every"]
     damping_p_ref: float | None = PROTOCOL_DEFAULTS["damping_p_ref"]
+    barostat_time_ref_n: int | None = PROTOCOL_DEFAULTS["barostat_time_ref_n"]
 
     def __post_init__(self):
         _check(self.integrator in INTEGRATORS, "integrator", self.integrator, f"must be one of {INTEGRATORS}")
@@ -161,14 +167,23 @@ class ProtocolParams:
         r = self.damping_p_ref
         _check(r is None or (isinstance(r, (int, float)) and math.isfinite(r) and r > 0),
                "damping_p_ref", r, "must be None (the target pressure) or finite and > 0")
+        k = self.barostat_time_ref_n
+        _check(k is None or (isinstance(k, int) and not isinstance(k, bool) and k >= 1),
+               "barostat_time_ref_n", k, "must be None (tau_p = barostat_time at every N) or an integer >= 1")
 
     def damping_pressure(self, p: float) -> float:
         """The pressure whose contact sets the damping's units: damping_p_ref, or p if unset."""
         return p if self.damping_p_ref is None else float(self.damping_p_ref)
 
+    def pressure_time(self, n: int) -> float:
+        """tau_p [tau_c] at n discs: barostat_time, or barostat_time (n / barostat_time_ref_n)^(1/2)."""
+        if self.barostat_time_ref_n is None:
+            return self.barostat_time
+        return self.barostat_time * math.sqrt(n / self.barostat_time_ref_n)
+
     def as_attrs(self) -> dict:
-        """The protocol as flat netCDF attributes (prefix-free names); damping_p_ref only when
-        set (absent: the target pressure, as in every file made before it existed)."""
+        """The protocol as flat netCDF attributes (prefix-free names); damping_p_ref and
+        barostat_time_ref_n only when set (absent: as in every file made before they existed)."""
         return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
 
 

@@ -23,7 +23,9 @@ PAPER_FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "
 """The paper study's figures, results/figures/{name}.{pdf,png} (model §7)."""
 PREPARATION_FIGURES = ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu")
 """The preparation study's figures, results/preparation/figures/{name}.{pdf,png}."""
-FIGURES = PAPER_FIGURES + ("fig5", "fig_approach") + PREPARATION_FIGURES
+INTENSIVE_FIGURES = ("fig_intensive",)
+"""The intensive study's figure, results/intensive/figures/fig_intensive.{pdf,png}."""
+FIGURES = PAPER_FIGURES + ("fig5", "fig_approach") + PREPARATION_FIGURES + INTENSIVE_FIGURES
 """Every figure ``fricjam figure NAME`` draws (one function of fricjam.figures each)."""
 
 
@@ -38,6 +40,9 @@ def point(stage: str, mu, p, seed, treatment: str | None = None, n: int = 1000,
     return f"{tree}/{stage}/{t}N{int(n)}/mu{fnum(mu)}/p{fnum(p)}/seed{int(seed)}.nc"
 
 
+HASH_NEW_KEYS = ("barostat_time_ref_n",)  # protocol keys younger than the tree names
+
+
 def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None = None) -> str:
     """The per-packing tree of a protocol (every key of defaults, resolved): ``results`` when
     it is the default protocol; ``results/protocol-{preset}`` when it is exactly the named
@@ -50,7 +55,9 @@ def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None 
     import hashlib
     import json
 
-    text = json.dumps({k: full[k] for k in sorted(full)}, sort_keys=True, default=str)
+    # keys added later (HASH_NEW_KEYS) count only when set, so older trees keep their names
+    text = json.dumps({k: full[k] for k in sorted(full) if not (k in HASH_NEW_KEYS and full[k] is None)},
+                      sort_keys=True, default=str)
     return f"results/protocol-{hashlib.sha256(text.encode()).hexdigest()[:12]}"
 
 
@@ -58,5 +65,5 @@ def variant_point(root: str, stage: str, variant: str, mu, p, seed, n: int) -> s
     return f"{root}/{stage}/{variant}/N{int(n)}/mu{fnum(mu)}/p{fnum(p)}/seed{int(seed)}.nc"
 
 
-__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "fnum", "point", "tree_root",
+__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root",
            "variant_point"]

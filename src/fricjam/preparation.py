@@ -48,10 +48,13 @@ from fricjam.params import PROTOCOL_DEFAULTS
 from fricjam.paths import fnum, point, variant_point
 
 BASE = "base"
-PER_PACKING = ("z", "n_m", "dz")
+M_NEAR = 0.9  # mobilization from which a contact counts as near the Coulomb threshold (n_near)
+PER_PACKING = ("z", "n_m", "dz", "n_near", "m_mean")
 LONG_NAMES = dict(z="contact number z (rattlers removed)",
                   n_m="fully mobilized contacts per non-rattler n_m",
-                  dz="distance to generalized isostaticity z - 3 - n_m")
+                  dz="distance to generalized isostaticity z - 3 - n_m",
+                  n_near=f"contacts per non-rattler with {M_NEAR} <= |f_t| / (mu f_n) and not fully mobilized",
+                  m_mean="mean mobilization |f_t| / (mu f_n) over the backbone contacts")
 
 
 def _spell(x) -> str:
@@ -110,8 +113,10 @@ def protocol_design(base: dict, axes: dict, extra: dict | None = None) -> dict[s
 def study_points(s: dict) -> list[tuple]:
     """(protocol, N, mu, p, seed) of every packing of a preparation study, from its settings
     (the Snakefile's and the table's one list): s has protocols, n_discs, mu, pressures, seeds,
-    and optionally pressures_of {protocol: pressures} (a protocol run at fewer pressures) and
-    large {n_discs, seeds, protocols} (some protocols again at a larger N)."""
+    and optionally pressures_of {protocol: pressures} (a protocol run at fewer pressures),
+    large {n_discs, seeds, protocols} (some protocols again at a larger N) and sizes, a list
+    of {n_discs, seeds[, protocols]} (every protocol, or those listed, again at each N: the
+    intensive study), each at the protocol's pressures."""
     protocols = s["protocols"]
     out = []
     for name in protocols:
@@ -125,6 +130,14 @@ def study_points(s: dict) -> list[tuple]:
                              f"the study (one of {', '.join(protocols)})")
         out += [(name, int(big["n_discs"]), float(mu), float(p), k) for mu in s["mu"]
                 for p in s["pressures"] for k in range(int(big["seeds"]))]
+    for size in s.get("sizes") or []:
+        for name in size.get("protocols", list(protocols)):
+            if name not in protocols:
+                raise ValueError(f"config preparation.sizes.protocols: {name!r} is not a protocol of "
+                                 f"the study (one of {', '.join(protocols)})")
+            ps = s.get("pressures_of", {}).get(name, s["pressures"])
+            out += [(name, int(size["n_discs"]), float(mu), float(p), k) for mu in s["mu"] for p in ps
+                    for k in range(int(size["seeds"]))]
     for name in s.get("pressures_of", {}):
         if name not in protocols:
             raise ValueError(f"config preparation.pressures_of: {name!r} is not a protocol of "
@@ -211,6 +224,17 @@ def _check_protocol(path: str, attrs: dict, want: dict) -> None:
                              f"with {k} = {v!r}")
 
 
+def near_threshold(cl) -> dict:
+    """n_near (backbone contacts per non-rattler with M_NEAR <= m < fully mobilized) and m_mean
+    (mean m over the backbone contacts) of one classification: is it the count at the
+    threshold that moves, or the whole distribution of m?"""
+    back = cl.backbone
+    m = np.asarray(cl.mobilization, float)[back]
+    near = (m >= M_NEAR) & ~np.asarray(cl.fully_mobilized, bool)[back]
+    n_prime = max(int(cl.attrs["n_nonrattlers"]), 1)
+    return dict(n_near=float(near.sum()) / n_prime, m_mean=float(m.mean()) if m.size else np.nan)
+
+
 def _read(entries, protocols: dict, base: dict) -> list[dict]:
     """entries: (protocol name, classes path, packing path); one row per packing."""
     rows = []
@@ -219,8 +243,9 @@ def _read(entries, protocols: dict, base: dict) -> list[dict]:
             raise ValueError(f"{cpath}: protocol {name!r} is not in the study's protocols")
         pa = packing_attrs(ppath)
         _check_protocol(ppath, pa, protocol_values(base, protocols[name]))
-        a = read_classes(cpath).attrs
-        rows.append(dict(protocol=name, N=int(a["n_particles"]), mu=float(a["mu"]),
+        cl = read_classes(cpath)
+        a = cl.attrs
+        rows.append(dict(near_threshold(cl), protocol=name, N=int(a["n_particles"]), mu=float(a["mu"]),
                          p=float(a["p_target"]), seed=int(a["seed"]),
                          converged=int(a["packing_converged"]), z=float(a["z"]),
                          n_m=float(a["n_m"]), dz=float(a["dz"]), steps=float(pa["steps"]),
@@ -245,7 +270,7 @@ def _fill(rows, axes):
         per["converged"][at], per["steps"][at], per["wall_time_s"][at] = r["converged"], r["steps"], r["wall_time_s"]
         if r["converged"]:
             for k in (*PER_PACKING, "n_nonrattlers"):
-                per[k][at] = r[k]
+                per[k][at] = r.get(k, np.nan)  # a scan's records lack n_near and m_mean
     return per
 
 
@@ -293,10 +318,10 @@ def preparation_table(rows: list[dict], protocols: dict, base: dict, n_boot: int
     data["steps"] = var(dims, per["steps"], "1", "time steps of the preparation (every attempt)")
     data["wall_time_s"] = var(dims, per["wall_time_s"], "s", "wall time of the preparation")
     for k in PER_PACKING:
-        m, se, n = mean_se(per[k])
+        m, se, _ = mean_se(per[k])
         data[f"{k}_mean"] = var(dims[:-1], m, "1", f"mean over converged seeds of {LONG_NAMES[k]}")
         data[f"{k}_se"] = var(dims[:-1], se, "1", f"standard error of the mean {k}")
-    data["n_seeds"] = var(dims[:-1], n, "1", "converged seeds")
+    data["n_seeds"] = var(dims[:-1], mean_se(per["n_m"])[2], "1", "converged seeds")
     data["steps_median"] = var(dims[:-1], _nanmedian(per["steps"]), "1", "median time steps per packing")
     data["wall_time_median"] = var(dims[:-1], _nanmedian(per["wall_time_s"]), "s", "median wall time per packing")
     dbic, pval = _bimodal(per, n_boot)
@@ -468,7 +493,7 @@ def parse_variant(text: str) -> dict:
         k, v = item.split("=")
         if k not in PROTOCOL_DEFAULTS:
             raise ValueError(f"protocol variant {text!r}: {k!r} is not a protocol key")
-        kind = type(PROTOCOL_DEFAULTS[k]) if PROTOCOL_DEFAULTS[k] is not None else float
+        kind = {"barostat_time_ref_n": int}.get(k) or (type(PROTOCOL_DEFAULTS[k]) if PROTOCOL_DEFAULTS[k] is not None else float)
         out[k] = v if kind is str else kind(float(v))
     return out
 

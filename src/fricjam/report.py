@@ -13,6 +13,9 @@ page names the file and the command that made it. Studies and the file each page
 * ``preparation``: ``results/preparation/preparation.nc`` - per protocol and (mu, p): n_m, dz
   (mean +- SE), the median steps and wall time per packing, the two-mode test at the paper's
   bimodal example, and the protocol closest to the line;
+* ``intensive``: ``results/intensive/intensive.nc`` - z, n_m, dz and the mobilization near the
+  threshold against N per protocol, the test of N-independence, the candidate causes
+  (:mod:`fricjam.intensive`);
 * ``claims``: the results folder - every claim of the paper with its test and verdict
   (:mod:`fricjam.claims`), from the default study and whichever other studies have run;
 * ``finite_size``: the results folder - its per-N datasets (``finite_size/N*/dataset.nc``) and
@@ -32,8 +35,9 @@ import os
 import numpy as np
 
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
-             preparation="results/preparation/preparation.nc", finite_size="results", claims="results")
-KINDS = dict(paper="dataset", approach="approach", preparation="preparation")
+             preparation="results/preparation/preparation.nc", finite_size="results", claims="results",
+             intensive="results/intensive/intensive.nc")
+KINDS = dict(paper="dataset", approach="approach", preparation="preparation", intensive="preparation")
 
 
 def _pm(m, e, fmt=".3f"):
@@ -428,8 +432,14 @@ def _claims_from(results: str) -> str:
     return claims_page(results)
 
 
+def _intensive_page(ds) -> str:
+    from fricjam.intensive import intensive_page
+
+    return intensive_page(ds)
+
+
 PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_page,
-             finite_size=finite_size_page, claims=_claims_from)
+             finite_size=finite_size_page, claims=_claims_from, intensive=_intensive_page)
 
 
 def page(study: str, path: str | None = None) -> str:

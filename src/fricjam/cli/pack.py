@@ -20,6 +20,8 @@ PROTOCOL_HELP = {
     "check_every": "steps between convergence checks",
     "damping_p_ref": "pressure whose contact sets the units of gamma_g, gamma_n, gamma_t: one "
                      "physical damping at every p; 'target': the target pressure (scaled damping)",
+    "barostat_time_ref_n": "box size N at which tau_p = barostat_time; tau_p grows as (N / this)^(1/2) "
+                           "(as the box side); 'none' (default): barostat_time at every N",
 }
 
 
@@ -31,7 +33,13 @@ def pressure_or_target(text: str):
     return float(text)
 
 
-PROTOCOL_TYPES = {"damping_p_ref": pressure_or_target}  # keys whose default does not give the type
+def count_or_none(text: str):
+    """--barostat-time-ref-n: a number of discs, or 'none' (unset)."""
+    return None if text.strip().lower() == "none" else int(text)
+
+
+PROTOCOL_TYPES = {"damping_p_ref": pressure_or_target,  # keys whose default does not give the type
+                  "barostat_time_ref_n": count_or_none}
 
 
 def run_pack(a):

@@ -92,7 +92,7 @@ def run_figure(a):
             raise ValueError("fig_approach needs --dataset (the approach table)")
         figures.fig_approach(open_dataset_checked(a.dataset, "approach"), outs)
         return 0
-    if a.name.startswith("fig_prep"):
+    if a.name.startswith("fig_prep") or a.name == "fig_intensive":
         if not a.dataset:
             raise ValueError(f"{a.name} needs --dataset (the preparation table)")
         getattr(figures, a.name)(open_dataset_checked(a.dataset, "preparation"), outs)
@@ -144,7 +144,7 @@ def add_commands(sub):
     p.set_defaults(run=run_preparation)
 
     p = sub.add_parser("report", help="a study's results page in Markdown (fricjam.report)")
-    p.add_argument("study", choices=("paper", "approach", "preparation", "finite_size", "claims"))
+    p.add_argument("study", choices=("paper", "approach", "preparation", "finite_size", "claims", "intensive"))
     p.add_argument("--file", default=None, help="the study's result file (default: its path under results/; "
                    "finite_size and claims: the results folder, default results)")
     p.add_argument("--out", default="-", help="Markdown file to write (default: stdout)")

@@ -1,0 +1,189 @@
+"""Is the preparation's n_m intensive? z, n_m and dz against the box size N, per protocol.
+
+Contract
+--------
+The intensive study (``configs/intensive.yaml``, ``study: intensive``) is a preparation study
+(:mod:`fricjam.preparation`) whose design varies the box: every protocol at every N of
+``preparation.sizes``. Its table (``results/intensive/intensive.nc``, kind ``preparation``)
+has the preparation table's variables over (protocol, N, mu, p, seed), with n_near and m_mean
+(the mobilization near the Coulomb threshold) beside n_m.
+
+* :func:`size_test`: for one protocol, quantity and (mu, p): the largest difference between
+  two sizes in units of its standard error, max |q(N_a) - q(N_b)| / sqrt(se_a^2 + se_b^2),
+  and the pair; the protocol's q is N-independent there within k SE if that is <= k.
+* :func:`log_slope`: d q / d log10 N by weighted least squares over the sizes, with its SE:
+  a finite-size trend, and (from N = 1000 to the largest N) the correction to a study at
+  N = 1000.
+* :func:`protocol_verdicts`: per protocol, the points where z and n_m stay within 2 SE.
+
+Units: z, n_m, dz, n_near per non-rattler; m dimensionless; N discs.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+K_SE = 2.0  # "equal within 2 SE"
+
+
+def _series(ds, protocol, q, mu, p):
+    s = ds.sel(protocol=protocol, mu=mu, p=p)
+    return s["N"].values, s[f"{q}_mean"].values, s[f"{q}_se"].values
+
+
+def size_test(ds, protocol: str, q: str, mu: float, p: float) -> tuple:
+    """(largest |difference| / SE between two sizes, N_a, N_b, difference q(N_b) - q(N_a)) over
+    the sizes run; NaN for fewer than two sizes with a standard error."""
+    ns, m, e = _series(ds, protocol, q, mu, p)
+    ok = np.flatnonzero(np.isfinite(m) & np.isfinite(e))
+    best = (np.nan, np.nan, np.nan, np.nan)
+    for a, b in itertools.combinations(ok, 2):
+        se = float(np.hypot(e[a], e[b]))
+        if se > 0:
+            t = abs(m[b] - m[a]) / se
+            if not t <= best[0]:
+                best = (float(t), int(ns[a]), int(ns[b]), float(m[b] - m[a]))
+    return best
+
+
+def log_slope(ds, protocol: str, q: str, mu: float, p: float, n_min: int = 0) -> tuple:
+    """(d q / d log10 N, SE) by weighted least squares over the sizes >= n_min (NaN for fewer
+    than two)."""
+    ns, m, e = _series(ds, protocol, q, mu, p)
+    ok = np.isfinite(m) & np.isfinite(e) & (e > 0) & (ns >= n_min)
+    if ok.sum() < 2:
+        return np.nan, np.nan
+    x, y, w = np.log10(ns[ok]), m[ok], 1.0 / e[ok] ** 2
+    xm = np.sum(w * x) / np.sum(w)
+    sxx = np.sum(w * (x - xm) ** 2)
+    slope = np.sum(w * (x - xm) * (y - np.sum(w * y) / np.sum(w))) / sxx
+    return float(slope), float(1.0 / np.sqrt(sxx))
+
+
+def protocol_verdicts(ds) -> dict:
+    """{protocol: {q: [(mu, p, t, N_a, N_b, diff), ...]}} for q in z, n_m, dz."""
+    out = {}
+    for name in ds["protocol"].values:
+        out[str(name)] = {q: [(float(mu), float(p), *size_test(ds, str(name), q, float(mu), float(p)))
+                              for mu in ds["mu"].values for p in ds["p"].values] for q in ("z", "n_m", "dz")}
+    return out
+
+
+def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
+    """The protocols whose every q stays within K_SE standard errors across the sizes at every
+    (mu, p) with at least two sizes."""
+    good = []
+    for name, res in protocol_verdicts(ds).items():
+        ts = [r[2] for k in q for r in res[k] if np.isfinite(r[2])]
+        if ts and max(ts) <= K_SE:
+            good.append(name)
+    return good
+
+
+__all__ = ["size_test", "log_slope", "protocol_verdicts", "intensive_protocols", "K_SE"]
+
+
+def _pm(m, e, fmt=".3f"):
+    if not np.isfinite(m):
+        return "-"
+    return f"{m:{fmt}} ± {e:{fmt}}" if np.isfinite(e) else f"{m:{fmt}}"
+
+
+def _table(header, rows):
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
+        ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+
+
+def _points(ds):
+    return [(float(mu), float(p)) for mu in ds["mu"].values for p in ds["p"].values]
+
+
+def _quantity_table(ds, q, fmt=".3f"):
+    ns = [int(n) for n in ds["N"].values]
+    rows = []
+    for name in ds["protocol"].values:
+        for mu, p in _points(ds):
+            s = ds.sel(protocol=name, mu=mu, p=p)
+            cells = [_pm(float(s[f"{q}_mean"].sel(N=n)), float(s[f"{q}_se"].sel(N=n)), fmt) for n in ns]
+            rows.append((str(name), f"{mu:g}", f"{p:.3g}", *cells))
+    return _table(("protocol", "mu", "p", *[f"N = {n}" for n in ns]), rows)
+
+
+def _test_rows(ds):
+    rows = []
+    for name, res in protocol_verdicts(ds).items():
+        for k, (mu, p) in enumerate(_points(ds)):
+            cells = []
+            for q in ("z", "n_m"):
+                t, a, b, d = res[q][k][2:]
+                cells.append("-" if not np.isfinite(t) else f"{t:.1f} ({a} to {b}: {d:+.3f})")
+            ok = all(np.isfinite(res[q][k][2]) and res[q][k][2] <= K_SE for q in ("z", "n_m"))
+            rows.append((name, f"{mu:g}", f"{p:.3g}", *cells, "yes" if ok else "no"))
+    return rows
+
+
+def _cause_rows(ds, base):
+    """Per candidate protocol and point: d n_m / d log10 N against the base's, and their
+    difference with its SE."""
+    rows = []
+    for name in ds["protocol"].values:
+        name = str(name)
+        if name == base:
+            continue
+        for mu, p in _points(ds):
+            sb, eb = log_slope(ds, base, "n_m", mu, p)
+            sc, ec = log_slope(ds, name, "n_m", mu, p)
+            d, e = sc - sb, float(np.hypot(ec, eb))
+            verdict = ("-" if not np.isfinite(d) else "flattens it" if abs(sc) <= K_SE * ec and abs(sb) > K_SE * eb
+                       else "changes the trend" if abs(d) > K_SE * e else "same trend as the base")
+            rows.append((name, f"{mu:g}", f"{p:.3g}", _pm(sb, eb), _pm(sc, ec), _pm(d, e), verdict))
+    return rows
+
+
+def intensive_page(ds, source: str = "results/intensive/intensive.nc") -> str:
+    """The intensive study's page: z, n_m, dz, n_near and m_mean against N per protocol and
+    (mu, p); the test of N-independence per protocol; each candidate cause against the base;
+    the finite-size correction of the base protocol from N = 1000 to the largest N."""
+    from fricjam.preparation import BASE
+
+    ns = [int(n) for n in ds["N"].values]
+    lines = ["# Results: the intensive study (z and n_m against the box size)", "",
+             f"Generated by `python -m fricjam report intensive --out docs/results/intensive.md` from `{source}` "
+             "(`snakemake -j2 --configfile configs/intensive.yaml`). Means ± standard errors over converged "
+             f"seeds; sizes N = {', '.join(map(str, ns))}. Protocols (overrides of the base, config `protocol`): "
+             + ds.attrs.get("overrides", "") + ".", ""]
+    lines += ["## N-independence: the largest difference between two sizes, in standard errors", "",
+              f"A protocol's z and n_m are N-independent at a point when no two sizes differ by more than {K_SE:g} SE.", ""]
+    lines += _table(("protocol", "mu", "p", "z: max |diff| / SE (sizes: diff)", "n_m: the same", f"within {K_SE:g} SE"),
+                    _test_rows(ds))
+    good = intensive_protocols(ds)
+    lines += ["", "Protocols N-independent within 2 SE at every point: " + (", ".join(good) if good else "none") + "."]
+    lines += ["", "## Candidate causes: d n_m / d log10 N against the base protocol's", "",
+              "Each candidate changes one thing from the base (weighted least squares over the sizes). "
+              "'flattens it': the candidate's slope is within 2 SE of 0 where the base's is not; 'changes the "
+              "trend': the slopes differ by more than 2 SE; else the candidate is ruled out as the cause there.", ""]
+    lines += _table(("candidate", "mu", "p", "base", "candidate", "difference", "verdict"), _cause_rows(ds, BASE))
+    lines += ["", "## The finite-size correction to a study at N = 1000 (base protocol)", ""]
+    big = max(ns)
+    rows = []
+    for mu, p in _points(ds):
+        for q in ("dz", "n_m", "z"):
+            s = ds.sel(protocol=BASE, mu=mu, p=p)
+            if 1000 in ns and big > 1000:
+                d = float(s[f"{q}_mean"].sel(N=big) - s[f"{q}_mean"].sel(N=1000))
+                e = float(np.hypot(s[f"{q}_se"].sel(N=big), s[f"{q}_se"].sel(N=1000)))
+                rows.append((f"{mu:g}", f"{p:.3g}", q, _pm(d, e)))
+    lines += _table(("mu", "p", "quantity", f"q(N = {big}) - q(N = 1000)"), rows) if rows else ["needs N = 1000 and a larger N"]
+    for q, title in (("z", "z"), ("n_m", "n_m"), ("dz", "dz = z - 3 - n_m"),
+                     ("n_near", "n_near: contacts per non-rattler near the threshold (0.9 <= m < 1)"),
+                     ("m_mean", "mean mobilization m of the backbone contacts")):
+        lines += ["", f"## {title}", ""] + _quantity_table(ds, q)
+    rows = [(str(name), *[f"{float(ds['steps_median'].sel(protocol=name, N=n).median()):.0f}" for n in ns])
+            for name in ds["protocol"].values]
+    lines += ["", "## Cost: median steps per packing (median over the points)", ""]
+    lines += _table(("protocol", *[f"N = {n}" for n in ns]), rows)
+    return "\n".join(lines) + "\n"
+
+
+__all__ += ["intensive_page"]
