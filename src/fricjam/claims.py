@@ -564,7 +564,7 @@ def claim_kt_zero(src: Sources) -> Claim:
     counts_ok = bool(np.all(np.abs(dev) <= 0.01))
     c.verdict = "holds" if counts_ok and _beyond(*gap) else ("holds with a caveat" if counts_ok or _beyond(*gap) else "fails")
     c.key = (f"soft - frictionless modes below w = {W_CUT}: {np.mean(dev):+.4f} N' (mean); "
-             f"DOS distance soft {ds_soft[0]:.2f}, slip {ds_slip[0]:.2f}")
+             f"DOS distance soft {ds_soft[0]:.3f}, slip {ds_slip[0]:.3f}")
     c.sources = ["modes files (soft, frictionless, slip) at the smallest mu and p"]
     return c
 
