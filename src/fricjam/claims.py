@@ -53,6 +53,7 @@ class Claim:
     key: str = "-"
     lines: list = field(default_factory=list)
     sources: list = field(default_factory=list)
+    command: str = "snakemake -j2 claims"
 
     def __post_init__(self):
         if self.verdict not in VERDICTS:
@@ -349,10 +350,13 @@ def claim_damping(src: Sources) -> Claim:
               "also < 0 by 2 SE somewhere")
     if src.preparation is not None:
         table, origin = src.preparation, f"{src.root}/preparation/preparation.nc (the preparation study)"
+        c.command = "snakemake -j2 --configfile configs/preparation.yaml"
     elif src.scans:
         from fricjam.preparation import scan_table
 
         table, origin = scan_table(src.scans, 1e-5), ", ".join(src.scans) + " (protocol scans, RESULTS §26)"
+        c.command = ("python benchmarks/protocol_scan.py --n N ... --eps-f 1e-5 --out "
+                     "benchmarks/results/fixed_damping_scan_N{256,1000}.jsonl (the commands of RESULTS §26.2)")
     else:
         return _missing(c, "snakemake -j2 --configfile configs/preparation.yaml", "the preparation study")
     rows = []
@@ -919,6 +923,8 @@ def claims_page(root: str = "results", n_boot: int = 200) -> str:
     for k in cl:
         lines += ["", f"## {k.number}. {k.title}", "", f"> \"{k.quote}\" ({k.section})", "",
                   f"**Test.** {k.test}.", "", f"**Verdict: {k.verdict}.**", ""] + k.lines
+        lines += ["", f"**Made by** `{k.command}`, then `python -m fricjam report claims`; from "
+                  + "; ".join(k.sources) + "." if k.sources else ""]
     return "\n".join(lines) + "\n"
 
 
