@@ -62,11 +62,12 @@ def log_slope(ds, protocol: str, q: str, mu: float, p: float, n_min: int = 0) ->
 
 
 def protocol_verdicts(ds) -> dict:
-    """{protocol: {q: [(mu, p, t, N_a, N_b, diff), ...]}} for q in z, n_m, dz."""
+    """{protocol: {q: [(mu, p, t, N_a, N_b, diff), ...]}} for q in z, n_m, dz, n_high."""
     out = {}
+    qs = [q for q in ("z", "n_m", "dz", "n_high") if f"{q}_mean" in ds]
     for name in ds["protocol"].values:
         out[str(name)] = {q: [(float(mu), float(p), *size_test(ds, str(name), q, float(mu), float(p)))
-                              for mu in ds["mu"].values for p in ds["p"].values] for q in ("z", "n_m", "dz")}
+                              for mu in ds["mu"].values for p in ds["p"].values] for q in qs}
     return out
 
 
@@ -115,7 +116,10 @@ def _test_rows(ds):
     for name, res in protocol_verdicts(ds).items():
         for k, (mu, p) in enumerate(_points(ds)):
             cells = []
-            for q in ("z", "n_m"):
+            for q in ("z", "n_m", "n_high"):
+                if q not in res:
+                    cells.append("-")
+                    continue
                 t, a, b, d = res[q][k][2:]
                 cells.append("-" if not np.isfinite(t) else f"{t:.1f} ({a} to {b}: {d:+.3f})")
             ok = all(np.isfinite(res[q][k][2]) and res[q][k][2] <= K_SE for q in ("z", "n_m"))
@@ -155,10 +159,13 @@ def intensive_page(ds, source: str = "results/intensive/intensive.nc") -> str:
              + ds.attrs.get("overrides", "") + ".", ""]
     lines += ["## N-independence: the largest difference between two sizes, in standard errors", "",
               f"A protocol's z and n_m are N-independent at a point when no two sizes differ by more than {K_SE:g} SE.", ""]
-    lines += _table(("protocol", "mu", "p", "z: max |diff| / SE (sizes: diff)", "n_m: the same", f"within {K_SE:g} SE"),
-                    _test_rows(ds))
+    lines += _table(("protocol", "mu", "p", "z: max |diff| / SE (sizes: diff)", "n_m: the same",
+                     "n_high (m >= 0.9): the same", f"z and n_m within {K_SE:g} SE"), _test_rows(ds))
     good = intensive_protocols(ds)
-    lines += ["", "Protocols N-independent within 2 SE at every point: " + (", ".join(good) if good else "none") + "."]
+    high = intensive_protocols(ds, ("z", "n_high")) if "n_high_mean" in ds else []
+    lines += ["", "Protocols whose z and n_m are N-independent within 2 SE at every point: "
+              + (", ".join(good) if good else "none") + ". Protocols whose z and n_high (the contacts at "
+              "or near the threshold, m >= 0.9) are: " + (", ".join(high) if high else "none") + "."]
     lines += ["", "## Candidate causes: d n_m / d log10 N against the base protocol's", "",
               "Each candidate changes one thing from the base (weighted least squares over the sizes). "
               "'flattens it': the candidate's slope is within 2 SE of 0 where the base's is not; 'changes the "
@@ -177,6 +184,7 @@ def intensive_page(ds, source: str = "results/intensive/intensive.nc") -> str:
     lines += _table(("mu", "p", "quantity", f"q(N = {big}) - q(N = 1000)"), rows) if rows else ["needs N = 1000 and a larger N"]
     for q, title in (("z", "z"), ("n_m", "n_m"), ("dz", "dz = z - 3 - n_m"),
                      ("n_near", "n_near: contacts per non-rattler near the threshold (0.9 <= m < 1)"),
+                     ("n_high", "n_high = n_m + n_near: contacts per non-rattler with m >= 0.9"),
                      ("m_mean", "mean mobilization m of the backbone contacts")):
         lines += ["", f"## {title}", ""] + _quantity_table(ds, q)
     rows = [(str(name), *[f"{float(ds['steps_median'].sel(protocol=name, N=n).median()):.0f}" for n in ns])

@@ -49,11 +49,12 @@ from fricjam.paths import fnum, point, variant_point
 
 BASE = "base"
 M_NEAR = 0.9  # mobilization from which a contact counts as near the Coulomb threshold (n_near)
-PER_PACKING = ("z", "n_m", "dz", "n_near", "m_mean")
+PER_PACKING = ("z", "n_m", "dz", "n_near", "n_high", "m_mean")
 LONG_NAMES = dict(z="contact number z (rattlers removed)",
                   n_m="fully mobilized contacts per non-rattler n_m",
                   dz="distance to generalized isostaticity z - 3 - n_m",
                   n_near=f"contacts per non-rattler with {M_NEAR} <= |f_t| / (mu f_n) and not fully mobilized",
+                  n_high=f"contacts per non-rattler with {M_NEAR} <= |f_t| / (mu f_n), fully mobilized included (n_m + n_near)",
                   m_mean="mean mobilization |f_t| / (mu f_n) over the backbone contacts")
 
 
@@ -225,14 +226,15 @@ def _check_protocol(path: str, attrs: dict, want: dict) -> None:
 
 
 def near_threshold(cl) -> dict:
-    """n_near (backbone contacts per non-rattler with M_NEAR <= m < fully mobilized) and m_mean
-    (mean m over the backbone contacts) of one classification: is it the count at the
-    threshold that moves, or the whole distribution of m?"""
+    """n_near (backbone contacts per non-rattler with M_NEAR <= m < fully mobilized), n_high =
+    n_m + n_near (m >= M_NEAR) and m_mean (mean m over the backbone contacts) of one
+    classification: is it the count at the threshold that moves, or the whole distribution?"""
     back = cl.backbone
     m = np.asarray(cl.mobilization, float)[back]
     near = (m >= M_NEAR) & ~np.asarray(cl.fully_mobilized, bool)[back]
     n_prime = max(int(cl.attrs["n_nonrattlers"]), 1)
-    return dict(n_near=float(near.sum()) / n_prime, m_mean=float(m.mean()) if m.size else np.nan)
+    n_near = float(near.sum()) / n_prime
+    return dict(n_near=n_near, n_high=n_near + float(cl.attrs["n_m"]), m_mean=float(m.mean()) if m.size else np.nan)
 
 
 def _read(entries, protocols: dict, base: dict) -> list[dict]:
