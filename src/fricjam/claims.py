@@ -89,6 +89,9 @@ class Sources:
         self.approach = _open(f"{root}/approach/approach.nc", "approach")
         self.preparation = _open(f"{root}/preparation/preparation.nc", "preparation")
         self.finite_size = datasets(root) if os.path.isdir(f"{root}/finite_size") else {}
+        # listed for completeness: no claim of the paper is about speed
+        self.speed_error = f"{root}/speed_error/speed_error.csv" if os.path.exists(
+            f"{root}/speed_error/speed_error.csv") else None
         self.scans = [s for s in scans if os.path.exists(s)]
         self._cache = {}
         if self.default is not None:
@@ -937,7 +940,9 @@ def _sources_lines(src) -> list[str]:
         out[0] += f" (N = {src.n}, {len(src.seeds)} seeds, protocol tree `{src.tree}`)"
     out += [f"; the approach study {state(src.approach, f'{src.root}/approach/approach.nc')}; the preparation "
             f"study {state(src.preparation, f'{src.root}/preparation/preparation.nc')}; the finite-size study "
-            f"{state(src.finite_size, f'{src.root}/finite_size/N*/dataset.nc')}; protocol scans "
+            f"{state(src.finite_size, f'{src.root}/finite_size/N*/dataset.nc')}; the speed-error study "
+            f"{state(src.speed_error, f'{src.root}/speed_error/speed_error.csv')} (no claim of the paper is "
+            "about speed: the page does not use it); protocol scans "
             + (", ".join(f"`{s}`" for s in src.scans) or "(none)") + "."]
     return ["".join(out)]
 
