@@ -681,6 +681,8 @@ def fig_intensive(ds, outs):
                             ms=3, lw=0.7, capsize=1.5, color=f"C{k}", label=name if (r, c) == (0, 0) else None)
                 out[(name, q, mu, p)] = m
             ax.set_xscale("log")
+            ax.set_xticks(ns, [str(int(n)) for n in ns])
+            ax.xaxis.set_minor_formatter(plt.NullFormatter())
             ax.set_xlabel("$N$")
             if r == 0:
                 ax.set_title(f"$\\mu = {mu:g}$, $p = {p:.3g}$", fontsize=8)
