@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fricjam import measures as M
+from fricjam.report import _mean_se, _pm, _table  # the results pages' one spelling of numbers and tables
 
 VERDICTS = ("holds", "holds with a caveat", "fails", "not tested here")
 SCANS = ("benchmarks/results/fixed_damping_scan_N256.jsonl", "benchmarks/results/fixed_damping_scan_N1000.jsonl")
@@ -117,6 +118,7 @@ class Sources:
         return self._cache[key]
 
     def _read_spectra(self, treatment, mu, p):
+        from fricjam.dos import lowest_w
         from fricjam.records import read_modes
 
         out = dict(counts=[], n_zero=[], n_negative=[], n_prime=[], seeds=[], lowest=[])
@@ -133,8 +135,7 @@ class Sources:
             out["n_zero"].append(float(mo.attrs["n_zero"]))
             out["n_negative"].append(float(mo.attrs["n_negative"]))
             out["n_prime"].append(float(mo.attrs.get("n_nonrattlers", np.nan)))
-            low = np.asarray(mo.lowest_omega2, float)
-            out["lowest"].append(float(np.sqrt(low[0]) / p ** (1 / 6)) if low.size and low[0] > 0 else np.nan)
+            out["lowest"].append(lowest_w(mo.lowest_omega2, p))
         if not out["seeds"]:
             return None
         return {k: (np.asarray(v, float) if k != "w_grid" else v) for k, v in out.items()}
@@ -173,25 +174,6 @@ class Sources:
 
 
 # ------------------------------------------------------------------------------ helpers
-def _pm(m, e, fmt=".3f"):
-    if not np.isfinite(m):
-        return "-"
-    return f"{m:{fmt}} ± {e:{fmt}}" if np.isfinite(e) else f"{m:{fmt}}"
-
-
-def _mean_se(x):
-    x = np.asarray(x, float)
-    x = x[np.isfinite(x)]
-    if x.size == 0:
-        return np.nan, np.nan
-    return float(x.mean()), float(x.std(ddof=1) / np.sqrt(x.size)) if x.size > 1 else np.nan
-
-
-def _table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    return out + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-
-
 def _beyond(d, e, k=SE_LEVEL) -> bool:
     """d > 0 by more than k standard errors."""
     return bool(np.isfinite(d) and np.isfinite(e) and d > k * e)
@@ -448,14 +430,18 @@ def _edges(src, lo=0.0):
     return e[e >= lo - 1e-12]
 
 
+def _common(a, b):
+    """Indices into two spectra dicts of their common seeds, in seed order."""
+    common = sorted(set(a["seeds"]) & set(b["seeds"]))
+    return common, [list(a["seeds"]).index(s) for s in common], [list(b["seeds"]).index(s) for s in common]
+
+
 def _dist(src, ta, tb, mu, p, lo=0.0):
     """(TV distance of the seed-pooled DOS of treatments ta and tb on the same packings, SE)."""
     a, b = src.spectra(ta, mu, p), src.spectra(tb, mu, p)
     if a is None or b is None:
         return np.nan, np.nan
-    common = sorted(set(a["seeds"]) & set(b["seeds"]))
-    ia = [list(a["seeds"]).index(s) for s in common]
-    ib = [list(b["seeds"]).index(s) for s in common]
+    _, ia, ib = _common(a, b)
     e = _edges(src, lo)
     return M.seed_bootstrap(lambda x, y: M.total_variation(a["w_grid"], x, y, e),
                             [a["counts"][ia], b["counts"][ib]])
@@ -553,9 +539,7 @@ def claim_kt_zero(src: Sources) -> Claim:
         return np.array([M.count_at(sp["w_grid"], sp["counts"][k], W_CUT, sp["n_zero"][k] + sp["n_negative"][k])
                          for k in range(len(sp["seeds"]))])
 
-    common = sorted(set(soft["seeds"]) & set(fl["seeds"]))
-    i_s = [list(soft["seeds"]).index(s) for s in common]
-    i_f = [list(fl["seeds"]).index(s) for s in common]
+    common, i_s, i_f = _common(soft, fl)
     ls, lf, npr = low(soft)[i_s], low(fl)[i_f], fl["n_prime"][i_f]
     spins = fl["n_zero"][i_f] + fl["n_negative"][i_f] - 2
     dev = (ls - lf) / npr
@@ -578,11 +562,16 @@ def claim_kt_zero(src: Sources) -> Claim:
 
 # ------------------------------------------------------------------------------ claim 8: the law
 H_FACTORS = (1.0, 0.5)
+# w*, resolution, counting error and flag of one packing at the study's h, as the dataset holds them
+PACKING_W_VARS = ("omega_star_packing_raw", "omega_star_packing_resolution", "omega_star_packing_error",
+                  "omega_star_packing_resolved")
 
 
 def packing_w_stars(src: Sources, h: float):
     """Per converged packing with a slip spectrum: dict of arrays dz, sigma_dz, mu, p and, per
-    bandwidth factor f in H_FACTORS, w*, its resolution and counting error at f h."""
+    bandwidth factor f in H_FACTORS, w*, its resolution, counting error and flag at f h: at h
+    the dataset's own (fricjam.dataset.per_packing, the same estimator), at h/2 from the modes
+    file's counts."""
     from fricjam.dos import packing_w_star
 
     ds = src.default
@@ -600,9 +589,10 @@ def packing_w_stars(src: Sources, h: float):
                 out["sigma_dz"].append(float(ds["dz_error"].values[i, j, s]))
                 out["mu"].append(mu)
                 out["p"].append(p)
+                at = {1.0: [float(ds[v].values[i, j, s]) for v in PACKING_W_VARS],
+                      0.5: packing_w_star(sp["w_grid"], sp["counts"][k], sp["lowest"][k], 0.5 * h, seed=s)}
                 for f in H_FACTORS:
-                    w, res, err, flag = packing_w_star(sp["w_grid"], sp["counts"][k], sp["lowest"][k], f * h, seed=s)
-                    for name, v in zip(("w", "limit", "error", "flag"), (w, res, err, flag)):
+                    for name, v in zip(("w", "limit", "error", "flag"), at[f]):
                         out[(f, name)].append(v)
     return {k: np.asarray(v, float) for k, v in out.items()}
 

@@ -24,6 +24,8 @@ import itertools
 
 import numpy as np
 
+from fricjam.report import _pm, _table  # the results pages' one spelling of numbers and tables
+
 K_SE = 2.0  # "equal within 2 SE"
 
 
@@ -83,17 +85,6 @@ def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
 
 
 __all__ = ["size_test", "log_slope", "protocol_verdicts", "intensive_protocols", "K_SE"]
-
-
-def _pm(m, e, fmt=".3f"):
-    if not np.isfinite(m):
-        return "-"
-    return f"{m:{fmt}} ± {e:{fmt}}" if np.isfinite(e) else f"{m:{fmt}}"
-
-
-def _table(header, rows):
-    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
-        ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
 
 
 def _points(ds):

@@ -83,6 +83,9 @@ PROTOCOL_DEFAULTS = dict(
     # test of the barostat as a cause of an N-dependent n_m; model §3).
     barostat_time_ref_n=None,
 )
+PROTOCOL_KINDS = {**{k: type(v) for k, v in PROTOCOL_DEFAULTS.items()}, "damping_p_ref": float,
+                  "barostat_time_ref_n": int}
+"""The value type of every protocol key (also of those whose default is or may be None)."""
 
 
 SCALED_DAMPING = dict(gamma_g=0.3, damping_p_ref=None)
@@ -208,6 +211,6 @@ def _check(ok: bool, name: str, value, why: str) -> None:
         raise ValueError(f"parameter {name!r} = {value!r} {why}")
 
 
-__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_PRESETS", "SCALED_DAMPING",
+__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_KINDS", "PROTOCOL_PRESETS", "SCALED_DAMPING",
            "CLASSIFY_DEFAULTS", "DOS_DEFAULTS", "SOFT_SCALE", "INTEGRATORS", "delta_scale",
            "contact_time", "R_MIN", "R_MAX"]

@@ -44,7 +44,7 @@ import numpy as np
 from fricjam.approach import mean_se
 from fricjam.ncio import var
 from fricjam.records import packing_attrs, read_classes
-from fricjam.params import PROTOCOL_DEFAULTS
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS, PROTOCOL_PRESETS
 from fricjam.paths import fnum, point, variant_point
 
 BASE = "base"
@@ -483,8 +483,6 @@ def parse_variant(text: str) -> dict:
     """A protocol scan's variant name as ProtocolParams overrides: 'default' (none), a preset
     name (fricjam.params.PROTOCOL_PRESETS) or k=v,k=v overrides, which a preset name may lead
     ('founding,barostat_time=3'); benchmarks/protocol_scan.py names its records so."""
-    from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
-
     if text == "default":
         return {}
     out = {}
@@ -495,7 +493,7 @@ def parse_variant(text: str) -> dict:
         k, v = item.split("=")
         if k not in PROTOCOL_DEFAULTS:
             raise ValueError(f"protocol variant {text!r}: {k!r} is not a protocol key")
-        kind = {"barostat_time_ref_n": int}.get(k) or (type(PROTOCOL_DEFAULTS[k]) if PROTOCOL_DEFAULTS[k] is not None else float)
+        kind = PROTOCOL_KINDS[k]
         out[k] = v if kind is str else kind(float(v))
     return out
 
@@ -522,8 +520,6 @@ def scan_rows(paths, eps_f: float) -> list[dict]:
 def scan_table(paths, eps_f: float):
     """:func:`preparation_table` of protocol-scan records (:func:`scan_rows`), each variant's
     protocol from its name (:func:`parse_variant`)."""
-    from fricjam.params import PROTOCOL_DEFAULTS
-
     rows = scan_rows(paths, eps_f)
     names = sorted({r["protocol"] for r in rows}, key=lambda v: (v != "default", v))
     return preparation_table(rows, {v: parse_variant(v) for v in names}, dict(PROTOCOL_DEFAULTS))

@@ -30,7 +30,7 @@ DATASET_VERSION = 3  # 3: the two-mode test of n_m per (mu, p) and each seed's p
 APPROACH_VERSION = 1  # the approach table (fricjam.approach)
 SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
 LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
-PREPARATION_VERSION = 2  # 2: n_near and m_mean, the mobilization near the threshold (fricjam.preparation)
+PREPARATION_VERSION = 2  # 2: n_near, n_high and m_mean, the mobilization near the threshold (fricjam.preparation)
 CLAIMS_VERSION = 1  # the ledger of the paper's claims (fricjam.claims, fricjam.measures)
 
 DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)

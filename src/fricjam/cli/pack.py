@@ -1,7 +1,7 @@
 """Subcommand ``pack``: prepare one static packing at fixed mu and p (model §1-3)."""
 from __future__ import annotations
 
-from fricjam.params import PROTOCOL_DEFAULTS
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS
 
 PROTOCOL_HELP = {
     "integrator": "damped (MD with drag, faithful default) or fire (FIRE relaxation, no drag)",
@@ -67,7 +67,7 @@ def add_commands(sub):
     p.add_argument("--poisson", type=float, default=0.5, help="Poisson ratio nu (kappa = 2(1-nu)/(2-nu))")
     for key, default in PROTOCOL_DEFAULTS.items():
         p.add_argument("--" + key.replace("_", "-"), dest=key, default=default,
-                       type=PROTOCOL_TYPES.get(key, type(default)),
+                       type=PROTOCOL_TYPES.get(key, PROTOCOL_KINDS[key]),
                        help=f"{PROTOCOL_HELP[key]} (default {default})")
     p.add_argument("--threads", type=int, default=1,
                    help="threads of the kernel (default 1); the packing is the same to the bit for "
