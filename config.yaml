@@ -34,6 +34,7 @@ protocol:
   # same reduced protocol at every p (preset scaled_damping, gamma_g 0.3, the earlier default).
   damping_p_ref: 2.4e-4
   barostat_time_ref_n: null  # N at which tau_p = barostat_time (null: at every N); set: tau_p ~ L (issue #29)
+  dashpot_update: pairwise # dashpots (gamma_n, gamma_t > 0): pairwise exact substep, or explicit (dt capped); model §3
 
 # --- classification (model §4) ------------------------------------------------------------
 classify:

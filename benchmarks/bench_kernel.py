@@ -61,7 +61,7 @@ def advance_with(mod, st, nsteps):
         return
     if hasattr(mod, "Particles"):
         law = importlib.import_module(mod.__name__.replace(".integrate", ".contacts")).Law
-        K = mod.Consts(law(*st.setup.consts.law), *st.setup.consts[1:])
+        K = mod.Consts(law(*st.setup.consts.law), *st.setup.consts[1:len(mod.Consts._fields)])
         args = (nsteps, mod.Particles(*st.particles()), st.box, (st.pi, st.pj), st.ft, st.ref, K)
         if st.setup.fire:
             pairs, st.ft, st.ref, _ = mod.run_chunk_fire(*args, st.fire_state, None)

@@ -96,8 +96,12 @@ def all_figures():
 
 def protocol_args(overrides=None):
     out = [f"--poisson {config['contact']['poisson']}"]
-    for k, v in {**config["protocol"], **(overrides or {})}.items():
+    proto = {**config["protocol"], **(overrides or {})}
+    dashpots = float(proto.get("gamma_n", 0)) > 0 or float(proto.get("gamma_t", 0)) > 0
+    for k, v in proto.items():
         if v is None and k != "damping_p_ref":  # unset optional keys: not passed, as before they existed
+            continue
+        if k == "dashpot_update" and not dashpots:  # no effect without dashpots: not passed
             continue
         out.append(f"--{k.replace('_', '-')} {'target' if v is None else v}")  # None: damping_p_ref
     return " ".join(out)

@@ -133,6 +133,7 @@ properties:
       check_every: {type: integer, minimum: 1}
       barostat_time_ref_n: {type: [integer, "null"], minimum: 1, description: "box size N at which tau_p = barostat_time; tau_p grows as (N / barostat_time_ref_n)^(1/2), as the box side; null: barostat_time at every N"}
       damping_p_ref: {type: [number, "null"], exclusiveMinimum: 0, description: "pressure whose contact sets the units of gamma_g, gamma_n and gamma_t (one physical damping at every p, model §3); null: the target pressure"}
+      dashpot_update: {enum: [explicit, pairwise], description: "how contact dashpots (gamma_n, gamma_t > 0) are integrated: pairwise, an exact relaxation of each contact's relative velocity in a substep (no limit on dt), or explicit, as forces of the step (dt capped); no effect without dashpots (model §3)"}
   classify:
     type: object
     additionalProperties: false

@@ -238,7 +238,8 @@ def test_strong_tangential_dashpot_is_stable(monkeypatch):
 
     def run():
         pk = pack.prepare(64, 0, ContactParams(mu=0.001), 1e-3,
-                          ProtocolParams(gamma_t=0.5, max_steps=40000, **SCALED_DAMPING),
+                          ProtocolParams(gamma_t=0.5, max_steps=40000, dashpot_update="explicit",
+                                         **SCALED_DAMPING),
                           progress=None)
         return packing_record(pk).attrs
 

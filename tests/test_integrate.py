@@ -36,7 +36,7 @@ def run(s, mu, dt, steps, gamma_g=0.0):
     # the kernel needs the forces of the state on entry
     pair_forces((x, y, vx, vy, w, s["R"]), s["L"], 0.0, (pi, pj), ft, law, 0.0, (fx, fy, tau),
                 np.zeros(pi.size))
-    K = Consts(law, gamma_g, dt, 1e-4, 0.0, 0.0, 0.3)
+    K = Consts(law, gamma_g, dt, 1e-4, 0.0, 0.0, 0.3, 0.0, 0.0)
     _, _, _, stats = run_chunk(steps, P, box, (pi, pj), ft, (x.copy(), y.copy()), K, None)
     return x, y, vx, vy, w, box[0], stats
 

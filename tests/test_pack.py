@@ -1,6 +1,7 @@
 """Finished packings, checked from the file alone: pressure, force and torque balance,
 determinism, the file contract, bad input."""
 import os
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -137,8 +138,9 @@ def _packing_file(tmp_path, name, threads, **protocol):
 
 
 @pytest.mark.slow  # compiles the threaded kernel (about 40 s from a cold cache)
-@pytest.mark.parametrize("protocol", [dict(check_every=150), dict(integrator="fire", check_every=150)],
-                         ids=["damped", "fire"])
+@pytest.mark.parametrize("protocol", [dict(check_every=150), dict(integrator="fire", check_every=150),
+                                      dict(check_every=150, gamma_n=0.5, gamma_t=0.5)],
+                         ids=["damped", "fire", "pairwise dashpots"])
 def test_threads_give_the_same_file(tmp_path, protocol):
     """fricjam pack --threads: every variable and attribute but the wall time and the thread
     count equal to the bit for T = 1 and T = 2, over many list rebuilds and chunks (the
@@ -217,13 +219,18 @@ def test_damping_in_physical_units_scales_as_the_contact_time():
     from fricjam.pack import Setup, dashpot_dt
     from fricjam.params import contact_time
 
-    pr = ProtocolParams(gamma_g=0.1, gamma_n=0.2, gamma_t=0.2, damping_p_ref=2.4e-4)
+    pr = ProtocolParams(gamma_g=0.1, gamma_n=0.2, gamma_t=0.2, damping_p_ref=2.4e-4,
+                        dashpot_update="explicit")
     ref = Setup.of(16, 0, ContactParams(mu=0.3), 2.4e-4, pr)
     for p in (1.41e-6, 1e-3):
         su = Setup.of(16, 0, ContactParams(mu=0.3), p, pr)
         assert su.gamma_g == ref.gamma_g and su.gamma_n == ref.gamma_n == su.gamma_t
         assert su.gamma_g * contact_time(p) == pytest.approx(0.1 * (2.4e-4 / p) ** (1 / 6), rel=1e-12)
         assert su.dt == min(0.5 * contact_time(p), dashpot_dt(ref.gamma_n, ref.gamma_t))
+        pw = Setup.of(16, 0, ContactParams(mu=0.3), p, replace(pr, dashpot_update="pairwise"))
+        assert pw.dt == 0.5 * contact_time(p)  # the pairwise substep: no cap
+        assert pw.consts.law.gamma_n == pw.consts.law.gamma_t == 0.0
+        assert (pw.consts.dash_n, pw.consts.dash_t) == (su.gamma_n, su.gamma_t)
     unset = ProtocolParams(gamma_g=0.1, damping_p_ref=None)
     assert Setup.of(16, 0, ContactParams(mu=0.3), 1e-3, unset).gamma_g \
         == pytest.approx(0.1 / contact_time(1e-3), rel=1e-15)

@@ -24,8 +24,17 @@ def test_an_axis_can_hold_the_damping_units_fixed():
     assert list(d) == [BASE, "gamma_g=0.1@damping_p_ref=0.00024", "gamma_g=0.3@damping_p_ref=0.00024"]
     assert d["gamma_g=0.3@damping_p_ref=0.00024"] == {"gamma_g": 0.3, "damping_p_ref": 0.00024}
     assert protocol_values(BASE_PROTOCOL, d[BASE])["damping_p_ref"] is None
-    with pytest.raises(ValueError, match="'damping_p_ref' is not key=number"):
+    with pytest.raises(ValueError, match="'damping_p_ref' is not key=value"):
         protocol_design(BASE_PROTOCOL, {"gamma_g@damping_p_ref": [0.1]})
+    with pytest.raises(ValueError, match="'damping_p_ref=x' is not key=number"):
+        protocol_design(BASE_PROTOCOL, {"gamma_g@damping_p_ref=x": [0.1]})
+
+
+def test_an_axis_can_hold_a_word_fixed():
+    """gamma_n+gamma_t@dashpot_update=explicit: the dashpots varied under the explicit update."""
+    d = protocol_design(BASE_PROTOCOL, {"gamma_n+gamma_t@dashpot_update=explicit": [0.05]})
+    assert d["gamma_n+gamma_t=0.05@dashpot_update=explicit"] == {
+        "gamma_n": 0.05, "gamma_t": 0.05, "dashpot_update": "explicit"}
     with pytest.raises(ValueError, match="'p_ref' is not a protocol parameter"):
         protocol_design(BASE_PROTOCOL, {"gamma_g@p_ref=1": [0.1]})
 

@@ -70,6 +70,15 @@ def dashpot(gamma, v):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def dashpot_impulse(gamma, u, inv_mass, dt):
+    """The impulse J of a dashpot -gamma u over dt, integrated exactly (model §3, the pairwise
+    update): a relative velocity u whose two ends have the inverse effective mass inv_mass
+    (J changes u by J inv_mass) relaxes as u e^(-gamma inv_mass dt), so
+    J = u (e^(-gamma inv_mass dt) - 1) / inv_mass; |J inv_mass| <= |u| for every dt."""
+    return u * np.expm1(-gamma * inv_mass * dt) / inv_mass
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def mindlin_increment(f_t, k_t, v_t, dt):
     """Incremental Mindlin spring, force-history form: f_t <- f_t - k_t v_t dt (model §2)."""
     return f_t - k_t * v_t * dt

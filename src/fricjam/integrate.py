@@ -20,6 +20,13 @@ when the Verlet criterion asks for it and carrying the tangential history across
    strain of about (2/3) delta_p eps (Hertz, p ~ delta^(3/2)), so the error relaxes on the
    time tau_p whatever the pressure. The logarithm saturates at the rate cap when p -> 0
    (the fluid is compressed at the largest rate) and grows only slowly above the target.
+6. dashpots   with pairwise contact dashpots (Consts.dash_n, dash_t > 0) only: after the
+   closing kick (then not fused), :func:`dashpot_sweep` relaxes each touching pair's
+   relative normal and tangential velocity exactly over dt, pair by pair in list order (a
+   Lie splitting of the dissipation from the rest of the step, first order in dt; stable
+   for any damping, so dt is c_dt tau_c whatever the dashpots). The Mindlin history sees the
+   relative motion of the half-step velocities that move the discs, as before. The sweep is
+   serial in list order in both layouts, so it has the same bits for any number of threads.
 
 Velocities are peculiar (relative to the affine flow edot * r); the drag acts on them, as
 model §2 requires. For isotropic rescaling the affine flow has no tangential component, so it
@@ -48,7 +55,8 @@ import numba
 import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache folder)
 import numpy as np
 
-from fricjam.contacts import minimum_image, pair_forces, pair_forces_threaded, pair_reff
+from fricjam.contacts import (dashpot_impulse, minimum_image, pair_forces, pair_forces_threaded,
+                              pair_reff, touching)
 from fricjam.neighbors import (build_pairs, build_pairs_threaded, domain_history, domains,
                                strips, transfer_history, verlet_exceeded)
 
@@ -63,10 +71,12 @@ Particles = namedtuple("Particles", "x y th vx vy w fx fy tau R inv_m inv_I")
 Particles.__doc__ = """The particle state, each field (N,) float64: positions, angle, peculiar
 velocities, angular velocity, force and torque (of the current state), radius, 1/m, 1/I."""
 
-Consts = namedtuple("Consts", "law gamma_g dt p_target rate gain skin")
+Consts = namedtuple("Consts", "law gamma_g dt p_target rate gain skin dash_n dash_t")
 Consts.__doc__ = """The integrator's constants: law (fricjam.contacts.Law), drag gamma_g
 [1/time], time step dt (FIRE: its first dt), target pressure, barostat rate cap [1/time]
-(0: fixed box) and gain (2/3) delta_p / tau_p, Verlet skin [mean diameters]."""
+(0: fixed box) and gain (2/3) delta_p / tau_p, Verlet skin [mean diameters], and the
+contact dashpots of the pairwise substep dash_n, dash_t [force / velocity] (0, 0: none; the
+law's own gamma_n, gamma_t are then the explicit ones, if any)."""
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -395,6 +405,78 @@ def _drift_step(S, box, K, dt, ref_s, fused, lay, threads):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def dashpot_coefficients(inv_m, inv_I, R, a, b, gamma_n, gamma_t, dt):
+    """Per pair of the list, the factors of :func:`fricjam.contacts.dashpot_impulse` that
+    depend on the pair alone: (cn, ct), (P,) each, J = u c; computed once per list, so the
+    sweep evaluates no exponential. Indices a, b into the arrays (as in :func:`dashpot_sweep`)."""
+    cn = np.empty(a.shape[0])
+    ct = np.empty(a.shape[0])
+    for c in range(a.shape[0]):
+        i = np.uint64(a[c])
+        j = np.uint64(b[c])
+        mn = inv_m[i] + inv_m[j]
+        mt = mn + R[i] * R[i] * inv_I[i] + R[j] * R[j] * inv_I[j]
+        cn[c] = dashpot_impulse(gamma_n, 1.0, mn, dt)
+        ct[c] = dashpot_impulse(gamma_t, 1.0, mt, dt)
+    return cn, ct
+
+
+@numba.njit(cache=True, error_model="numpy")
+def dashpot_sweep(S, L, edot, a, b, cn, ct):
+    """Step 6, the pairwise dashpot substep (model §3): for each touching pair c, in list
+    order, the relative normal velocity u_n = (v_b - v_a).n + edot r and then the relative
+    tangential velocity of the contact point u_t = (v_b - v_a).t - (R_a w_a + R_b w_b) relax
+    exactly under their dashpots for a time dt (:func:`fricjam.contacts.dashpot_impulse`,
+    inverse effective masses 1/m_a + 1/m_b and 1/m_a + 1/m_b + R_a^2/I_a + R_b^2/I_b), the
+    impulse applied to both discs' velocities and spins. Conserves linear momentum; every
+    pair update lowers the kinetic energy, so the sweep is stable for any damping and dt.
+
+    S : :class:`Particles` (any layout); a, b : (P,) the list's pairs as indices into S's
+    arrays (the label pairs, or their slots under threads: the same pairs in the same order,
+    so the same bits); cn, ct : (P,) their factors (:func:`dashpot_coefficients`, 0 for no
+    dashpot); edot the box strain rate. The positions, the forces and the tangential history
+    are not touched."""
+    x, y, vx, vy, w, R, inv_m, inv_I = S.x, S.y, S.vx, S.vy, S.w, S.R, S.inv_m, S.inv_I
+    for c in range(a.shape[0]):
+        i = np.uint64(a[c])
+        j = np.uint64(b[c])
+        dx = minimum_image(x[j] - x[i], L)
+        dy = minimum_image(y[j] - y[i], L)
+        if not touching(dx, dy, R[i], R[j]):
+            continue
+        r = np.sqrt(dx * dx + dy * dy)
+        inv_r = 1.0 / r
+        nx, ny = dx * inv_r, dy * inv_r
+        if cn[c] != 0.0:
+            J = ((vx[j] - vx[i]) * nx + (vy[j] - vy[i]) * ny + edot * r) * cn[c]
+            vx[j] += J * inv_m[j] * nx
+            vy[j] += J * inv_m[j] * ny
+            vx[i] -= J * inv_m[i] * nx
+            vy[i] -= J * inv_m[i] * ny
+        if ct[c] != 0.0:  # t = (-n_y, n_x)
+            u = -(vx[j] - vx[i]) * ny + (vy[j] - vy[i]) * nx - (R[i] * w[i] + R[j] * w[j])
+            J = u * ct[c]
+            vx[j] -= J * inv_m[j] * ny
+            vy[j] += J * inv_m[j] * nx
+            vx[i] += J * inv_m[i] * ny
+            vy[i] -= J * inv_m[i] * nx
+            w[i] -= R[i] * J * inv_I[i]
+            w[j] -= R[j] * J * inv_I[j]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _sweep_pairs(S, pairs, lay, K, threads):
+    """The sweep's list: the pairs as indices into S (the pairs themselves, or their slots
+    lay[2]) and their coefficients (:func:`dashpot_coefficients`)."""
+    if threads is None:
+        a, b = pairs
+    else:
+        a, b = lay[2][pairs[0]], lay[2][pairs[1]]
+    cn, ct = dashpot_coefficients(S.inv_m, S.inv_I, S.R, a, b, K.dash_n, K.dash_t, K.dt)
+    return a, b, cn, ct
+
+
+@numba.njit(cache=True, error_model="numpy")
 def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     """Advance the damped dynamics up to nsteps steps in place. Returns (pairs, ft, ref, stats).
 
@@ -412,14 +494,25 @@ def run_chunk(nsteps, P, box, pairs, ft, ref, K, threads):
     R_max = P.R.max()
     dt = K.dt
     dmax2 = 0.0
+    pairwise = K.dash_n > 0.0 or K.dash_t > 0.0
+    e = np.empty(0)
+    sweep = _sweep_pairs(S, pairs, lay, K, threads) if pairwise else (pairs[0], pairs[1], e, e)
     for step in range(nsteps):
         if step == 0:
             dmax2 = _drift_step(S, box, K, dt, ref_s, False, lay, threads)
+        rebuilds = stats[2]
         S, lay, pairs, ft, ref_s, lists = _force_step(P, S, lay, box, pairs, ft, ref_s, lists,
                                                       K, dt, dmax2, R_max, stats, step, threads)
         if stats[3]:
             break
-        if step == nsteps - 1:
+        if pairwise:  # step 6 after the closing kick: the kicks are not fused
+            _closing_kick(S, K.gamma_g, dt)
+            if stats[2] != rebuilds:
+                sweep = _sweep_pairs(S, pairs, lay, K, threads)
+            dashpot_sweep(S, box[0], box[1], *sweep)
+            if step < nsteps - 1:
+                dmax2 = _drift_step(S, box, K, dt, ref_s, False, lay, threads)
+        elif step == nsteps - 1:
             _closing_kick(S, K.gamma_g, dt)
         else:
             dmax2 = _drift_step(S, box, K, dt, ref_s, True, lay, threads)

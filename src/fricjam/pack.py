@@ -13,7 +13,8 @@ Protocol (the default is the "faithful" one, model §2, verified in benchmarks/)
 2. overlaps removed by a deterministic projection (no dynamics, no history) until every
    overlap is below delta_p / 10, so the first step is stable;
 3. damped Newtonian dynamics (:mod:`fricjam.integrate`) with viscous drag gamma_g on
-   translations and rotations, optional dashpots, and the rate-limited first-order barostat,
+   translations and rotations, optional contact dashpots (by default a pairwise exact
+   substep, no limit on dt), and the rate-limited first-order barostat,
    until the model §3 criteria hold on the non-rattlers:
    |p - p_t|/p_t <= tol_p; max|F_i| and max|tau_i|/R_i <= tol_f <f_n>;
    kinetic energy per non-rattler <= tol_k <f_n><delta>.
@@ -65,7 +66,7 @@ P_BLOWUP = 10.0
 # Restarts at half the time step after a blow-up (damped runs only); 1: 0.5 -> 0.25 tau_c.
 MAX_DT_HALVINGS = 1
 UNSTABLE = ("blow-up", "non-finite force")  # stop reasons that a smaller time step can cure
-# The contact dashpots are integrated explicitly, which is stable only while lambda dt < 2 for
+# Explicit contact dashpots (dashpot_update = "explicit") are stable only while lambda dt < 2 for
 # every rate lambda of the damping matrix M^(-1/2) C M^(-1/2). Its Gershgorin bound, with at
 # most Z_MAX contacts on a disc (6 touching discs of radius >= 0.4 around one of 0.4, one more
 # overlapping) and per contact row sums <= (2 sqrt 2 gamma_n + 8 gamma_t) / m_min (the
@@ -186,9 +187,11 @@ class Setup:
     def of(cls, n: int, seed: int, contact: ContactParams, p: float, protocol: ProtocolParams,
            threads: int = 1) -> Setup:
         """The setup of a request: dt = c_dt tau_c, capped by :func:`dashpot_dt` for damped
-        runs with dashpots; the drag in units of 1/tau_c and the dashpots in units of
-        sqrt(m_min k_n(delta)) at the damping's pressure p_d = damping_p_ref (the target p when
-        unset: the same operations, so the same bits), model §3."""
+        runs with explicit dashpots (pairwise ones go to the integrator's exact substep,
+        Consts.dash_n and dash_t, instead of the force law); the drag in units of 1/tau_c and
+        the dashpots in units of sqrt(m_min k_n(delta)) at the damping's pressure
+        p_d = damping_p_ref (the target p when unset: the same operations, so the same bits),
+        model §3."""
         tau_c, delta_p = contact_time(p, contact.kn0), delta_scale(p, contact.kn0)
         p_d = protocol.damping_pressure(p)
         tau_d, delta_d = contact_time(p_d, contact.kn0), delta_scale(p_d, contact.kn0)
@@ -196,13 +199,16 @@ class Setup:
         gamma_n, gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
         fire = protocol.integrator == "fire"
         dt = protocol.c_dt * tau_c
-        if not fire and (gamma_n > 0 or gamma_t > 0):
+        pairwise = protocol.pairwise_dashpots  # the substep: no cap, no dashpot in the forces
+        if not fire and protocol.dashpots and not pairwise:
             dt = min(dt, dashpot_dt(gamma_n, gamma_t))
         gamma_g = 0.0 if fire else protocol.gamma_g / tau_d
-        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, gamma_n, gamma_t)))
+        in_force = (0.0, 0.0) if pairwise else (gamma_n, gamma_t)
+        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, *in_force)))
+        substep = (gamma_n, gamma_t) if pairwise else (0.0, 0.0)
         consts = Consts(law, *map(float, (
             gamma_g, dt, p, protocol.barostat_rate / tau_c,
-            (2.0 / 3.0) * delta_p / (protocol.pressure_time(n) * tau_c), protocol.skin)))
+            (2.0 / 3.0) * delta_p / (protocol.pressure_time(n) * tau_c), protocol.skin, *substep)))
         return cls(n, seed, contact, p, protocol, threads, tau_c, delta_p, dt, gamma_g, gamma_n,
                    gamma_t, consts)
 

@@ -82,7 +82,16 @@ PROTOCOL_DEFAULTS = dict(
     # (N / barostat_time_ref_n)^(1/2), as the time sound takes to cross the box (issue #29's
     # test of the barostat as a cause of an N-dependent n_m; model §3).
     barostat_time_ref_n=None,
+    # How the contact dashpots (gamma_n, gamma_t > 0) are integrated: "pairwise", an exact
+    # relaxation of each contact's relative normal and tangential velocity in a substep of its
+    # own (model §3; no limit on dt), or "explicit", as forces of the velocity-Verlet step
+    # (dt capped by fricjam.pack.dashpot_dt). Without dashpots it changes nothing and is
+    # neither passed, recorded nor hashed.
+    dashpot_update="pairwise",
 )
+DASHPOT_UPDATES = ("explicit", "pairwise")
+PROTOCOL_LEGACY = {"dashpot_update": "explicit"}
+"""The value of a key in a file made before the key existed (dashpot runs were explicit)."""
 PROTOCOL_KINDS = {**{k: type(v) for k, v in PROTOCOL_DEFAULTS.items()}, "damping_p_ref": float,
                   "barostat_time_ref_n": int}
 """The value type of every protocol key (also of those whose default is or may be None)."""
@@ -149,6 +158,7 @@ class ProtocolParams:
     check_every: int = PROTOCOL_DEFAULTS["check_every"]
     damping_p_ref: float | None = PROTOCOL_DEFAULTS["damping_p_ref"]
     barostat_time_ref_n: int | None = PROTOCOL_DEFAULTS["barostat_time_ref_n"]
+    dashpot_update: str = PROTOCOL_DEFAULTS["dashpot_update"]
 
     def __post_init__(self):
         _check(self.integrator in INTEGRATORS, "integrator", self.integrator, f"must be one of {INTEGRATORS}")
@@ -173,6 +183,21 @@ class ProtocolParams:
         k = self.barostat_time_ref_n
         _check(k is None or (isinstance(k, int) and not isinstance(k, bool) and k >= 1),
                "barostat_time_ref_n", k, "must be None (tau_p = barostat_time at every N) or an integer >= 1")
+        _check(self.dashpot_update in DASHPOT_UPDATES, "dashpot_update", self.dashpot_update,
+               f"must be one of {DASHPOT_UPDATES}")
+        _check(not (self.integrator == "fire" and self.pairwise_dashpots), "dashpot_update",
+               self.dashpot_update, "must be 'explicit' for contact dashpots under FIRE (its "
+               "adaptive step has no substep for them)")
+
+    @property
+    def dashpots(self) -> bool:
+        """True if the protocol has contact dashpots (gamma_n or gamma_t > 0)."""
+        return self.gamma_n > 0 or self.gamma_t > 0
+
+    @property
+    def pairwise_dashpots(self) -> bool:
+        """True if contact dashpots are integrated by the pairwise exact substep (model §3)."""
+        return self.dashpots and self.dashpot_update == "pairwise"
 
     def damping_pressure(self, p: float) -> float:
         """The pressure whose contact sets the damping's units: damping_p_ref, or p if unset."""
@@ -186,8 +211,10 @@ class ProtocolParams:
 
     def as_attrs(self) -> dict:
         """The protocol as flat netCDF attributes (prefix-free names); damping_p_ref and
-        barostat_time_ref_n only when set (absent: as in every file made before they existed)."""
-        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+        barostat_time_ref_n only when set, dashpot_update only with dashpots (absent: as in
+        every file made before they existed)."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None
+                and (f.name != "dashpot_update" or self.dashpots)}
 
 
 def delta_scale(p: float, kn0: float = 1.0) -> float:
@@ -211,6 +238,7 @@ def _check(ok: bool, name: str, value, why: str) -> None:
         raise ValueError(f"parameter {name!r} = {value!r} {why}")
 
 
-__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_KINDS", "PROTOCOL_PRESETS", "SCALED_DAMPING",
+__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_KINDS", "DASHPOT_UPDATES",
+           "PROTOCOL_LEGACY", "PROTOCOL_PRESETS", "SCALED_DAMPING",
            "CLASSIFY_DEFAULTS", "DOS_DEFAULTS", "SOFT_SCALE", "INTEGRATORS", "delta_scale",
            "contact_time", "R_MIN", "R_MAX"]

@@ -43,6 +43,16 @@ def point(stage: str, mu, p, seed, treatment: str | None = None, n: int = 1000,
 HASH_NEW_KEYS = ("barostat_time_ref_n",)  # protocol keys younger than the tree names
 
 
+def _hashed(full: dict) -> dict:
+    """The protocol values a tree's name hashes: keys added later (HASH_NEW_KEYS) only when
+    set, dashpot_update only for a protocol with dashpots integrated pairwise (explicit was
+    the only update before the key), so older trees keep their names."""
+    dashpots = float(full.get("gamma_n", 0)) > 0 or float(full.get("gamma_t", 0)) > 0
+    return {k: full[k] for k in sorted(full)
+            if not (k in HASH_NEW_KEYS and full[k] is None)
+            and not (k == "dashpot_update" and (not dashpots or full[k] == "explicit"))}
+
+
 def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None = None) -> str:
     """The per-packing tree of a protocol (every key of defaults, resolved): ``results`` when
     it is the default protocol; ``results/protocol-{preset}`` when it is exactly the named
@@ -55,9 +65,7 @@ def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None 
     import hashlib
     import json
 
-    # keys added later (HASH_NEW_KEYS) count only when set, so older trees keep their names
-    text = json.dumps({k: full[k] for k in sorted(full) if not (k in HASH_NEW_KEYS and full[k] is None)},
-                      sort_keys=True, default=str)
+    text = json.dumps(_hashed(full), sort_keys=True, default=str)
     return f"results/protocol-{hashlib.sha256(text.encode()).hexdigest()[:12]}"
 
 

@@ -44,7 +44,7 @@ import numpy as np
 from fricjam.approach import mean_se
 from fricjam.ncio import var
 from fricjam.records import packing_attrs, read_classes
-from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS, PROTOCOL_PRESETS
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS, PROTOCOL_LEGACY, PROTOCOL_PRESETS
 from fricjam.paths import fnum, point, variant_point
 
 BASE = "base"
@@ -77,17 +77,21 @@ def axis_keys(axis: str) -> list[str]:
 def axis_fixed(axis: str) -> dict:
     """The parameters an axis holds fixed while it varies its own: 'gamma_g@damping_p_ref=
     0.00024' varies the drag in the physical units of the contact at p = 2.4e-4 (k=v pairs
-    joined by ','); {} for a plain axis. ValueError naming a pair that is not k=number."""
+    joined by ','; a word for a key whose values are words: 'gamma_n+gamma_t@dashpot_update=
+    explicit'); {} for a plain axis. ValueError naming a pair that is not k=value."""
     tail = axis.partition("@")[2]
     out = {}
     for item in filter(None, tail.split(",")):
         k, eq, v = item.partition("=")
+        if not eq:
+            raise ValueError(f"config preparation axis {axis!r}: {item!r} is not key=value")
+        if PROTOCOL_KINDS.get(k) is str:
+            out[k] = v
+            continue
         try:
             out[k] = float(v)
         except ValueError:
             raise ValueError(f"config preparation axis {axis!r}: {item!r} is not key=number") from None
-        if not eq:
-            raise ValueError(f"config preparation axis {axis!r}: {item!r} is not key=number")
     return out
 
 
@@ -216,9 +220,12 @@ def _check_protocol(path: str, attrs: dict, want: dict) -> None:
         if v is None and k in attrs:  # unset (damping_p_ref): the file must not record one
             raise ValueError(f"{path}: prepared with {k} = {attrs[k]!r}, but listed under a "
                              f"protocol with {k} unset")
-        if k not in attrs or v is None:
+        if k == "dashpot_update" and not (float(attrs.get("gamma_n", 0)) > 0
+                                          or float(attrs.get("gamma_t", 0)) > 0):
+            continue  # no effect without dashpots (and not recorded)
+        got = attrs.get(k, PROTOCOL_LEGACY.get(k))  # a key younger than the file: its old value
+        if got is None or v is None:
             continue
-        got = attrs[k]
         same = got == v if isinstance(v, str) else math.isclose(float(got), float(v), rel_tol=1e-12)
         if not same:
             raise ValueError(f"{path}: prepared with {k} = {got!r}, but listed under a protocol "

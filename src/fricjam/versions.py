@@ -34,12 +34,16 @@ PREPARATION_VERSION = 2  # 2: n_near, n_high and m_mean, the mobilization near t
 CLAIMS_VERSION = 1  # the ledger of the paper's claims (fricjam.claims, fricjam.measures)
 
 DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)
+PAIRWISE_VERSION = 1  # the pairwise exact dashpot substep (fricjam.integrate.dashpot_sweep)
 
 
 def pack_version(protocol: dict):
     """The pack stage's version for a protocol: a change that only touches runs with contact
-    dashpots (gamma_n or gamma_t > 0) reruns only those packings."""
+    dashpots (gamma_n or gamma_t > 0) reruns only those packings, and only those of the
+    update it changes (dashpot_update, default pairwise)."""
     if float(protocol.get("gamma_n", 0)) > 0 or float(protocol.get("gamma_t", 0)) > 0:
+        if protocol.get("dashpot_update", "pairwise") == "pairwise":
+            return f"{PACK_VERSION}.pairwise{PAIRWISE_VERSION}"
         return f"{PACK_VERSION}.dashpot{DASHPOT_VERSION}"
     return PACK_VERSION
 

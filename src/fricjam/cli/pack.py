@@ -22,6 +22,9 @@ PROTOCOL_HELP = {
                      "physical damping at every p; 'target': the target pressure (scaled damping)",
     "barostat_time_ref_n": "box size N at which tau_p = barostat_time; tau_p grows as (N / this)^(1/2) "
                            "(as the box side); 'none' (default): barostat_time at every N",
+    "dashpot_update": "how the contact dashpots are integrated: pairwise (an exact substep, no "
+                      "limit on dt) or explicit (forces of the step, dt capped); no effect "
+                      "without dashpots",
 }
 
 
