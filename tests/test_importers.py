@@ -248,6 +248,9 @@ def test_a_lammps_made_packing_is_classified_and_its_slip_dos_drawn(lammps_made,
 
     m = read_modes(f["modes"])
     assert m.count_below[-1] > 0 and m.attrs["n_negative"] >= 0
+    png = tmp_path / "slip_dos.png"
+    assert main(["figure", "fig_dos", "--modes", f["modes"], "--out", str(png)]) == 0
+    assert png.stat().st_size > 5000
 
 
 @pytest.mark.lammps

@@ -228,6 +228,40 @@ def _dos_panel(ds, outs, treatment, sel_mu=None, sel_p=None, title=""):
     return dict(curves=curves, w=w, treatment=treatment)
 
 
+def fig_dos(modes, outs):
+    """The DOS of one packing (a modes file of ``fricjam dos``, any packing: the study's or an
+    imported one): the smoothed D_s(w) over w = omega / p^(1/6) with the file's bandwidth h,
+    normalised to unit area over the non-zero modes, the unit-area histogram of the counts on
+    bins of width 2 h beside it, and w* (D_s(w*) = 0.2 D_s(1), fricjam.dos) marked; the zero
+    modes, which the DOS leaves out, are counted in the title. Returns the curve and w*."""
+    from fricjam.dos import omega_star_counts, smoothed_dos_counts
+
+    a = modes.attrs
+    h = float(a["bandwidth"])
+    wg, c = np.asarray(modes.w_grid, float), np.asarray(modes.count_below, float)
+    top = float(min(wg[-1], 3.0))
+    grid = np.linspace(0.0, top, 601)
+    n_modes = c[-1] - c[0]
+    ds = smoothed_dos_counts(wg, c, h, grid) / max(n_modes, 1.0)
+    w_star = omega_star_counts(wg, c, h)
+    fig, ax = plt.subplots(figsize=(4.2, 3.2))
+    k = max(1, int(round(2 * h / max(np.min(np.diff(wg)), 1e-12))))  # bins of about 2 h on the grid
+    edges = wg[wg <= top][::k]
+    n = np.diff(np.interp(edges, wg, c))
+    ax.stairs(n / (max(n_modes, 1.0) * np.diff(edges)), edges, color="0.75", fill=True, label="counts")
+    ax.plot(grid, ds, "k-", lw=1.2, label=f"$D_s$, $h = {h:g}$")
+    if np.isfinite(w_star):
+        ax.axvline(w_star, color="C3", lw=1, ls="--", label=rf"$\tilde\omega^* = {w_star:.3f}$")
+    ax.set_xlabel(r"$\tilde\omega = \omega / p^{1/6}$")
+    ax.set_ylabel(r"$D(\tilde\omega)$")
+    what = ", ".join(f"{k} = {a[k]}" for k in ("treatment", "n_particles", "mu", "p_target") if k in a)
+    ax.set_title(f"{what}\n{int(a.get('n_zero', 0))} zero and {int(a.get('n_negative', 0))} negative modes "
+                 f"left out", fontsize=7, loc="left")
+    ax.legend(fontsize=6)
+    _save(fig, outs)
+    return dict(w=grid, dos=ds, w_star=w_star)
+
+
 def fig3a(ds, outs):
     p0 = float(ds["p"].min())
     return _dos_panel(ds, outs, "slip", sel_p=p0, title=f"slip, $p={p0:.3g}$")

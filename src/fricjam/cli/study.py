@@ -100,6 +100,12 @@ def run_figure(a):
     if a.name == "fig2b":
         figures.fig2b(outs)
         return 0
+    if a.name == "fig_dos":
+        if not a.modes:
+            raise ValueError("fig_dos needs --modes (one packing's modes file, fricjam dos)")
+        r = figures.fig_dos(read_modes(a.modes), outs)
+        print(f"{a.modes}: w* = {r['w_star']:.4f}", file=sys.stderr)
+        return 0
     if a.name == "fig4":
         if not (a.packing and a.classes and a.modes):
             raise ValueError("fig4 needs --packing, --classes and --modes")
