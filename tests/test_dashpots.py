@@ -220,3 +220,29 @@ def test_old_trees_keep_their_names():
                if k != "dashpot_update" and not (k == "barostat_time_ref_n" and v is None)}
         h = hashlib.sha256(json.dumps(old, sort_keys=True, default=str).encode()).hexdigest()[:12]
         assert tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS) == f"results/protocol-{h}"
+
+
+def test_the_two_updates_prepare_the_same_packings_statistically():
+    """Faithfulness at N = 64 (the study's test at N = 256 is benchmarks/RESULTS.md §30):
+    gamma_n = gamma_t = 0.05 at mu = 0.3, p = 1e-4, 12 seeds: z and n_m of the pairwise and
+    the explicit update agree within 3 combined standard errors, and the pairwise one took
+    the full step (the explicit one, capped, many more steps)."""
+    from fricjam.classify import classify
+    from fricjam.contactset import from_packing
+    from fricjam.pack import prepare
+
+    out = {}
+    for update in ("explicit", "pairwise"):
+        pr = ProtocolParams(gamma_n=0.05, gamma_t=0.05, dashpot_update=update)
+        rows = []
+        for seed in range(12):
+            pk = prepare(64, seed, ContactParams(mu=0.3), 1e-4, pr, progress=None)
+            assert pk.attrs["converged"] == 1
+            c = classify(from_packing(pk), 64, 0.3, eps_f=1e-5)
+            rows.append((c["z"], c["n_m"], pk.attrs["steps"]))
+        out[update] = np.array(rows)
+    for k in (0, 1):
+        a, b = out["explicit"][:, k], out["pairwise"][:, k]
+        se = math.hypot(a.std(ddof=1), b.std(ddof=1)) / math.sqrt(12)
+        assert abs(a.mean() - b.mean()) <= 3 * max(se, 1e-3), (k, a.mean(), b.mean(), se)
+    assert np.median(out["explicit"][:, 2]) > 2 * np.median(out["pairwise"][:, 2])

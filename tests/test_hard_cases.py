@@ -4,6 +4,7 @@ import os
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -262,3 +263,23 @@ def test_dashpot_time_step_bound():
     m_min = pack.math.pi * pack.R_MIN**2
     assert pack.dashpot_dt(0.0, 1.0) == pytest.approx(m_min / (8 * pack.Z_MAX))
     assert pack.dashpot_dt(1.0, 0.0) == pytest.approx(m_min / (2 * 2**0.5 * pack.Z_MAX))
+
+
+@pytest.mark.slow  # about 10 s in all, most of it mu = 0.001 at p = 1.41e-6
+@pytest.mark.parametrize("mu,p", [(0.001, 1.41e-6), (0.001, 1e-2), (1000.0, 1.41e-6), (1000.0, 1e-2)])
+def test_strong_pairwise_dashpots_converge_at_the_full_step(mu, p):
+    """gamma_n = gamma_t = 10 (in the units of the contact at p_ref = 2.4e-4; overdamped at
+    every p here: critical is about 1.4): the pairwise update keeps dt = 0.5 tau_c and the
+    packing converges, balanced, at both ends of the pressure range and of mu (issue #28's
+    hard cases at N = 64; N = 256 in benchmarks/RESULTS.md §30). The explicit update would
+    need dt below tau_c / 400 here (pack.dashpot_dt), 200 times more steps."""
+    from fricjam import pack
+
+    pr = ProtocolParams(gamma_n=10.0, gamma_t=10.0, max_steps=2_000_000)
+    pk = pack.prepare(64, 0, ContactParams(mu=mu), p, pr, progress=None)
+    a = packing_record(pk).attrs
+    assert a["converged"] == 1 and a["dt_halvings"] == 0
+    assert a["dt"] == pytest.approx(0.5 * a["tau_c"], rel=1e-12)
+    assert a["max_force_residual"] <= 1e-6 and abs(a["p_measured"] / p - 1) <= 1e-3
+    su = pack.Setup.of(64, 0, ContactParams(mu=mu), p, replace(pr, dashpot_update="explicit"))
+    assert su.dt < a["tau_c"] / 400
