@@ -1,4 +1,4 @@
-"""The tables of issue #28 (benchmarks/RESULTS.md §30) from protocol-scan records
+"""The tables of issue #28 (benchmarks/RESULTS.md §31) from protocol-scan records
 (benchmarks/protocol_scan.py): the faithfulness of the pairwise dashpot update against the
 explicit one and in dt, the steps of strong dashpots at the hardest point against the
 default protocol, and the hard cases.

@@ -223,7 +223,7 @@ def test_old_trees_keep_their_names():
 
 
 def test_the_two_updates_prepare_the_same_packings_statistically():
-    """Faithfulness at N = 64 (the study's test at N = 256 is benchmarks/RESULTS.md §30):
+    """Faithfulness at N = 64 (the study's test at N = 256 is benchmarks/RESULTS.md §31):
     gamma_n = gamma_t = 0.05 at mu = 0.3, p = 1e-4, 12 seeds: z and n_m of the pairwise and
     the explicit update agree within 3 combined standard errors, and the pairwise one took
     the full step (the explicit one, capped, many more steps)."""

@@ -271,7 +271,7 @@ def test_strong_pairwise_dashpots_converge_at_the_full_step(mu, p):
     """gamma_n = gamma_t = 10 (in the units of the contact at p_ref = 2.4e-4; overdamped at
     every p here: critical is about 1.4): the pairwise update keeps dt = 0.5 tau_c and the
     packing converges, balanced, at both ends of the pressure range and of mu (issue #28's
-    hard cases at N = 64; N = 256 in benchmarks/RESULTS.md §30). The explicit update would
+    hard cases at N = 64; N = 256 in benchmarks/RESULTS.md §31). The explicit update would
     need dt below tau_c / 400 here (pack.dashpot_dt), 200 times more steps."""
     from fricjam import pack
 
