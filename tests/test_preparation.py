@@ -44,8 +44,9 @@ def test_study_points_follow_pressures_of_and_large():
              pressures=[1e-5, 1e-4], seeds=2, pressures_of={"gamma_g=3": [1e-4]},
              large=dict(n_discs=256, seeds=1, protocols=["gamma_g=3"]))
     pts = study_points(s)
-    assert len(pts) == 2 * 2 * 2 + 2 * 1 * 2 + 2 * 2 * 1
-    assert ("gamma_g=3", 64, 0.1, 1e-5, 0) not in pts and ("gamma_g=3", 256, 0.1, 1e-5, 0) in pts
+    assert len(pts) == 2 * 2 * 2 + 2 * 1 * 2 + 2 * 1 * 1  # at the larger N too, at its pressures
+    assert ("gamma_g=3", 64, 0.1, 1e-5, 0) not in pts and ("gamma_g=3", 256, 0.1, 1e-5, 0) not in pts
+    assert ("gamma_g=3", 256, 0.1, 1e-4, 0) in pts
     files = study_files(s, "packings", "results/preparation")
     assert files[0] == "results/packings/N64/mu0.1/p1e-05/seed0.nc"  # the base: shared files
     assert "results/preparation/packings/gamma_g=3/N64/mu0.1/p0.0001/seed0.nc" in files

@@ -115,7 +115,8 @@ def study_points(s: dict) -> list[tuple]:
     """(protocol, N, mu, p, seed) of every packing of a preparation study, from its settings
     (the Snakefile's and the table's one list): s has protocols, n_discs, mu, pressures, seeds,
     and optionally pressures_of {protocol: pressures} (a protocol run at fewer pressures),
-    large {n_discs, seeds, protocols} (some protocols again at a larger N) and sizes, a list
+    large {n_discs, seeds, protocols} (some protocols again at a larger N, each at its
+    pressures) and sizes, a list
     of {n_discs, seeds[, protocols]} (every protocol, or those listed, again at each N: the
     intensive study), each at the protocol's pressures."""
     protocols = s["protocols"]
@@ -129,8 +130,9 @@ def study_points(s: dict) -> list[tuple]:
         if name not in protocols:
             raise ValueError(f"config preparation.large.protocols: {name!r} is not a protocol of "
                              f"the study (one of {', '.join(protocols)})")
+        ps = s.get("pressures_of", {}).get(name, s["pressures"])
         out += [(name, int(big["n_discs"]), float(mu), float(p), k) for mu in s["mu"]
-                for p in s["pressures"] for k in range(int(big["seeds"]))]
+                for p in ps for k in range(int(big["seeds"]))]
     for size in s.get("sizes") or []:
         for name in size.get("protocols", list(protocols)):
             if name not in protocols:
