@@ -105,9 +105,14 @@ def main():
     rows = load(a.faithfulness)
     ref = next(r["variant"] for r in rows if "explicit" in r["variant"])
     faith, worst = faithfulness(rows, ref)
+    pw = ref.replace(",dashpot_update=explicit", "")
+    fine = [r for r in rows if r["variant"] in (pw, pw + ",c_dt=0.25")]
+    dt_conv, worst_dt = faithfulness(fine, pw)
     text = ["# Contact dashpots: the pairwise exact update (issue #28)", "",
             f"## Faithfulness: each update against `{ref}` (N = {rows[0]['n']}; |d| / SE <= 2 passes)", "",
             *faith, "", f"Largest |difference| / SE: {worst:.2f}.", "",
+            f"## Convergence in dt: the pairwise update at c_dt = 0.25 against 0.5 (`{pw}`)", "",
+            *dt_conv, "", f"Largest |difference| / SE: {worst_dt:.2f}.", "",
             "## Steps at N = 256, mu = 0.001, p = 1.41e-6 (dashpots 0.5 with and without the drag)", "",
             *steps_table(load(a.steps)), "", "## Hard cases (N = 256, the default drag and dashpots)", "",
             *hard_table(load(a.hard)), ""]
