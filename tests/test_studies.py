@@ -93,6 +93,7 @@ seeds: 6
 preparation:
   axes: {gamma_g: [0.1], gamma_n+gamma_t: [0.05], gamma_g@damping_p_ref=0.001: [0.1]}
   pressures_of: {gamma_n+gamma_t=0.05: [1.0e-3]}
+  large: {n_discs: 32, seeds: 6, protocols: [base, gamma_n+gamma_t=0.05]}
 """
 
 
@@ -104,7 +105,7 @@ def test_preparation_study(workdir):
     ds = open_dataset_checked(str(prep / "preparation.nc"), "preparation")
     physical = "gamma_g=0.1@damping_p_ref=0.001"
     assert list(ds["protocol"].values) == ["base", "gamma_g=0.1", "gamma_n+gamma_t=0.05", physical]
-    assert ds.sizes == {"protocol": 4, "N": 1, "mu": 1, "p": 2, "seed": 6}
+    assert ds.sizes == {"protocol": 4, "N": 2, "mu": 1, "p": 2, "seed": 6}
     # the protocol values are coordinates along protocol (the base: the scaled damping, as in
     # configs/preparation.yaml; damping_p_ref unset is NaN)
     assert list(ds["gamma_g"].values) == [0.3, 0.1, 0.3, 0.1] and list(ds["gamma_t"].values) == [0, 0, 0.05, 0]
@@ -114,8 +115,10 @@ def test_preparation_study(workdir):
     np.testing.assert_array_equal(same["n_m"].sel(protocol=physical).values,
                                   same["n_m"].sel(protocol="gamma_g=0.1").values)
     # the dashpot protocol ran at p = 1e-3 only: its p = 1e-4 points are not run (NaN)
-    d = ds.sel(protocol="gamma_n+gamma_t=0.05", N=24)
-    assert np.all(np.isnan(d["steps"].sel(p=1e-4).values)) and np.all(d["steps"].sel(p=1e-3).values > 0)
+    for n in (24, 32):  # at the larger N too (large honours pressures_of)
+        d = ds.sel(protocol="gamma_n+gamma_t=0.05", N=n)
+        assert np.all(np.isnan(d["steps"].sel(p=1e-4).values)) and np.all(d["steps"].sel(p=1e-3).values > 0)
+    assert np.all(np.isnan(ds["steps"].sel(protocol="gamma_g=0.1", N=32).values))  # not in large
     assert np.all(ds["n_seeds"].sel(protocol="base").values >= 5)
     assert set(ds.attrs) >= {"eps_f", "rattler_rule", "overrides"}
     for f in ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu"):
