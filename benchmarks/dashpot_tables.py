@@ -13,6 +13,10 @@ import math
 import statistics
 from collections import defaultdict
 
+import numpy as np
+
+from fricjam.approach import mean_se as _mean_se
+
 
 def load(path):
     with open(path) as f:
@@ -20,8 +24,9 @@ def load(path):
 
 
 def mean_se(xs):
-    m = statistics.fmean(xs)
-    return m, (statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan)
+    """Mean and standard error over seeds (fricjam.approach.mean_se), as floats."""
+    m, e, _ = _mean_se(np.asarray(xs, float))
+    return float(m), float(e)
 
 
 def groups(rows):

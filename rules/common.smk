@@ -13,6 +13,7 @@ import numpy as np
 
 from fricjam.dos import bandwidth_at, count_grid
 from fricjam.dynmat import TREATMENTS
+from fricjam.params import has_dashpots
 from fricjam.paths import PAPER_FIGURES, fnum, point as _point  # the one spelling of numbers and paths
 from fricjam.versions import STAGES, pack_version  # each rule's params: what its stage computes
 
@@ -97,7 +98,7 @@ def all_figures():
 def protocol_args(overrides=None):
     out = [f"--poisson {config['contact']['poisson']}"]
     proto = {**config["protocol"], **(overrides or {})}
-    dashpots = float(proto.get("gamma_n", 0)) > 0 or float(proto.get("gamma_t", 0)) > 0
+    dashpots = has_dashpots(proto)
     for k, v in proto.items():
         if v is None and k != "damping_p_ref":  # unset optional keys: not passed, as before they existed
             continue

@@ -90,6 +90,15 @@ PROTOCOL_DEFAULTS = dict(
     dashpot_update="pairwise",
 )
 DASHPOT_UPDATES = ("explicit", "pairwise")
+
+
+def has_dashpots(protocol) -> bool:
+    """True if a protocol (a dict of protocol keys, or anything with .get) has contact
+    dashpots, gamma_n or gamma_t > 0: the one test of where dashpot_update matters (the
+    parameter class, the tree names, the command lines, the table's protocol check;
+    fricjam.versions keeps its own copy, since it imports nothing)."""
+    return float(protocol.get("gamma_n", 0)) > 0 or float(protocol.get("gamma_t", 0)) > 0
+
 PROTOCOL_LEGACY = {"dashpot_update": "explicit"}
 """The value of a key in a file made before the key existed (dashpot runs were explicit)."""
 PROTOCOL_KINDS = {**{k: type(v) for k, v in PROTOCOL_DEFAULTS.items()}, "damping_p_ref": float,
@@ -192,7 +201,7 @@ class ProtocolParams:
     @property
     def dashpots(self) -> bool:
         """True if the protocol has contact dashpots (gamma_n or gamma_t > 0)."""
-        return self.gamma_n > 0 or self.gamma_t > 0
+        return has_dashpots(vars(self))
 
     @property
     def pairwise_dashpots(self) -> bool:
@@ -238,7 +247,7 @@ def _check(ok: bool, name: str, value, why: str) -> None:
         raise ValueError(f"parameter {name!r} = {value!r} {why}")
 
 
-__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_KINDS", "DASHPOT_UPDATES",
+__all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_KINDS", "DASHPOT_UPDATES", "has_dashpots",
            "PROTOCOL_LEGACY", "PROTOCOL_PRESETS", "SCALED_DAMPING",
            "CLASSIFY_DEFAULTS", "DOS_DEFAULTS", "SOFT_SCALE", "INTEGRATORS", "delta_scale",
            "contact_time", "R_MIN", "R_MAX"]

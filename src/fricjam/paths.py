@@ -18,6 +18,8 @@ paths a rule writes and the paths a table reads cannot disagree. Pure Python.
 """
 from __future__ import annotations
 
+from fricjam.params import has_dashpots
+
 
 PAPER_FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4")
 """The paper study's figures, results/figures/{name}.{pdf,png} (model §7)."""
@@ -47,7 +49,7 @@ def _hashed(full: dict) -> dict:
     """The protocol values a tree's name hashes: keys added later (HASH_NEW_KEYS) only when
     set, dashpot_update only for a protocol with dashpots integrated pairwise (explicit was
     the only update before the key), so older trees keep their names."""
-    dashpots = float(full.get("gamma_n", 0)) > 0 or float(full.get("gamma_t", 0)) > 0
+    dashpots = has_dashpots(full)
     return {k: full[k] for k in sorted(full)
             if not (k in HASH_NEW_KEYS and full[k] is None)
             and not (k == "dashpot_update" and (not dashpots or full[k] == "explicit"))}

@@ -44,7 +44,7 @@ import numpy as np
 from fricjam.approach import mean_se
 from fricjam.ncio import var
 from fricjam.records import packing_attrs, read_classes
-from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS, PROTOCOL_LEGACY, PROTOCOL_PRESETS
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS, PROTOCOL_LEGACY, PROTOCOL_PRESETS, has_dashpots
 from fricjam.paths import fnum, point, variant_point
 
 BASE = "base"
@@ -222,8 +222,7 @@ def _check_protocol(path: str, attrs: dict, want: dict) -> None:
         if v is None and k in attrs:  # unset (damping_p_ref): the file must not record one
             raise ValueError(f"{path}: prepared with {k} = {attrs[k]!r}, but listed under a "
                              f"protocol with {k} unset")
-        if k == "dashpot_update" and not (float(attrs.get("gamma_n", 0)) > 0
-                                          or float(attrs.get("gamma_t", 0)) > 0):
+        if k == "dashpot_update" and not has_dashpots(attrs):
             continue  # no effect without dashpots (and not recorded)
         got = attrs.get(k, PROTOCOL_LEGACY.get(k))  # a key younger than the file: its old value
         if got is None or v is None:
