@@ -24,6 +24,12 @@ preparation:
     # is the scan that chose the preset fixed_damping (gamma_g = 0.05: the most even split of
     # the bimodal n_m at mu = 0.001, p = 2.4e-4 at N = 1000; benchmarks/RESULTS.md §26).
     gamma_g@damping_p_ref=0.00024: [0.03, 0.05, 0.07, 0.1, 0.14]
+    # Damping at the contacts (issue #28): pairwise dashpots gamma_n = gamma_t (model §3) with
+    # a drag floor gamma_g = 0.005 for the rattlers, which no contact damps (a tenth of the
+    # fixed drag, a sixtieth of the base's), in the physical units of p_ref = 2.4e-4 and in
+    # the target's. At p = 2.4e-4 the two are one protocol (run twice: a check, seed by seed).
+    gamma_n+gamma_t@gamma_g=0.005,damping_p_ref=0.00024: [0.05, 0.1, 0.2]
+    gamma_n+gamma_t@gamma_g=0.005: [0.1]
   # What it costs (this machine, benchmarks/RESULTS.md §30): a job starts in about 2 s, more
   # than most N = 256 packings take, so the design is chosen by its number of jobs (3040).
   # Every protocol runs at the two high pressures, where the paper's n_m drops and turns
@@ -39,6 +45,8 @@ preparation:
     gamma_g=0.03@damping_p_ref=0.00024: [2.4e-4, 1.0e-3]    # the window's edges: where n_m changes
     gamma_g=0.07@damping_p_ref=0.00024: [2.4e-4, 1.0e-3]
     gamma_g=0.14@damping_p_ref=0.00024: [2.4e-4, 1.0e-3]
+    gamma_n+gamma_t=0.05@gamma_g=0.005,damping_p_ref=0.00024: [2.4e-4, 1.0e-3]   # around the window
+    gamma_n+gamma_t=0.2@gamma_g=0.005,damping_p_ref=0.00024: [2.4e-4, 1.0e-3]
   # The base and the fixed-damping preset again at the paper's N, at every pressure, and the
   # physical drag's window (0.07, 0.14) at the two high pressures: the axis at N = 1000 too
   # (the N = 1000 scan of 0.05-0.14 that chose the preset: benchmarks/RESULTS.md §26.2).
