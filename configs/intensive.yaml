@@ -21,6 +21,10 @@ preparation:
     barostat_rate: [1.0e-4]                   # the compression's rate cap, 10x below the base's
     gamma_g@damping_p_ref=0.00024: [0.1]      # the drag, 2x the base's (long waves damped more)
     phi_init: [0.3]                           # a more dilute start (more contacts made on the way)
+    # the damping at the contacts instead of on each disc (issue #28): pairwise dashpots
+    # gamma_n = gamma_t = 0.1 in the base's physical units (p_ref = 2.4e-4) with a drag floor
+    # 0.005 for the rattlers; it acts on relative motion, not on the long waves of a larger box
+    gamma_n+gamma_t@gamma_g=0.005: [0.1]
   extra:
     # the earlier default: every damping in the units of the contact at the target p
     # (preset scaled_damping, fricjam.params.SCALED_DAMPING)
