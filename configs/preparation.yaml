@@ -29,16 +29,17 @@ preparation:
     # fixed drag, a sixtieth of the base's), in the physical units of p_ref = 2.4e-4 and in
     # the target's. At p = 2.4e-4 the two are one protocol (run twice: a check, seed by seed).
     gamma_n+gamma_t@gamma_g=0.005,damping_p_ref=0.00024: [0.05, 0.1, 0.2]
-    gamma_n+gamma_t@gamma_g=0.005: [0.1]
-  # What it costs (this machine, benchmarks/RESULTS.md §30): a job starts in about 2 s, more
-  # than most N = 256 packings take, so the design is chosen by its number of jobs (3040).
+    gamma_n+gamma_t@gamma_g=0.005: [0.05, 0.1, 0.2]
+  # What it costs (this machine, benchmarks/RESULTS.md §30, §33): a job starts in about 2 s,
+  # more than most N = 256 packings take, so the design is chosen by its number of jobs (4456).
   # Every protocol runs at the two high pressures, where the paper's n_m drops and turns
-  # bimodal and where the drag decides n_m; the base and two physical drags (0.05, 0.1: the
-  # damping observation at every p) at every p. Left out, with where their numbers are:
-  # the target-units drag at p <= 1e-5 (gamma_g = 3 changes neither n_m nor dz there, 9.4x
-  # the steps: RESULTS §20.4); the contact dashpots (explicit, their dt cap costs 28x:
-  # issue #28's pairwise update replaces them) and the barostat's rate and time (§17, §20.4);
-  # the physical drag 0.3 (n_m saturated from 0.14 on: §26.2).
+  # bimodal and where the damping decides n_m; the base, two physical drags (0.05, 0.1: the
+  # damping observation at every p) and the contact dashpots 0.1 in either units at every p.
+  # Left out, with where their numbers are: the target-units drag at p <= 1e-5 (gamma_g = 3
+  # changes neither n_m nor dz there, 9.4x the steps: RESULTS §20.4); the explicit contact
+  # dashpots (their dt cap costs 28x; the pairwise update gives the same n_m and dz: §31.3)
+  # and the barostat's rate and time (§17, §20.4); the physical drag 0.3 (n_m saturated from
+  # 0.14 on: §26.2); dashpots 0.3 and more (n_m near 1 at every high p: §31.6).
   pressures_of:
     gamma_g=0.03: [2.4e-4, 1.0e-3]
     gamma_g=3: [2.4e-4, 1.0e-3]
@@ -47,6 +48,10 @@ preparation:
     gamma_g=0.14@damping_p_ref=0.00024: [2.4e-4, 1.0e-3]
     gamma_n+gamma_t=0.05@gamma_g=0.005,damping_p_ref=0.00024: [2.4e-4, 1.0e-3]   # around the window
     gamma_n+gamma_t=0.2@gamma_g=0.005,damping_p_ref=0.00024: [2.4e-4, 1.0e-3]
+    # the target-units family at 1e-3 only: at 2.4e-4 it is the physical one to the bit (the
+    # two 0.1 protocols there: the same n_m seed by seed)
+    gamma_n+gamma_t=0.05@gamma_g=0.005: [1.0e-3]
+    gamma_n+gamma_t=0.2@gamma_g=0.005: [1.0e-3]
   # The base and the fixed-damping preset again at the paper's N, at every pressure, and the
   # physical drag's window (0.07, 0.14) at the two high pressures: the axis at N = 1000 too
   # (the N = 1000 scan of 0.05-0.14 that chose the preset: benchmarks/RESULTS.md §26.2).
