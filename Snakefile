@@ -25,6 +25,9 @@ config.update(resolve_preset(config, PROTOCOL_PRESETS))
 # The per-packing tree of this run's protocol: results/ for the default, its own folder for
 # another (fricjam.paths.tree_root), so two protocols at one N never share a packing file.
 TREE = tree_root(config["protocol"], PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, PRESET)
+# The per-packing rules' logs and benchmarks follow the tree (logs/pack/... for the default,
+# logs/protocol-{preset}/pack/... for another), so one point's log under two protocols is two files.
+RUN = "" if TREE == "results" else TREE.removeprefix("results/") + "/"
 
 
 validate(config, str(SCHEMA))

@@ -5,9 +5,9 @@ rule classify:
     output:
         f"{TREE}/classes/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
     log:
-        "logs/classify/N{N}/mu{mu}/p{p}/seed{seed}.log",
+        f"logs/{RUN}classify/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        "benchmarks/snakemake/classify/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        f"benchmarks/snakemake/{RUN}classify/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
         eps_f=config["classify"].get("eps_f", 0.0),

@@ -6,9 +6,9 @@ rule dos:
     output:
         f"{TREE}/modes/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
     log:
-        "logs/dos/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.log",
+        f"logs/{RUN}dos/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        "benchmarks/snakemake/dos/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        f"benchmarks/snakemake/{RUN}dos/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         spectrum=spectrum_args,
         version=STAGES["dos"],
@@ -30,9 +30,9 @@ rule vectors:
     output:
         f"{TREE}/vectors/slip/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
     log:
-        "logs/vectors/N{N}/mu{mu}/p{p}/seed{seed}.log",
+        f"logs/{RUN}vectors/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        "benchmarks/snakemake/vectors/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        f"benchmarks/snakemake/{RUN}vectors/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         k=FIGC["fig4"]["vectors"],
         spectrum=spectrum_args,

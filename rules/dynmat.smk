@@ -7,9 +7,9 @@ rule dynmat:
     output:
         f"{TREE}/dynmat/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
     log:
-        "logs/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.log",
+        f"logs/{RUN}dynmat/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        "benchmarks/snakemake/dynmat/{treatment}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        f"benchmarks/snakemake/{RUN}dynmat/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
         soft=FIGC["soft_scale"],

@@ -3,9 +3,9 @@ rule pack:
     output:
         f"{TREE}/packings/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.nc",
     log:
-        "logs/pack/N{N}/mu{mu}/p{p}/seed{seed}.log",
+        f"logs/{RUN}pack/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        "benchmarks/snakemake/pack/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        f"benchmarks/snakemake/{RUN}pack/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         protocol=protocol_args(),
         version=pack_version(config["protocol"]),

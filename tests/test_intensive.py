@@ -39,3 +39,21 @@ def test_log_slope_recovers_the_trend(table):
     assert s == pytest.approx(-0.05, abs=3 * e) and e < 0.01
     assert abs(log_slope(table, "base", "n_m", 0.3, 1e-4)[0]) < 0.02
     assert np.isnan(log_slope(table, "base", "n_m", 0.3, 1e-4, n_min=4000)[0])  # one size left
+
+
+def test_size_steps_pool_the_protocols_and_count_a_packing_once():
+    """Two protocols with the same steps in n_m (-0.05, then -0.025: a correction that
+    converges); a third that is the first's packings at N = 1000 (as barostat_time_ref_n = 1000
+    is the base there) is left out of both steps that touch N = 1000."""
+    from fricjam.intensive import size_steps
+
+    drop = {256: 0.2, 1000: 0.15, 4000: 0.125}
+    rows = []
+    for n in drop:
+        rows += _rows("base", n, drop[n], spread=0.005) + _rows("other", n, drop[n] + 0.3, spread=0.005)
+        twin = _rows("base", n, drop[n], spread=0.005) if n == 1000 else _rows("twin", n + 1, drop[n], spread=0.005)
+        rows += [dict(r, protocol="twin", N=n) for r in twin]
+    t = preparation_table(rows, {"base": {}, "other": {"gamma_g": 0.1}, "twin": {"phi_init": 0.3}}, {})
+    (a1, b1, d1, e1, k1), (a2, b2, d2, e2, k2) = size_steps(t, "n_m", 0.3, 1e-4)
+    assert (a1, b1, a2, b2) == (256, 1000, 1000, 4000) and k1 == k2 == 2
+    assert d1 == pytest.approx(-0.05, abs=3 * e1) and d2 == pytest.approx(-0.025, abs=3 * e2)

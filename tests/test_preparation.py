@@ -35,6 +35,10 @@ def test_an_axis_can_hold_a_word_fixed():
     d = protocol_design(BASE_PROTOCOL, {"gamma_n+gamma_t@dashpot_update=explicit": [0.05]})
     assert d["gamma_n+gamma_t=0.05@dashpot_update=explicit"] == {
         "gamma_n": 0.05, "gamma_t": 0.05, "dashpot_update": "explicit"}
+    # several held fixed: the dashpots with a drag floor in the physical units of p_ref
+    d = protocol_design(BASE_PROTOCOL, {"gamma_n+gamma_t@gamma_g=0.005,damping_p_ref=0.00024": [0.1]})
+    assert d["gamma_n+gamma_t=0.1@gamma_g=0.005,damping_p_ref=0.00024"] == {
+        "gamma_n": 0.1, "gamma_t": 0.1, "gamma_g": 0.005, "damping_p_ref": 0.00024}
     with pytest.raises(ValueError, match="'p_ref' is not a protocol parameter"):
         protocol_design(BASE_PROTOCOL, {"gamma_g@p_ref=1": [0.1]})
 
@@ -102,7 +106,7 @@ def test_three_observations_on_a_made_up_table():
     """Observation 1: dz's slope in log10 p (0.2 here) and dz at the smallest p; 2: the n_m
     change and the two populations of a bimodal point (3 seeds at 0, 5 at 1); 3: d n_m /
     d log10 gamma_g between protocols differing only in the drag (0.5 over a decade: 1 / 2)."""
-    from fricjam.preparation import (damping_slope, drag_families, observations, preparation_table,
+    from fricjam.preparation import (damping_families, damping_slope, observations, preparation_table,
                                      two_populations)
 
     assert two_populations([1.0, 0.0, 1.0, 0.0, 0.0]) == (0.0, 3, 1.0, 2)
@@ -117,7 +121,27 @@ def test_three_observations_on_a_made_up_table():
     assert o["change"][0.001][0] == pytest.approx(5 / 8 - 0.9)
     (mu, p, dbic, _, lo, n_lo, hi, n_hi), = o["bimodal"]
     assert (mu, p, n_lo, n_hi, lo, hi) == (0.001, 1e-4, 3, 5, 0.0, 1.0) and dbic > 0
-    assert drag_families(ds) == {"target units": ["weak", "strong"]}
-    d, _ = damping_slope(ds, 0.001, 1e-6, 64, drag_families(ds)["target units"])
+    assert damping_families(ds) == {"drag, target units": ("gamma_g", ["weak", "strong"])}
+    d, _ = damping_slope(ds, 0.001, 1e-6, 64, damping_families(ds)["drag, target units"][1])
     assert d == pytest.approx(1.4 - 0.9)
     assert np.isnan(damping_slope(ds, 0.001, 1e-6, 64, ["weak"])[0])  # one protocol: no slope
+
+
+def test_a_dashpot_family_varies_gamma_n_equal_to_gamma_t_alone():
+    """Observation 3 for the contact damping: protocols that differ only in gamma_n = gamma_t
+    (the drag floor the same) form one family, whose slope is in log10 gamma_n; a protocol
+    with gamma_n != gamma_t or without dashpots is in no dashpot family."""
+    from fricjam.preparation import damping_families, damping_slope, preparation_table
+
+    floor = {"gamma_g": 0.005}
+    protocols = {"d1": {**floor, "gamma_n": 0.1, "gamma_t": 0.1}, "d3": {**floor, "gamma_n": 0.3, "gamma_t": 0.3},
+                 "odd": {**floor, "gamma_n": 0.3, "gamma_t": 0.1}, "drag": dict(floor)}
+    nm = dict(d1=0.5, d3=1.0, odd=0.7, drag=0.2)
+    rows = sum((_rows(k, 0.005, lambda p, s, v=nm[k]: v + 0.01 * (s % 3)) for k in protocols), [])
+    ds = preparation_table(rows, protocols, BASE_PROTOCOL, n_boot=20)
+    fams = damping_families(ds)
+    assert list(fams.values()) == [("gamma_n", ["d1", "d3"])]
+    label, = fams
+    assert label.startswith("dashpots, ")
+    d, e = damping_slope(ds, 0.001, 1e-5, 64, fams[label][1], "gamma_n")
+    assert d == pytest.approx(0.5 / np.log10(3)) and e > 0

@@ -128,10 +128,17 @@ def test_preparation_study(workdir):
     text = page("preparation", str(prep / "preparation.nc"))
     assert "## n_m" in text and "gamma_g=0.1" in text and "Closest to the line" in text
     assert "## The paper's three observations" in text and "Observation 3" in text
+    assert "## The three observations at a glance (N = 24)" in text and "at a glance (N = 32)" in text
+    assert "| drag, target units | base, gamma_g=0.1 |" in text  # the drag family, in the glance
     # the base protocol's packings are the shared files of its protocol's tree (not the
     # default protocol's); the default dataset is not built
     tree = workdir / "results" / "protocol-scaled_damping"
     assert (tree / "packings" / "N24" / "mu0.3" / "p0.001" / "seed0.nc").exists()
+    # and their logs and benchmarks follow the tree: a default-protocol run of the same point
+    # writes logs/pack/..., never over these
+    for root in ("logs", "benchmarks/snakemake"):
+        assert list((workdir / root / "protocol-scaled_damping" / "pack" / "N24").rglob("seed0.*"))
+        assert not (workdir / root / "pack").exists()
     assert not (workdir / "results" / "packings").exists()
     assert not (workdir / "results" / "dataset.nc").exists()
 

@@ -309,29 +309,13 @@ def claim_pressure(src: Sources) -> Claim:
     return c
 
 
-def _damping_rows(table, n):
-    """(family, mu, p, slope, se) of d n_m / d log10 gamma_g over every drag family at N = n."""
-    from fricjam.preparation import damping_slope, drag_families
-
-    out = []
-    for fam, names in drag_families(table).items():
-        if len(names) < 2:
-            continue
-        for mu in table["mu"].values:
-            for p in table["p"].values:
-                d, e = damping_slope(table, float(mu), float(p), n, names)
-                if np.isfinite(d):
-                    out.append((fam, float(mu), float(p), float(d), float(e)))
-    return out
-
-
 def claim_damping(src: Sources) -> Claim:
     """3. Higher viscous damping gives larger n_m."""
     c = Claim(3, "Stronger viscous damping gives larger n_m",
               "packings prepared with higher viscous damping have larger n_m", "Conclusion",
-              "d n_m / d log10 gamma_g between protocols that differ only in the drag "
-              "(fricjam.preparation.damping_slope; means +- SE over seeds): holds if it is > 0 by "
-              "2 SE wherever it differs from 0 by 2 SE, and > 0 somewhere; holds with a caveat if "
+              "d n_m / d log10 gamma between protocols that differ only in the drag gamma_g, or only "
+              "in the contact dashpots gamma_n = gamma_t (fricjam.preparation.family_slopes; means +- "
+              "SE over seeds): holds if it is > 0 by 2 SE wherever it differs from 0 by 2 SE, and > 0 somewhere; holds with a caveat if "
               "also < 0 by 2 SE somewhere")
     if src.preparation is not None:
         table, origin = src.preparation, f"{src.root}/preparation/preparation.nc (the preparation study)"
@@ -344,12 +328,14 @@ def claim_damping(src: Sources) -> Claim:
                      "benchmarks/results/fixed_damping_scan_N{256,1000}.jsonl (the commands of RESULTS §26.2)")
     else:
         return _missing(c, "snakemake -j2 --configfile configs/preparation.yaml", "the preparation study")
+    from fricjam.preparation import family_slopes
+
     rows = []
     for n in table["N"].values:
-        rows += [(int(n), *r) for r in _damping_rows(table, int(n))]
+        rows += [(int(n), *r) for r in family_slopes(table, int(n))]
     pos = [r for r in rows if _beyond(r[4], r[5])]
     neg = [r for r in rows if _beyond(-r[4], r[5])]
-    c.lines = _table(("N", "drag family", "mu", "p", "d n_m / d log10 gamma_g"),
+    c.lines = _table(("N", "damping family", "mu", "p", "d n_m / d log10 gamma"),
                      [(n, f, f"{mu:g}", f"{p:.3g}", _pm(d, e)) for n, f, mu, p, d, e in rows])
     c.lines += ["", f"Source: {origin}. {len(pos)} of {len(rows)} points > 0 by 2 SE, {len(neg)} < 0 by 2 SE."]
     c.verdict = ("holds" if pos and not neg else "holds with a caveat" if pos else "fails")
@@ -357,7 +343,7 @@ def claim_damping(src: Sources) -> Claim:
     c.key = (f"{len(pos)} of {len(rows)} points > 0 by 2 SE, {len(neg)} < 0"
              + (f"; largest {big[4]:.2f} ± {big[5]:.2f} at mu = {big[2]:g}, p = {big[3]:.3g}, N = {big[0]}" if big else ""))
     if neg:
-        c.lines += ["", "Caveat: n_m falls with the drag at " + "; ".join(
+        c.lines += ["", "Caveat: n_m falls with the damping at " + "; ".join(
             f"N = {r[0]}, {r[1]}, mu = {r[2]:g}, p = {r[3]:.3g}" for r in neg) + "."]
     c.sources = [origin]
     return c

@@ -564,6 +564,12 @@ def fig_approach(ds, outs):
 
 
 # --- the preparation study (fricjam.preparation; the table results/preparation/preparation.nc)
+def _protocol_color(k: int, n: int):
+    """The k-th of n protocols' colour: matplotlib's C0-C9 up to ten, tab20 up to twenty, so no
+    two lines of one figure share a colour and a marker."""
+    return f"C{k}" if n <= 10 else plt.get_cmap("tab20")(k % 20)
+
+
 def _prep_series(ds, name, q, n, i_mu):
     s = ds.sel(protocol=name, N=n)
     return s[f"{q}_mean"].values[i_mu], s[f"{q}_se"].values[i_mu]
@@ -579,16 +585,16 @@ def fig_prep_nm(ds, outs):
         for k, name in enumerate(names):
             m, e = _prep_series(ds, name, "n_m", n, i)
             ax.errorbar(ds["p"].values, m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-", ms=3, lw=0.7,
-                        capsize=1.5, color=f"C{k}", label=name if i == 0 else None)
+                        capsize=1.5, color=_protocol_color(k, len(names)), label=name if i == 0 else None)
             out[(name, float(mu))] = m
         ax.set_xscale("log")
         ax.set_title(f"$\\mu = {mu:g}$", fontsize=8)
         ax.set_xlabel("$p$")
     axes[0][0].set_ylabel("$n_m$ (mean $\\pm$ SE)")
     fig.subplots_adjust(wspace=0.4)
-    fig.legend(fontsize=6, loc="upper center", ncol=min(len(names), 4), bbox_to_anchor=(0.5, 1.12))
+    fig.legend(fontsize=6, loc="upper center", ncol=min(len(names), 3), bbox_to_anchor=(0.5, -0.08))
     fig.suptitle(f"N = {n}; {int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out",
-                 fontsize=7, y=-0.08)
+                 fontsize=7, y=1.02)
     _save(fig, outs)
     return out
 
@@ -684,14 +690,15 @@ def fig_prep_nm_mu(ds, outs):
         m, e = s["n_m_mean"].sel(protocol=other).values, s["n_m_se"].sel(protocol=other).values
         bold = other == name
         ax.errorbar(mus, m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-", ms=4 if bold else 2.5,
-                    lw=1.4 if bold else 0.5, alpha=1.0 if bold else 0.45, capsize=2, color=f"C{k}",
+                    lw=1.4 if bold else 0.5, alpha=1.0 if bold else 0.45, capsize=2,
+                    color=_protocol_color(k, ds.sizes["protocol"]),
                     label=other + (" (closest to the line)" if bold else ""))
         out[other] = m
     ax.set_xscale("log")
     ax.set_xlabel("$\\mu$")
     ax.set_ylabel(f"$n_m$ at $p = {float(s['p']):.3g}$")
     ax.set_title(f"N = {n}", fontsize=7, loc="left")
-    ax.legend(fontsize=5.5)
+    ax.legend(fontsize=5.5, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     _save(fig, outs)
     return out
 
@@ -712,7 +719,8 @@ def fig_intensive(ds, outs):
                 s = ds.sel(protocol=name, mu=mu, p=p)
                 m, e = s[f"{q}_mean"].values, s[f"{q}_se"].values
                 ax.errorbar(ns * (1 + 0.03 * (k - len(names) / 2)), m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-",
-                            ms=3, lw=0.7, capsize=1.5, color=f"C{k}", label=name if (r, c) == (0, 0) else None)
+                            ms=3, lw=0.7, capsize=1.5, color=_protocol_color(k, len(names)),
+                            label=name if (r, c) == (0, 0) else None)
                 out[(name, q, mu, p)] = m
             ax.set_xscale("log")
             ax.set_xticks(ns, [str(int(n)) for n in ns])

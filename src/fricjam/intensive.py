@@ -15,6 +15,10 @@ has the preparation table's variables over (protocol, N, mu, p, seed), with n_ne
   a finite-size trend, and (from N = 1000 to the largest N) the correction to a study at
   N = 1000.
 * :func:`protocol_verdicts`: per protocol, the points where z and n_m stay within 2 SE.
+* :func:`size_steps`: q(N_b) - q(N_a) between consecutive sizes, pooled over the protocols
+  (inverse-variance weights; every protocol's seeds are its own): a finite-size correction
+  that converges shrinks from one step to the next (as N^-1/2, the step from 1000 to 4000 is
+  half the step from 256 to 1000), one that grows has not begun to converge.
 
 Units: z, n_m, dz, n_near per non-rattler; m dimensionless; N discs.
 """
@@ -73,6 +77,34 @@ def protocol_verdicts(ds) -> dict:
     return out
 
 
+def _same_packings(x, y) -> bool:
+    """Two protocols' per-seed values at one size are the same packings (bit-equal, e.g.
+    barostat_time_ref_n = N at N, the base protocol)."""
+    return bool(np.any(np.isfinite(x)) and np.array_equal(x, y, equal_nan=True))
+
+
+def size_steps(ds, q: str, mu: float, p: float) -> list[tuple]:
+    """[(N_a, N_b, pooled q(N_b) - q(N_a), its SE, protocols pooled)] over consecutive sizes; a
+    protocol whose packings at N_a or N_b are another's (:func:`_same_packings`) is left out,
+    so that no packing counts twice."""
+    s = ds.sel(mu=mu, p=p)
+    m, e, ns = s[f"{q}_mean"].values, s[f"{q}_se"].values, [int(n) for n in s["N"].values]
+    per = s[q].values  # (protocol, N, seed)
+    out = []
+    for a in range(len(ns) - 1):
+        keep = []
+        for k in range(m.shape[0]):
+            if not any(_same_packings(per[k, c], per[j, c]) for j in keep for c in (a, a + 1)):
+                keep.append(k)
+        d, se = m[keep, a + 1] - m[keep, a], np.hypot(e[keep, a + 1], e[keep, a])
+        ok = np.isfinite(d) & np.isfinite(se) & (se > 0)
+        if ok.any():
+            w = 1.0 / se[ok] ** 2
+            out.append((ns[a], ns[a + 1], float(np.sum(w * d[ok]) / w.sum()), float(1.0 / np.sqrt(w.sum())),
+                        int(ok.sum())))
+    return out
+
+
 def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
     """The protocols whose every q stays within K_SE standard errors across the sizes at every
     (mu, p) with at least two sizes."""
@@ -84,7 +116,7 @@ def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
     return good
 
 
-__all__ = ["size_test", "log_slope", "protocol_verdicts", "intensive_protocols", "K_SE"]
+__all__ = ["size_test", "log_slope", "protocol_verdicts", "size_steps", "intensive_protocols", "K_SE"]
 
 
 def _points(ds):
@@ -162,6 +194,19 @@ def intensive_page(ds, source: str = "results/intensive/intensive.nc") -> str:
               "'flattens it': the candidate's slope is within 2 SE of 0 where the base's is not; 'changes the "
               "trend': the slopes differ by more than 2 SE; else the candidate is ruled out as the cause there.", ""]
     lines += _table(("candidate", "mu", "p", "base", "candidate", "difference", "verdict"), _cause_rows(ds, BASE))
+    lines += ["", "## Does the N-dependence converge? The step between consecutive sizes, pooled over the protocols", "",
+              "Inverse-variance weighted mean over the protocols of q(N_b) - q(N_a) ± its SE (fricjam.intensive."
+              "size_steps). A correction that converges as N^-b shrinks from step to step (b = 1/2: the "
+              "second step is half the first); one that grows has not begun to converge at these sizes.", ""]
+    rows = []
+    for q in ("z", "n_m", "n_high"):
+        for mu, p in _points(ds):
+            if f"{q}_mean" in ds:
+                st = size_steps(ds, q, mu, p)
+                rows.append((q, f"{mu:g}", f"{p:.3g}", *[f"{a} to {b}: {_pm(d, e, '.4f')} ({k})" for a, b, d, e, k in st]))
+    width = max((len(r) for r in rows), default=3)
+    lines += _table(("quantity", "mu", "p", *[f"step {k + 1} (protocols)" for k in range(width - 3)]),
+                    [r + ("-",) * (width - len(r)) for r in rows])
     lines += ["", "## The finite-size correction to a study at N = 1000 (base protocol)", ""]
     big = max(ns)
     rows = []

@@ -381,32 +381,57 @@ def _slope(x, y, e):
     return float(b), float(np.sqrt(1.0 / sxx))
 
 
-def drag_families(ds) -> dict:
-    """The table's protocols that differ only in gamma_g, grouped (families of two or more):
-    {label: names}, the label 'target units' or 'damping_p_ref = P' (the drag's units)."""
-    keys = [k for k in PROTOCOL_DEFAULTS if k != "gamma_g" and k in ds.coords]
+DAMPINGS = {"gamma_g": ("drag", ("gamma_g",)), "gamma_n": ("dashpots", ("gamma_n", "gamma_t"))}
+"""The dampings a family varies (key -> its word and the protocol keys it sets): the drag on
+each disc, or the contact dashpots with gamma_n = gamma_t."""
+
+
+def damping_families(ds) -> dict:
+    """The table's protocols that differ only in one damping, grouped (families of two or more):
+    {label: (key, names)}, key 'gamma_g' (only the drag differs) or 'gamma_n' (only the contact
+    dashpots, gamma_n = gamma_t > 0 in each), the label the damping and its units ('drag,
+    target units', 'dashpots, damping_p_ref = 0.00024'); names in the table's order."""
     text = lambda v: f"{float(v):.12g}" if isinstance(v, (int, float, np.number)) else str(v)  # noqa: E731
-    groups = {}
-    for name in ds["protocol"].values:
-        groups.setdefault(tuple(text(ds[k].sel(protocol=name).item()) for k in keys), []).append(str(name))
+    value = lambda k, name: ds[k].sel(protocol=name).item() if k in ds.coords else PROTOCOL_DEFAULTS[k]  # noqa: E731
     out = {}
-    for names in groups.values():
-        if len(names) >= 2:
+    for key, (word, varied) in DAMPINGS.items():
+        keys = [k for k in PROTOCOL_DEFAULTS if k not in varied and k in ds.coords]
+        groups = {}
+        for name in (str(v) for v in ds["protocol"].values):
+            if key == "gamma_n" and not (value("gamma_n", name) == value("gamma_t", name) > 0):
+                continue
+            groups.setdefault(tuple(text(value(k, name)) for k in keys), []).append(name)
+        for names in (g for g in groups.values() if len(g) >= 2):
             ref = float(ds["damping_p_ref"].sel(protocol=names[0])) if "damping_p_ref" in ds.coords else np.nan
-            out["target units" if not np.isfinite(ref) else f"damping_p_ref = {ref:g}"] = names
+            label = f"{word}, " + ("target units" if not np.isfinite(ref) else f"damping_p_ref = {ref:g}")
+            out[label if label not in out else f"{label} ({names[0]})"] = (key, names)
     return out
 
 
-def damping_slope(ds, mu: float, p: float, n: int, names) -> tuple:
-    """d n_m / d log10(gamma_g) at (mu, p, N = n) over the protocols `names` (one of
-    :func:`drag_families`), with its standard error: the paper's third observation ("higher
-    viscous damping gives larger n_m") as a number; NaN for fewer than two protocols."""
+def damping_slope(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") -> tuple:
+    """d n_m / d log10(gamma) at (mu, p, N = n) over the protocols `names` (a family of
+    :func:`damping_families`, gamma its key: the drag gamma_g or the dashpots gamma_n), with its
+    standard error: the paper's third observation ("higher viscous damping gives larger n_m") as
+    a number; NaN for fewer than two protocols."""
     names = list(names)
     if len(names) < 2:
         return np.nan, np.nan
     t = ds.sel(N=n, protocol=names).sel(mu=mu, p=p)
-    g = np.log10(np.asarray([float(ds["gamma_g"].sel(protocol=k)) for k in names]))
+    g = np.log10(np.asarray([float(ds[key].sel(protocol=k)) for k in names]))
     return _slope(g, t["n_m_mean"].values, t["n_m_se"].values)
+
+
+def family_slopes(ds, n: int) -> list[tuple]:
+    """(family label, mu, p, slope, se) of :func:`damping_slope` for every family of
+    :func:`damping_families` and every (mu, p) at N = n where it is defined."""
+    out = []
+    for label, (key, names) in damping_families(ds).items():
+        for mu in ds["mu"].values:
+            for p in ds["p"].values:
+                d, e = damping_slope(ds, float(mu), float(p), n, names, key)
+                if np.isfinite(d):
+                    out.append((label, float(mu), float(p), float(d), float(e)))
+    return out
 
 
 def observations(ds, protocol: str, n: int) -> dict:
@@ -533,7 +558,7 @@ def scan_table(paths, eps_f: float):
     return preparation_table(rows, {v: parse_variant(v) for v in names}, dict(PROTOCOL_DEFAULTS))
 
 
-__all__ = ["preparation_table", "observations", "largest_gap", "two_populations", "drag_families",
+__all__ = ["preparation_table", "observations", "largest_gap", "two_populations", "damping_families", "family_slopes",
            "damping_slope",
            "difference", "high_p_drop", "BASE", "axis_keys", "axis_fixed", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
            "build_preparation", "closest_protocol", "intermediate_mu", "smallest_n", "parse_variant",

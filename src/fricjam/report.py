@@ -207,16 +207,17 @@ def _approach_cell(a, p_min) -> str:
 
 def observations_section(ds, title: str = ", per protocol") -> list[str]:
     """The paper's three observations of fig 1, per protocol and N (fricjam.preparation.
-    observations, drag_families and damping_slope), as the preparation page, the paper page
+    observations, damping_families and damping_slope), as the preparation page, the paper page
     (title ' (fig 1)', what follows the heading's words) and the scans print them."""
-    from fricjam.preparation import damping_slope, drag_families, observations
+    from fricjam.preparation import damping_families, damping_slope, observations
 
     lines = [f"## The paper's three observations{title} (means ± SE over seeds)", "",
              "1. *approach*: dz at the smallest p, and its slope d dz / d log10 p over the "
              "pressures (> 0: dz falls as p -> 0); 2. *the n_m change*: n_m at the largest p minus "
              "n_m at the smallest, and every (mu, p) where two modes in n_m are favoured (dBIC > 0) "
              "with the two populations split at the largest gap; 3. *damping*: d n_m / d log10 "
-             "gamma_g between protocols that differ only in the drag.", ""]
+             "gamma between protocols that differ only in the drag (gamma_g) or only in the contact "
+             "dashpots (gamma_n = gamma_t).", ""]
     mus = [float(m) for m in ds["mu"].values]
     for n in (int(v) for v in ds["N"].values):
         obs = {str(k): observations(ds, str(k), n) for k in ds["protocol"].values}
@@ -234,19 +235,78 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
         lines += _table(("protocol", "mu", "p", "dBIC", "p-value", "low: mean (seeds)",
                          "high: mean (seeds)"), rows) if rows else ["none"]
         rows = []
-        for label, names in drag_families(ds).items():
+        for label, (key, names) in damping_families(ds).items():
             run = [k for k in names if np.isfinite(ds["n_m_mean"].sel(N=n, protocol=k).values).any()]
-            g = sorted(float(ds["gamma_g"].sel(protocol=k)) for k in run)
+            g = sorted(float(ds[key].sel(protocol=k)) for k in run)
             for m in mus:
-                sl = [damping_slope(ds, m, float(p), n, names) for p in ds["p"].values]
+                sl = [damping_slope(ds, m, float(p), n, names, key) for p in ds["p"].values]
                 if any(np.isfinite(a) for a, _ in sl):
-                    rows.append([label, f"{len(g)}: gamma_g " + ", ".join(f"{v:g}" for v in g),
+                    rows.append([label, f"{len(g)}: {key} " + ", ".join(f"{v:g}" for v in g),
                                  f"{m:g}"] + [_pm(a, e) for a, e in sl])
-        lines += ["", "Observation 3: d n_m / d log10 gamma_g (protocols differing only in the drag)", ""]
+        lines += ["", "Observation 3: d n_m / d log10 gamma (protocols differing only in the drag gamma_g, "
+                  "or only in the contact dashpots gamma_n = gamma_t)", ""]
         lines += _table(["family", "protocols", "mu"] + [f"p = {p:.3g}" for p in ds["p"].values],
-                        rows) if rows else ["no two protocols differ only in the drag"]
+                        rows) if rows else ["no two protocols differ only in one damping"]
         lines += [""]
     return lines
+
+
+def _beyond2(m, e) -> bool:
+    return bool(np.isfinite(m) and np.isfinite(e) and m > 2 * e)
+
+
+def _glance_rows(ds, n: int) -> list[list]:
+    """One row per protocol run at N = n: observations 1 and 2 (see glance_section)."""
+    from fricjam.preparation import high_p_drop, intermediate_mu, observations, two_populations
+
+    mid, p0 = intermediate_mu(ds), float(ds["p"].values[0])
+    ex = [(i, j) for i, m in enumerate(ds["mu"].values) for j, p in enumerate(ds["p"].values)
+          if np.isclose(m, 0.001) and np.isclose(p, 2.4e-4)]
+    rows = []
+    for name in (str(k) for k in ds["protocol"].values):
+        o = observations(ds, name, n)
+        if not o["approach"]:
+            continue
+        low = {m: a for m, a in o["approach"].items() if np.isclose(a[4], p0)}
+        at = [low[m] for m in mid if m in low]
+        dz0 = ((np.mean([a[0] for a in at]), np.sqrt(sum(a[1] ** 2 for a in at)) / len(at))
+               if len(at) == len(mid) else (np.nan, np.nan))
+        t, bi = ds.sel(N=n, protocol=name), "-"
+        if ex and np.isfinite(t["n_m_mean"].values[ex[0]]):
+            _, k_lo, _, k_hi = two_populations(t["n_m"].values[ex[0]])
+            bi = f"{float(t['n_m_bimodal_dbic'].values[ex[0]]):.1f}; {k_lo} / {k_hi}"
+        falls = sum(_beyond2(a[2], a[3]) for a in low.values())
+        rows.append([name, f"{falls} of {len(low)}" if low else "-", _pm(*dz0),
+                     _pm(*high_p_drop(ds, name, 0.001, n)), bi])
+    return rows
+
+
+def glance_section(ds, n: int) -> list[str]:
+    """The three observations at N = n in one row per protocol (_glance_rows) and one per
+    damping family (fricjam.preparation.family_slopes): what answers "does this protocol show
+    fig 1?" at a glance, before the full tables."""
+    from fricjam.preparation import damping_families, family_slopes, intermediate_mu
+
+    lines = [f"## The three observations at a glance (N = {n})", "",
+             f"1: of the mu run down to p = {float(ds['p'].values[0]):.3g}, those where dz falls as p -> 0 "
+             f"(slope > 2 SE), and mean dz at that p over {', '.join(f'{m:g}' for m in intermediate_mu(ds))} "
+             "(the line is dz = 0); 2: n_m at the largest p minus the largest n_m below it at mu = 0.001 "
+             "(< 0: the drop), and the paper's bimodal example (mu = 0.001, p = 2.4e-4): dBIC and seeds "
+             "below / above the largest gap; 3: per damping family, the (mu, p) where more damping gives "
+             "more n_m by 2 SE, and fewer by 2 SE.", ""]
+    lines += _table(("protocol", "1: dz falls", "1: mean dz at the smallest p", "2: drop at mu = 0.001",
+                     "2: (0.001, 2.4e-4) dBIC; seeds low / high"), _glance_rows(ds, n))
+    slopes, rows = family_slopes(ds, n), []
+    for label, (_, names) in damping_families(ds).items():
+        sl = [r for r in slopes if r[0] == label]
+        if sl:
+            down = [r for r in sl if _beyond2(-r[3], r[4])]
+            rows.append([label, ", ".join(names), f"{sum(_beyond2(r[3], r[4]) for r in sl)} of {len(sl)}",
+                         f"{len(down)}", "; ".join(f"{r[1]:g}, {r[2]:.3g}" for r in down) or "-"])
+    lines += ["", "3: per damping family (d n_m / d log10 gamma)", ""]
+    lines += _table(("family", "protocols", "> 0 by 2 SE", "< 0 by 2 SE", "where < 0 (mu, p)"),
+                    rows) if rows else ["none"]
+    return lines + [""]
 
 
 def preparation_page(ds) -> str:
@@ -262,6 +322,8 @@ def preparation_page(ds) -> str:
     name, score = closest_protocol(ds, n)
     lines += [f"Closest to the line (mean dz at p = {float(ds['p'].values[0]):.3g} over 0.01 <= mu <= 0.3): "
               f"**{name}**; scores: " + ", ".join(f"{k} {v:.3f}" for k, v in score.items() if np.isfinite(v)) + ".", ""]
+    for n_ in (int(v) for v in ds["N"].values):
+        lines += glance_section(ds, n_)
     lines += ["## n_m", ""] + _protocol_table(s, "n_m") + ["", "## dz = z - 3 - n_m", ""] + _protocol_table(s, "dz")
     lines += ["", "## Two modes in n_m? (dBIC > 0 favours two; p-value of the likelihood ratio)", ""]
     rows = []
