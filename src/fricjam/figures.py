@@ -622,7 +622,7 @@ def fig_prep_dz(ds, outs, n_low=3):
     axes[0][0].set_ylabel("$z - 3 - n_m$ (mean $\\pm$ SE)")
     fig.legend(fontsize=6, loc="upper center", ncol=len(mus), bbox_to_anchor=(0.5, 1.08))
     fig.suptitle(f"N = {n}: distance to the line at the smallest pressures, per protocol",
-                 fontsize=7, y=-0.06)
+                 fontsize=7, y=1.14)
     _save(fig, outs)
     return out
 
