@@ -381,6 +381,20 @@ def _slope(x, y, e):
     return float(b), float(np.sqrt(1.0 / sxx))
 
 
+def _ols_slope(x, y, e):
+    """Least-squares slope of y against x with equal weights, and its standard error from the
+    points' own errors e (independent): sqrt(sum (x - xm)^2 e^2) / sum (x - xm)^2. Unlike the
+    weighted slope it stays unbiased where some points have e = 0 (every seed at n_m = 0);
+    NaN for fewer than 2 finite points."""
+    ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(e)
+    if ok.sum() < 2:
+        return np.nan, np.nan
+    x, y, e = x[ok], y[ok], e[ok]
+    dx = x - x.mean()
+    sxx = float(np.sum(dx ** 2))
+    return float(np.sum(dx * y) / sxx), float(np.sqrt(np.sum(dx ** 2 * e ** 2)) / sxx)
+
+
 DAMPINGS = {"gamma_g": ("drag", ("gamma_g",)), "gamma_n": ("dashpots", ("gamma_n", "gamma_t"))}
 """The dampings a family varies (key -> its word and the protocol keys it sets): the drag on
 each disc, or the contact dashpots with gamma_n = gamma_t."""
@@ -412,13 +426,15 @@ def damping_slope(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") 
     """d n_m / d log10(gamma) at (mu, p, N = n) over the protocols `names` (a family of
     :func:`damping_families`, gamma its key: the drag gamma_g or the dashpots gamma_n), with its
     standard error: the paper's third observation ("higher viscous damping gives larger n_m") as
-    a number; NaN for fewer than two protocols."""
+    a number; NaN for fewer than two protocols. An equal-weight fit (:func:`_ols_slope`): n_m
+    jumps between 0 (SE 0 when every seed is there) and 1 across a family, which a weighted fit
+    would pin to its zero-SE points."""
     names = list(names)
     if len(names) < 2:
         return np.nan, np.nan
     t = ds.sel(N=n, protocol=names).sel(mu=mu, p=p)
     g = np.log10(np.asarray([float(ds[key].sel(protocol=k)) for k in names]))
-    return _slope(g, t["n_m_mean"].values, t["n_m_se"].values)
+    return _ols_slope(g, t["n_m_mean"].values, t["n_m_se"].values)
 
 
 def family_slopes(ds, n: int) -> list[tuple]:
