@@ -31,7 +31,7 @@ preparation:
     gamma_n+gamma_t@gamma_g=0.005,damping_p_ref=0.00024: [0.05, 0.1, 0.2]
     gamma_n+gamma_t@gamma_g=0.005: [0.05, 0.1, 0.2]
   # What it costs (this machine, benchmarks/RESULTS.md §30, §33): a job starts in about 2 s,
-  # more than most N = 256 packings take, so the design is chosen by its number of jobs (4456).
+  # more than most N = 256 packings take, so the design is chosen by its number of jobs (4487).
   # Every protocol runs at the two high pressures, where the paper's n_m drops and turns
   # bimodal and where the damping decides n_m; the base, two physical drags (0.05, 0.1: the
   # damping observation at every p) and the contact dashpots 0.1 in either units at every p.
