@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fricjam import measures as M
-from fricjam.report import _mean_se, _pm, _table  # the results pages' one spelling of numbers and tables
+from fricjam.text import pm as _pm, seed_mean_se as _mean_se, table as _table
 
 VERDICTS = ("holds", "holds with a caveat", "fails", "not tested here")
 SCANS = ("benchmarks/results/fixed_damping_scan_N256.jsonl", "benchmarks/results/fixed_damping_scan_N1000.jsonl")

@@ -28,7 +28,7 @@ import itertools
 
 import numpy as np
 
-from fricjam.report import _pm, _table  # the results pages' one spelling of numbers and tables
+from fricjam.text import pm as _pm, table as _table
 
 K_SE = 2.0  # "equal within 2 SE"
 

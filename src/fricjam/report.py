@@ -34,34 +34,17 @@ import os
 
 import numpy as np
 
+from fricjam.text import pm as _pm, seed_mean_se as _mean_se, table as _table  # the pages' one spelling
+
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
              preparation="results/preparation/preparation.nc", finite_size="results", claims="results",
              intensive="results/intensive/intensive.nc")
 KINDS = dict(paper="dataset", approach="approach", preparation="preparation", intensive="preparation")
 
 
-def _pm(m, e, fmt=".3f"):
-    if not np.isfinite(m):
-        return "-"
-    return f"{m:{fmt}} ± {e:{fmt}}" if np.isfinite(e) else f"{m:{fmt}}"
-
-
-def _mean_se(x):
-    """(mean, SE) of one point's seeds as floats (fricjam.approach.mean_se)."""
-    from fricjam.approach import mean_se
-
-    m, e, _ = mean_se(np.asarray(x, float))
-    return float(m), float(e)
-
-
 def _ci(ds, k, fmt=".4f"):
     v, lo, hi = (float(ds[f"{k}{s}"]) for s in ("", "_low", "_high"))
     return f"{v:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
-
-
-def _table(header, rows) -> list[str]:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    return out + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
 
 
 def _head(study, ds) -> list[str]:

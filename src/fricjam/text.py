@@ -1,0 +1,39 @@
+"""The results pages' one spelling of numbers and tables (Markdown), shared by every page.
+
+Contract
+--------
+* :func:`pm` writes a mean and its standard error as ``m ± e`` in one format (``-`` for a
+  point not run, the mean alone where the error is not finite).
+* :func:`table` writes a Markdown table from a header and rows (any values, by ``str``).
+* :func:`seed_mean_se` is the mean and standard error over one point's seeds
+  (:func:`fricjam.approach.mean_se`) as plain floats.
+
+No units of its own: the numbers are the callers'. It imports nothing of the pages, so that
+:mod:`fricjam.report` (which dispatches to the pages) and the pages (:mod:`fricjam.claims`,
+:mod:`fricjam.intensive`) can all import it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def pm(m, e, fmt=".3f") -> str:
+    if not np.isfinite(m):
+        return "-"
+    return f"{m:{fmt}} ± {e:{fmt}}" if np.isfinite(e) else f"{m:{fmt}}"
+
+
+def seed_mean_se(x) -> tuple[float, float]:
+    """(mean, SE) of one point's seeds as floats (fricjam.approach.mean_se)."""
+    from fricjam.approach import mean_se
+
+    m, e, _ = mean_se(np.asarray(x, float))
+    return float(m), float(e)
+
+
+def table(header, rows) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return out + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+
+
+__all__ = ["pm", "seed_mean_se", "table"]
