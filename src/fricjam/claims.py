@@ -341,7 +341,7 @@ def claim_damping(src: Sources) -> Claim:
     c.verdict = ("holds" if pos and not neg else "holds with a caveat" if pos else "fails")
     big = max(pos, key=lambda r: r[4] / r[5]) if pos else None
     c.key = (f"{len(pos)} of {len(rows)} points > 0 by 2 SE, {len(neg)} < 0"
-             + (f"; largest {big[4]:.2f} ± {big[5]:.2f} at mu = {big[2]:g}, p = {big[3]:.3g}, N = {big[0]}" if big else ""))
+             + (f"; most significant {big[4]:.2f} ± {big[5]:.2f} at mu = {big[2]:g}, p = {big[3]:.3g}, N = {big[0]}" if big else ""))
     if neg:
         c.lines += ["", "Caveat: n_m falls with the damping at " + "; ".join(
             f"N = {r[0]}, {r[1]}, mu = {r[2]:g}, p = {r[3]:.3g}" for r in neg) + "."]
