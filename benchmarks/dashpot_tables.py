@@ -13,20 +13,12 @@ import math
 import statistics
 from collections import defaultdict
 
-import numpy as np
-
-from fricjam.approach import mean_se as _mean_se
+from fricjam.text import seed_mean_se as mean_se
 
 
 def load(path):
     with open(path) as f:
         return [json.loads(line) for line in f]
-
-
-def mean_se(xs):
-    """Mean and standard error over seeds (fricjam.approach.mean_se), as floats."""
-    m, e, _ = _mean_se(np.asarray(xs, float))
-    return float(m), float(e)
 
 
 def groups(rows):

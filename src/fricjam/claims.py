@@ -32,11 +32,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fricjam import measures as M
-from fricjam.text import pm as _pm, seed_mean_se as _mean_se, table as _table
+from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
 
 VERDICTS = ("holds", "holds with a caveat", "fails", "not tested here")
 SCANS = ("benchmarks/results/fixed_damping_scan_N256.jsonl", "benchmarks/results/fixed_damping_scan_N1000.jsonl")
-SE_LEVEL = 2.0  # a difference "beyond its error": more than 2 standard errors
 W_CUT = 0.2  # claim 7: modes below this w count as the soft treatment's near-zero modes
 
 
@@ -174,11 +173,6 @@ class Sources:
 
 
 # ------------------------------------------------------------------------------ helpers
-def _beyond(d, e, k=SE_LEVEL) -> bool:
-    """d > 0 by more than k standard errors."""
-    return bool(np.isfinite(d) and np.isfinite(e) and d > k * e)
-
-
 def _missing(c: Claim, command: str, what: str = "the default study", reason: str | None = None) -> Claim:
     c.verdict, c.key = "not tested here", f"needs {what}"
     c.lines = [f"Not tested here: {reason or what + ' has not run'}. `{command}` runs it, then "

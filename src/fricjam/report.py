@@ -34,7 +34,7 @@ import os
 
 import numpy as np
 
-from fricjam.text import pm as _pm, seed_mean_se as _mean_se, table as _table  # the pages' one spelling
+from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table  # the pages' one spelling
 
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
              preparation="results/preparation/preparation.nc", finite_size="results", claims="results",
@@ -190,9 +190,9 @@ def _approach_cell(a, p_min) -> str:
 
 def observations_section(ds, title: str = ", per protocol") -> list[str]:
     """The paper's three observations of fig 1, per protocol and N (fricjam.preparation.
-    observations, damping_families and damping_slope), as the preparation page, the paper page
+    observations, damping_families and family_slopes), as the preparation page, the paper page
     (title ' (fig 1)', what follows the heading's words) and the scans print them."""
-    from fricjam.preparation import damping_families, damping_slope, observations
+    from fricjam.preparation import damping_families, family_slopes, observations
 
     lines = [f"## The paper's three observations{title} (means ± SE over seeds)", "",
              "1. *approach*: dz at the smallest p, and its slope d dz / d log10 p over the "
@@ -217,12 +217,13 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
         lines += ["", "Observation 2: points with two modes in n_m (dBIC > 0)", ""]
         lines += _table(("protocol", "mu", "p", "dBIC", "p-value", "low: mean (seeds)",
                          "high: mean (seeds)"), rows) if rows else ["none"]
+        slopes = {(r[0], r[1], r[2]): r[3:] for r in family_slopes(ds, n)}
         rows = []
         for label, (key, names) in damping_families(ds).items():
             run = [k for k in names if np.isfinite(ds["n_m_mean"].sel(N=n, protocol=k).values).any()]
             g = sorted(float(ds[key].sel(protocol=k)) for k in run)
             for m in mus:
-                sl = [damping_slope(ds, m, float(p), n, names, key) for p in ds["p"].values]
+                sl = [slopes.get((label, m, float(p)), (np.nan, np.nan)) for p in ds["p"].values]
                 if any(np.isfinite(a) for a, _ in sl):
                     rows.append([label, f"{len(g)}: {key} " + ", ".join(f"{v:g}" for v in g),
                                  f"{m:g}"] + [_pm(a, e) for a, e in sl])
@@ -232,10 +233,6 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
                         rows) if rows else ["no two protocols differ only in one damping"]
         lines += [""]
     return lines
-
-
-def _beyond2(m, e) -> bool:
-    return bool(np.isfinite(m) and np.isfinite(e) and m > 2 * e)
 
 
 def _glance_rows(ds, n: int) -> list[list]:
@@ -258,7 +255,7 @@ def _glance_rows(ds, n: int) -> list[list]:
         if ex and np.isfinite(t["n_m_mean"].values[ex[0]]):
             _, k_lo, _, k_hi = two_populations(t["n_m"].values[ex[0]])
             bi = f"{float(t['n_m_bimodal_dbic'].values[ex[0]]):.1f}; {k_lo} / {k_hi}"
-        falls = sum(_beyond2(a[2], a[3]) for a in low.values())
+        falls = sum(_beyond(a[2], a[3]) for a in low.values())
         rows.append([name, f"{falls} of {len(low)}" if low else "-", _pm(*dz0),
                      _pm(*high_p_drop(ds, name, 0.001, n)), bi])
     return rows
@@ -283,8 +280,8 @@ def glance_section(ds, n: int) -> list[str]:
     for label, (_, names) in damping_families(ds).items():
         sl = [r for r in slopes if r[0] == label]
         if sl:
-            down = [r for r in sl if _beyond2(-r[3], r[4])]
-            rows.append([label, ", ".join(names), f"{sum(_beyond2(r[3], r[4]) for r in sl)} of {len(sl)}",
+            down = [r for r in sl if _beyond(-r[3], r[4])]
+            rows.append([label, ", ".join(names), f"{sum(_beyond(r[3], r[4]) for r in sl)} of {len(sl)}",
                          f"{len(down)}", "; ".join(f"{r[1]:g}, {r[2]:.3g}" for r in down) or "-"])
     lines += ["", "3: per damping family (d n_m / d log10 gamma)", ""]
     lines += _table(("family", "protocols", "> 0 by 2 SE", "< 0 by 2 SE", "where < 0 (mu, p)"),

@@ -7,6 +7,8 @@ Contract
 * :func:`table` writes a Markdown table from a header and rows (any values, by ``str``).
 * :func:`seed_mean_se` is the mean and standard error over one point's seeds
   (:func:`fricjam.approach.mean_se`) as plain floats.
+* :func:`beyond` is the pages' one test of "d > 0 beyond its error": more than
+  :data:`SE_LEVEL` (2) standard errors.
 
 No units of its own: the numbers are the callers'. It imports nothing of the pages, so that
 :mod:`fricjam.report` (which dispatches to the pages) and the pages (:mod:`fricjam.claims`,
@@ -15,6 +17,8 @@ No units of its own: the numbers are the callers'. It imports nothing of the pag
 from __future__ import annotations
 
 import numpy as np
+
+SE_LEVEL = 2.0  # a difference "beyond its error": more than 2 standard errors
 
 
 def pm(m, e, fmt=".3f") -> str:
@@ -31,9 +35,14 @@ def seed_mean_se(x) -> tuple[float, float]:
     return float(m), float(e)
 
 
+def beyond(d, e, k=SE_LEVEL) -> bool:
+    """d > 0 by more than k standard errors."""
+    return bool(np.isfinite(d) and np.isfinite(e) and d > k * e)
+
+
 def table(header, rows) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     return out + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
 
 
-__all__ = ["pm", "seed_mean_se", "table"]
+__all__ = ["SE_LEVEL", "beyond", "pm", "seed_mean_se", "table"]
