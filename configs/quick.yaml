@@ -1,5 +1,5 @@
-# A first look in about 5 minutes on 2 cores: the default grid (7 mu x 4 p) at N = 128,
-# 3 seeds. At this N the lowest mode of the box (w ~ 0.05) lies above most w*, so fig2a shows
+# A first look in about 5 minutes on 2 cores: the default grid (7 mu x 5 p) at N = 128,
+# 3 seeds (105 packings, 502 jobs). At this N the lowest mode of the box (w ~ 0.05) lies above most w*, so fig2a shows
 # upper limits and rarely a fit: the w*(dz) law needs N = 1000 (the default config.yaml).
 #   snakemake -j2 --configfile configs/quick.yaml
 n_discs: 128

@@ -19,4 +19,4 @@ rule pack:
         "../envs/fricjam.yaml"
     shell:
         "python -m fricjam pack --n {wildcards.N} --mu {wildcards.mu} --p {wildcards.p} "
-        "--seed {wildcards.seed} {params.protocol} --threads {threads} --out {output} 2> {log}"
+        "--seed {wildcards.seed} {params.protocol} --threads {threads} --allow-unconverged --out {output} 2> {log}"

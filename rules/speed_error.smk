@@ -25,7 +25,7 @@ rule se_pack:
         "../envs/fricjam.yaml"
     shell:
         "python -m fricjam pack --n {wildcards.N} --mu {wildcards.mu} --p {wildcards.p} "
-        "--seed {wildcards.seed} {params.protocol} --out {output.packing} 2> {log} && "
+        "--seed {wildcards.seed} {params.protocol} --allow-unconverged --out {output.packing} 2> {log} && "
         "python -m fricjam classify {output.packing} --eps-m {params.eps_m} --eps-f {params.eps_f} "
         "--rattler-rule {params.rule} --allow-unconverged "
         "--out {output.classes} 2>> {log}"

@@ -9,7 +9,7 @@ import pytest
 from fricjam import records
 from fricjam.cli import main
 from fricjam.ncio import FileFormatError, write_atomic
-from fricjam.records import (Classes, Dynmat, Modes, Packing, differences, packing_attrs,
+from fricjam.records import (Classes, Dynmat, Modes, Packing, UnconvergedPacking, differences, packing_attrs,
                              packing_record, read_classes, read_dynmat, read_modes, read_packing)
 
 ROOT = Path(__file__).parent.parent
@@ -35,10 +35,27 @@ def test_unconverged_packing_refused_by_name(tmp_path, capsys):
     pk.attrs.update(converged=0, stop_reason="max_steps")
     path = str(tmp_path / "pk.nc")
     write_atomic(packing_record(pk), path, kind="packing")
-    assert read_packing(path, allow_unconverged=False) is None
-    assert "pk.nc" in capsys.readouterr().err
+    with pytest.raises(UnconvergedPacking, match=r"pk\.nc: packing is not converged \(max_steps"):
+        read_packing(path, allow_unconverged=False)
     with pytest.raises(FileFormatError, match="expected a fricjam 'classes' file"):
         read_classes(path)
+
+
+def test_the_stored_packing_is_what_its_command_makes(tmp_path):
+    """tests/data/README.md's label of the stored packing: the command it gives (the earlier
+    scaled damping, not today's default) makes it again to the bit; the default options make
+    another packing."""
+    made = str(tmp_path / "pk.nc")
+    line = next(l for l in (ROOT / "tests" / "data" / "README.md").read_text().splitlines()
+                if l.startswith("| `packing_N64"))
+    command = line.split("`")[3].split()
+    assert command[:3] == ["python", "-m", "fricjam"] and command[-2] == "--out"
+    assert main(command[3:-1] + [made]) == 0
+    skip = ("wall_time_s", "threads", "title")
+    assert differences(read_packing(made), read_packing(PACKING), skip) == []
+    default = str(tmp_path / "default.nc")
+    assert main(["pack", "--n", "64", "--mu", "0.1", "--p", "1e-4", "--seed", "1", "--out", default]) == 0
+    assert differences(read_packing(default), read_packing(PACKING), skip)
 
 
 def test_stage_records_read_back(tmp_path):

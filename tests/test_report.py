@@ -16,12 +16,12 @@ def test_paper_page_from_a_one_point_dataset(tmp_path, packings):
         write_atomic(packing_record(packings(n=24, mu=0.3, p=1e-3, seed=seed)), f["packing"], kind="packing")
         assert main(["classify", f["packing"], "--out", f["classes"]]) == 0
         assert main(["dynmat", f["packing"], "--classes", f["classes"], "--treatment", "slip", "--out", f["dynmat"]]) == 0
-        assert main(["dos", f["dynmat"], "--out", f["modes"]]) == 0
+        assert main(["dos", f["dynmat"], "--bandwidth", "0.02", "--out", f["modes"]]) == 0  # as the study passes it
         classes.append(f["classes"])
         modes.append(f["modes"])
     out = str(tmp_path / "dataset.nc")
     settings = dict(mu=[0.3], p=[1e-3], seeds=2, dos_bins=dict(w_min=0, w_max=3, n=60),
-                    omega_star_bandwidth=0.02, bootstrap=20)  # the study's, the command line's defaults
+                    omega_star_bandwidth=0.02, bootstrap=20)  # the study's
     assert main(["dataset", "--classes", *classes, "--modes", *modes, "--settings", json.dumps(settings),
                  "--out", out]) == 0
     ds = open_dataset_checked(out, "dataset")

@@ -39,12 +39,17 @@ def planned(cwd, *args):
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
+    """The tiny study, run by README's first-look line itself (tests/test_readme.py)."""
+    from test_readme import first_look_study
+
     d = tmp_path_factory.mktemp("study")
     for name in ("Snakefile", "config.yaml", "rules", "schemas", "envs", "profiles", "report",
                  "src", "tests"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, d / name)
-    smk(d, "-j2")
+    r = subprocess.run(SNAKEMAKE + first_look_study(), cwd=d, capture_output=True, text=True, env=ENV)
+    if r.returncode != 0:
+        raise AssertionError(r.stdout[-3000:] + r.stderr[-3000:])
     return d
 
 

@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from fricjam.params import DOS_DEFAULTS
+
 W_REF = 1.0  # normalisation frequency of D_s (paper: the plateau height at w = 1)
 THRESHOLD = 0.2  # the paper's level D_s(w*) / D_s(1) = 0.2
 
@@ -111,6 +113,19 @@ def bandwidth_at(h: float, n: int, n_ref: int | None = None) -> float:
     if n_ref is None or n <= n_ref:
         return float(h)
     return float(f"{h * np.sqrt(n_ref / n):.12g}")
+
+
+H_REF = DOS_DEFAULTS["omega_star_bandwidth"]  # the study's w* bandwidth h at N_REF (docs/choices.md)
+N_REF = 1000
+
+
+def default_bandwidth(n: int) -> float:
+    """The bandwidth ``fricjam dos`` takes where none is given: H_REF at N_REF discs, as 1 / L
+    at any other n (h sqrt(N_REF / n), :func:`bandwidth_at`'s law on both sides of N_REF), so
+    that a small packing is not smoothed with the width tuned for N = 1000's 3000 modes."""
+    if not (isinstance(n, (int, np.integer)) and n >= 1):
+        raise ValueError(f"number of discs n = {n!r} must be an integer >= 1")
+    return float(f"{H_REF * np.sqrt(N_REF / n):.12g}")
 
 
 def count_grid(edges, h: float) -> np.ndarray:

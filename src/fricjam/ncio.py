@@ -75,8 +75,13 @@ class NcData:
         return out
 
 
-def check_writable(path: str) -> None:
-    """Raise ValueError naming ``path`` if its folder cannot be created or written."""
+def check_writable(path: str, suffix: str | None = ".nc") -> None:
+    """Raise ValueError naming ``path`` if its name does not end in ``suffix`` (fricjam's files
+    are netCDF, ``.nc``; None: any name) or its folder cannot be created or written."""
+    if suffix is not None and not str(path).endswith(suffix):
+        kind = {".nc": "netCDF", ".json": "JSON"}.get(suffix, suffix)
+        raise ValueError(f"parameter 'out' = {path!r}: the output is a {kind} file, its name must "
+                         f"end in {suffix}")
     folder = os.path.dirname(os.path.abspath(path)) or "."
     try:
         os.makedirs(folder, exist_ok=True)

@@ -39,6 +39,7 @@ Units: mean diameter 1, k_n0 = 1, density 1; tau_c = sqrt(m_min / k_n(delta_p)).
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
 from dataclasses import dataclass, replace
@@ -420,6 +421,27 @@ def jammed_preparation(n: int = 1000, mu: float = 0.3, p: float = 1e-4, seed: in
         if abs(s["p"] / p - 1) < 1e-2 and s["f_res"] < 1e-2 * s["mean_fn"]:
             break
     return st
+
+
+def compile_kernels(contact: ContactParams, p: float, protocol: ProtocolParams, threads: int = 1) -> float:
+    """Compile (or load from numba's cache) every kernel a preparation with these settings
+    calls, on a 24-disc box run for one chunk, and return the seconds it took: the first
+    ``fricjam pack`` on a machine spends them (about 20-30 s) before its first step. The
+    packing of a later :func:`prepare` is the same to the bit (nothing here is shared)."""
+    t0 = time.perf_counter()
+    st = Preparation(24, 0, contact, p, replace(protocol, check_every=1), threads)
+    st.advance(1)
+    st.converged(st.static_state())
+    return time.perf_counter() - t0
+
+
+def kernels_cached() -> bool:
+    """Whether numba's cache folder (fricjam.kernel_cache) holds compiled integrator kernels."""
+    import glob
+
+    folder = numba.config.CACHE_DIR or ""
+    return bool(folder) and bool(glob.glob(os.path.join(glob.escape(folder), "**", "integrate.run_chunk*.nbi"),
+                                           recursive=True))
 
 
 def use_threads(threads: int) -> None:

@@ -34,7 +34,6 @@ Lengths in mean diameters, forces in k_n0 (mean diameter)^2, D in 1/time^2.
 """
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -240,16 +239,35 @@ def packing_record(pk: Packing) -> NcData:
     return ds
 
 
-def read_packing(path: str, allow_unconverged: bool = True) -> Packing | None:
-    """The :class:`Packing` of a packing file, or None (after a message) if it is unconverged
-    and not allowed."""
+class UnconvergedPacking(Exception):
+    """A packing file that is not converged, read where a converged one is required (the
+    command line's exit code 3, fricjam.cli)."""
+
+
+def read_packing(path: str, allow_unconverged: bool = True) -> Packing:
+    """The :class:`Packing` of a packing file; :class:`UnconvergedPacking` naming the file and
+    its stop reason if it is unconverged and not allowed."""
     ds = open_checked(path, "packing", PACKING_VARS)
     if not int(ds.attrs.get("converged", 0)) and not allow_unconverged:
-        print(f"{path}: packing is not converged ({ds.attrs.get('stop_reason')}); "
-              "refusing (use --allow-unconverged)", file=sys.stderr)
-        return None
+        raise UnconvergedPacking(f"{path}: packing is not converged ({unconverged_reason(ds.attrs)}); "
+                                 "refusing (--allow-unconverged goes on, the output flagged "
+                                 "packing_converged = 0)")
     v = {k: ds[k].values for k in PACKING_VARS}
     return Packing(**dict(v, box_length=float(v["box_length"])), attrs=dict(ds.attrs))
+
+
+def unconverged_reason(attrs: dict) -> str:
+    """An unconverged packing's stop reason and residuals, from its attributes, in one phrase."""
+    parts = [str(attrs.get("stop_reason", "unknown stop"))]
+    if "p_measured" in attrs and "p_target" in attrs and float(attrs["p_target"]) > 0:
+        parts.append(f"p/p_target = {float(attrs['p_measured']) / float(attrs['p_target']):.6g}")
+    for key, name in (("max_force_residual", "max|F_i|/<f_n>"), ("max_torque_residual", "max|tau_i|/R_i/<f_n>"),
+                      ("kinetic_energy", "KE/(<f_n><delta>)")):
+        if key in attrs:
+            parts.append(f"{name} = {float(attrs[key]):.3g}")
+    if "steps" in attrs:
+        parts.append(f"after {int(attrs['steps'])} steps")
+    return ", ".join(parts)
 
 
 def require_history(pk: Packing, path: str, what: str) -> None:
@@ -448,7 +466,7 @@ def parse_bins(text: str):
     return np.linspace(lo, hi, n + 1)
 
 
-__all__ = ["PACKING_VARS", "CLASSES_VARS", "SCAN", "SCAN_VARS", "DYNMAT_VARS", "MODES_VARS",
+__all__ = ["UnconvergedPacking", "unconverged_reason", "PACKING_VARS", "CLASSES_VARS", "SCAN", "SCAN_VARS", "DYNMAT_VARS", "MODES_VARS",
            "Packing", "Classes", "Dynmat", "Modes", "differences", "spectrum_differences", "require_history",
            "SPECTRUM_TOLERANT_ATTRS", "packing_record",
            "read_packing", "packing_attrs", "identity", "classes_record", "read_classes",

@@ -40,7 +40,9 @@ def add_commands(sub):
 
     p = sub.add_parser("import", help="a packing made elsewhere as a fricjam packing file")
     p.add_argument("file", help="the packing to read")
-    p.add_argument("--format", choices=FORMATS, required=True)
+    p.add_argument("--format", choices=FORMATS, required=True,
+                   help="contacts-csv (positions, radii, box, contact forces; docs/usage.md), "
+                        "lammps-data (atom_style sphere) or lammps-dump (dump custom id x y radius)")
     p.add_argument("--mu", type=float, required=True, help="the friction coefficient it was made with")
     p.add_argument("--seed", type=int, default=0, help="the number it carries as its seed")
     p.add_argument("--poisson", type=float, default=0.5, help="Poisson ratio (Mindlin k_t / k_n)")

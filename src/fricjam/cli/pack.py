@@ -1,5 +1,18 @@
-"""Subcommand ``pack``: prepare one static packing at fixed mu and p (model §1-3)."""
+"""Subcommand ``pack``: prepare one static packing at fixed mu and p (model §1-3).
+
+    python -m fricjam pack --n 256 --mu 0.3 --p 1e-4 --seed 1 --out pk.nc
+
+Prints on stderr: that the kernels are being compiled, on a machine whose numba cache is
+still empty (once, about 20-30 s), and how long it took; on a terminal (or with
+``--progress on``) a line every 5 s (steps, p / p_target, max |F_i| / <f_n>, kinetic
+energy); always one closing line. In a Snakemake log (no terminal) only the closing line.
+An unconverged run (max_steps, blow-up) is still written, flagged ``converged = 0``, with a
+warning naming its residuals, and exits 3 (fricjam.cli) unless ``--allow-unconverged``.
+"""
 from __future__ import annotations
+
+import math
+import sys
 
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS
 
@@ -45,10 +58,14 @@ PROTOCOL_TYPES = {"damping_p_ref": pressure_or_target,  # keys whose default doe
                   "barostat_time_ref_n": count_or_none}
 
 
+PROGRESS_SECONDS = 5.0  # a progress line this often, where progress is shown
+
+
 def run_pack(a):
+    from fricjam.cli import UNCONVERGED
     from fricjam.ncio import check_writable, write_atomic
     from fricjam.pack import prepare, use_threads, validate_request
-    from fricjam.records import packing_record
+    from fricjam.records import packing_record, unconverged_reason
     from fricjam.params import ContactParams, ProtocolParams
 
     validate_request(a.n, a.seed, a.p)
@@ -56,9 +73,32 @@ def run_pack(a):
     contact = ContactParams(mu=a.mu, poisson=a.poisson)
     protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
     check_writable(a.out)
-    pk = prepare(a.n, a.seed, contact, a.p, protocol, threads=a.threads)
+    warm_kernels(contact, a.p, protocol, a.threads)
+    show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
+    pk = prepare(a.n, a.seed, contact, a.p, protocol, progress=sys.stderr, threads=a.threads,
+                 progress_seconds=PROGRESS_SECONDS if show else math.inf)
     write_atomic(packing_record(pk), a.out, kind="packing")
-    return 0
+    if int(pk.attrs["converged"]):
+        return 0
+    print(f"fricjam pack: warning: not converged ({unconverged_reason(pk.attrs)}); written to {a.out} "
+          "with converged = 0 (classify and dynmat refuse it without --allow-unconverged)", file=sys.stderr)
+    return 0 if a.allow_unconverged else UNCONVERGED
+
+
+def warm_kernels(contact, p, protocol, threads) -> None:
+    """Compile the kernels before the packing, saying so where numba's cache is empty."""
+    from numba import config
+
+    from fricjam.pack import compile_kernels, kernels_cached
+
+    cached = kernels_cached()
+    if not cached:
+        print("fricjam pack: compiling the kernels (once per machine and code version; "
+              "about 20-30 s) ...", file=sys.stderr, flush=True)
+    seconds = compile_kernels(contact, p, protocol, threads)
+    if not cached or seconds > 2.0:
+        print(f"fricjam pack: kernels compiled in {seconds:.1f} s, cached in {config.CACHE_DIR}",
+              file=sys.stderr)
 
 
 def add_commands(sub):
@@ -75,5 +115,11 @@ def add_commands(sub):
     p.add_argument("--threads", type=int, default=1,
                    help="threads of the kernel (default 1); the packing is the same to the bit for "
                         "any number, recorded only as the attribute 'threads'")
+    p.add_argument("--progress", choices=("auto", "on", "off"), default="auto",
+                   help="a progress line every 5 s: auto (default) on a terminal only, so a "
+                        "Snakemake log holds just the closing line")
+    p.add_argument("--allow-unconverged", action="store_true",
+                   help="exit 0 (with the warning) when the run stops unconverged; without it, exit 3. "
+                        "The packing is written either way, flagged converged = 0")
     p.add_argument("--out", required=True, help="output packing file (.nc)")
     p.set_defaults(run=run_pack)

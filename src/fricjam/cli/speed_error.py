@@ -34,7 +34,7 @@ def run_packer(a):
     rows = []
     for name, pairs in groups.items():
         rows += packer_rows(pairs, name, json.dumps(settings.get(name, {}), sort_keys=True))
-    check_writable(a.out)
+    check_writable(a.out, suffix=".json")
     dump_json(dict(rows=rows, summary=packer_summary(rows, a.reference), reference=a.reference), a.out)
     return 0
 
@@ -43,7 +43,7 @@ def run_spectrum(a):
     from fricjam.records import parse_bins, read_dynmat
     from fricjam.speed_error import dump_json, spectrum_measure
 
-    check_writable(a.out)
+    check_writable(a.out, suffix=".json")
     dm = read_dynmat(a.matrix)
     at = dm.attrs
     r = spectrum_measure(dm.D, float(at["p_target"]), a.method, a.setting, parse_bins(a.bins), a.bandwidth)
@@ -70,7 +70,7 @@ def run_bootstrap(a):
                 (int(m.attrs["seed"]), m.count_below))
     counts = {k: np.array([c for _, c in sorted(v, key=lambda t: t[0])]) for k, v in by.items()}
     rows, need = bootstrap_vs_seeds(counts, grid, a.bandwidth)
-    check_writable(a.out)
+    check_writable(a.out, suffix=".json")
     dump_json(dict(rows=rows, seeds_for_5_percent=[dict(mu=k[0], p=k[1], seeds=v) for k, v in need.items()]),
               a.out)
     return 0
@@ -82,7 +82,7 @@ def run_lammps(a):
     from fricjam.lammps_peer import benchmark
     from fricjam.speed_error import dump_json
 
-    check_writable(a.out)
+    check_writable(a.out, suffix=".json")
     with tempfile.TemporaryDirectory() as tmp:
         dump_json(benchmark(a.n, a.repeats, a.steps, tmp), a.out)
     return 0

@@ -11,6 +11,7 @@ import numpy as np
 
 from fricjam.ncio import check_writable, open_dataset_checked, write_atomic
 from fricjam.records import read_classes, read_modes, read_packing
+from fricjam.params import SOFT_SCALE
 from fricjam.paths import FIGURES
 
 
@@ -73,7 +74,7 @@ def run_figure(a):
 
     outs = a.out
     for o in outs:
-        check_writable(o)
+        check_writable(o, suffix=None)
     if a.name == "fig5":
         if not a.datasets:
             raise ValueError("fig5 needs --datasets (one study dataset per N)")
@@ -133,12 +134,12 @@ def add_commands(sub):
     p.add_argument("--modes", nargs="*", default=[], help="modes files (eigenvalues)")
     p.add_argument("--settings", required=True,
                    help="JSON: mu, p, seeds, dos_bins {w_min, w_max, n}, omega_star_bandwidth, bootstrap")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, help="output dataset file (.nc)")
     p.set_defaults(run=run_dataset)
 
     p = sub.add_parser("approach", help="dz against p with a power-law fit per mu")
     p.add_argument("--classes", nargs="*", default=[], help="classes files of the grid")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, help="output approach table (.nc)")
     p.set_defaults(run=run_approach)
 
     p = sub.add_parser("preparation", help="the preparation study's table (protocol, N, mu, p, seed)")
@@ -146,7 +147,7 @@ def add_commands(sub):
                    help="JSON: base (protocol), protocols {name: overrides}, n_discs, mu, pressures, "
                         "seeds, pressures_of, large, bootstrap (fricjam.preparation.study_points)")
     p.add_argument("--root", default="results/preparation", help="folder of the study's own packings")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, help="output preparation table (.nc)")
     p.set_defaults(run=run_preparation)
 
     p = sub.add_parser("report", help="a study's results page in Markdown (fricjam.report)")
@@ -158,15 +159,18 @@ def add_commands(sub):
 
     p = sub.add_parser("figure", help="draw one of the paper's figures")
     p.add_argument("name", choices=FIGURES)
-    p.add_argument("--dataset")
+    p.add_argument("--dataset", help="the study's dataset (fig1, fig2a, fig3a-d; the approach or "
+                                     "preparation table for fig_approach, fig_prep_*, fig_intensive)")
     p.add_argument("--datasets", nargs="*", default=[], help="fig5: one dataset per N")
     p.add_argument("--beyond", nargs="*", default=[],
                    help="fig5: one-point datasets beyond the grid, drawn beside the fit, not in it")
-    p.add_argument("--packing")
-    p.add_argument("--classes")
-    p.add_argument("--modes")
+    p.add_argument("--packing", help="fig4: the packing file")
+    p.add_argument("--classes", help="fig4: the packing's classes file")
+    p.add_argument("--modes", help="fig4: its modes file with eigenvectors (dos --vectors); fig_dos: any "
+                                   "one packing's modes file")
     p.add_argument("--mu", type=float, default=None, help="mu of fig3c / fig3d")
-    p.add_argument("--soft-scale", dest="soft_scale", type=float, default=0.04)
+    p.add_argument("--soft-scale", dest="soft_scale", type=float, default=SOFT_SCALE,
+                   help=f"fig3d: s of the soft treatment, k_t = s^2 k_n (default {SOFT_SCALE:g})")
     p.add_argument("--choice", default="", help="how the figure's mu was chosen, written on it")
     p.add_argument("--out", nargs="+", required=True, help="output files (.pdf, .png)")
     p.set_defaults(run=run_figure)

@@ -12,7 +12,10 @@ measured balance: ``force_imbalance`` and ``torque_imbalance`` (max |F_i| and ma
 with |f_t| > mu f_n). A packing whose forces do not balance to ``balance_tol`` is still
 written (data from an experiment never balance exactly) with an ``import_warning`` saying by
 how much. Bad input raises :class:`fricjam.ncio.FileFormatError` naming the file, the line
-and the quantity, before anything is written.
+and the quantity, before anything is written: a binary file (netCDF, say) given as a text
+format, a truncated line, fewer discs than a contact network needs (:func:`check_count`), a
+box too small for the minimum image, positions, radii or forces that are not finite, and a
+packing whose every disc is a rattler (:func:`check_network`: nothing to classify).
 
 Formats: ``contacts-csv`` (:mod:`fricjam.importers.contacts_csv`: positions, radii, box and
 per-contact i, j, f_n, f_t, the form of contact-network data from experiments);
@@ -31,11 +34,65 @@ import numpy as np
 
 from fricjam.classify import find_rattlers
 from fricjam.contactset import separations
+from fricjam.ncio import FileFormatError
 from fricjam.params import ContactParams
 from fricjam.records import Packing
 
 FORMATS = ("contacts-csv", "lammps-data", "lammps-dump")
 PRESSURE_CONVENTION = "p = sum_contacts f_n r_ij / (2 L^2) (2D virial of the given forces)"
+
+
+MAGIC = {b"\x89HDF": "an HDF5 / netCDF-4 file", b"CDF\x01": "a netCDF-3 file", b"CDF\x02": "a netCDF-3 file"}
+
+
+def read_text(path: str, fmt: str) -> list[str]:
+    """The lines of the text file path of format fmt; FileFormatError naming the file if it
+    cannot be read or is not UTF-8 text (a netCDF file given as a text format is named so)."""
+    try:
+        raw = open(path, "rb").read()
+    except OSError as exc:
+        raise FileFormatError(f"{path}: cannot be read ({exc.strerror})") from None
+    for magic, what in MAGIC.items():
+        if raw.startswith(magic):
+            raise FileFormatError(f"{path}: is {what}, not a {fmt} text file (a fricjam packing file "
+                                  "needs no import: classify, dynmat and dos read it)")
+    try:
+        return raw.decode("utf-8").splitlines()
+    except UnicodeDecodeError as exc:
+        raise FileFormatError(f"{path}: not a {fmt} text file (byte {raw[exc.start]:#04x} at offset "
+                              f"{exc.start} is not UTF-8)") from None
+
+
+def check_count(path: str, n: int, mu: float, L: float, R) -> None:
+    """FileFormatError naming path if n discs cannot form a contact network (a disc that is no
+    rattler touches 2 others, 3 at mu = 0, each pair once) or the box is too small
+    for the minimum image (L <= 4 max R: a pair could touch through two images)."""
+    need = 3 if mu > 0 else 4
+    if n < need:
+        raise FileFormatError(f"{path}: {n} disc{'s' if n != 1 else ''}: a contact network needs at "
+                              f"least {need} (a disc that is no rattler touches {need - 1} others at "
+                              f"mu = {mu:g})")
+    bad = ~np.isfinite(R) | (R <= 0)
+    if bad.any():
+        raise FileFormatError(f"{path}: radius of disc {int(np.flatnonzero(bad)[0])} = "
+                              f"{float(R[bad][0])!r} must be finite and > 0")
+    if not L > 4.0 * float(np.max(R)):
+        raise FileFormatError(f"{path}: box length {L!r} <= 4 max R = {4.0 * float(np.max(R))!r}: a pair "
+                              "could touch through two images (minimum image invalid)")
+
+
+def check_network(path: str, n: int, ci, cj, f_n, f_t, mu: float) -> None:
+    """FileFormatError naming path if a contact force is not finite (f_t may be NaN throughout:
+    no tangential history) or every disc is a rattler (no contact network to classify)."""
+    for name, v, allow_nan in (("f_n", f_n, False), ("f_t", f_t, bool(np.isnan(f_t).all()))):
+        bad = ~np.isfinite(v) & ~(allow_nan & np.isnan(v))
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise FileFormatError(f"{path}: {name} = {float(v[k])!r} of contact ({int(ci[k])}, {int(cj[k])}) "
+                                  "is not finite")
+    if find_rattlers(n, ci, cj, mu).all():
+        raise FileFormatError(f"{path}: no contact network: all {n} discs are rattlers ({ci.size} "
+                              f"contacts; a disc needs {2 if mu > 0 else 3}), so there is nothing to classify")
 
 
 def contact_sums(x, y, R, L, ci, cj, f_n, f_t):
@@ -69,8 +126,10 @@ def balance(x, y, R, L, ci, cj, f_n, f_t, mu):
 
 def as_packing(x, y, R, L, ci, cj, f_n, f_t, mu, source_format, source_file, assumed,
                seed=0, balance_tol=1e-2, poisson=0.5, kn0=1.0) -> Packing:
-    """The :class:`Packing` of a read packing (module contract), its balance measured."""
+    """The :class:`Packing` of a read packing (module contract), its balance measured; the
+    readers have passed its discs and box through :func:`check_count`."""
     contact = ContactParams(mu=mu, kn0=kn0, poisson=poisson)
+    check_network(source_file, x.size, ci, cj, f_n, f_t, mu)
     _, _, r = separations(x, y, ci, cj, L)
     known = np.isfinite(f_t).all()  # f_t NaN: imported without the pairs' tangential history
     fres, tres, p = balance(x, y, R, L, ci, cj, f_n, np.nan_to_num(f_t), mu)
@@ -107,4 +166,5 @@ def read(fmt: str, path: str, mu: float, **kw) -> Packing:
     return lammps.read(path, mu, pairs=pairs, dump=fmt == "lammps-dump", **kw)
 
 
-__all__ = ["FORMATS", "read", "as_packing", "balance", "contact_sums"]
+__all__ = ["FORMATS", "read", "as_packing", "balance", "contact_sums", "read_text", "check_count",
+           "check_network"]

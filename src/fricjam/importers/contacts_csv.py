@@ -44,12 +44,10 @@ ASSUMED = ("units of the file are fricjam's (lengths in mean diameters, forces i
 
 def _sections(path: str) -> dict:
     """{section: [(line number, [fields])]} of the file, comments and blank lines dropped."""
-    try:
-        text = open(path, encoding="utf-8").read()
-    except OSError as exc:
-        raise FileFormatError(f"{path}: cannot be read ({exc.strerror})") from None
+    from fricjam.importers import read_text
+
     out, name = {}, None
-    for k, raw in enumerate(text.splitlines(), start=1):
+    for k, raw in enumerate(read_text(path, "contacts-csv"), start=1):
         line = raw.split("#", 1)[0].strip()
         if not line:
             continue
@@ -116,7 +114,8 @@ def _table(path, name, rows):
         for c, v in zip(cols, f):
             data[c].append(_number(path, k, c, v, int if c in ("i", "j") else float))
         lines.append(k)
-    return {c: np.asarray(v) for c, v in data.items()}, np.asarray(lines)
+    return ({c: np.asarray(v, dtype=np.int64 if c in ("i", "j") else float) for c, v in data.items()},
+            np.asarray(lines, dtype=np.int64))
 
 
 def _check_particles(path, P, lines, L):
@@ -159,12 +158,13 @@ def _check_contacts(path, C, lines, n, x, y, R, L):
 def read(path: str, mu: float, seed: int = 0, balance_tol: float = 1e-2, poisson: float = 0.5,
          kn0: float = 1.0):
     """The :class:`fricjam.records.Packing` of a contacts-csv file (module docstring)."""
-    from fricjam.importers import as_packing
+    from fricjam.importers import as_packing, check_count
 
     s = _sections(path)
     L = _box(path, s["box"])
     P, plines = _table(path, "particles", s["particles"])
     _check_particles(path, P, plines, L)
+    check_count(path, P["x"].size, mu, L, P["radius"])
     C, clines = _table(path, "contacts", s["contacts"])
     x, y, R = P["x"].astype(float), P["y"].astype(float), P["radius"].astype(float)
     _check_contacts(path, C, clines, x.size, x, y, R, L)

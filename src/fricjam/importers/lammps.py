@@ -53,10 +53,9 @@ def _square(path, lo_hi: dict):
 def read_data_file(path: str):
     """(x, y, R, L) of a LAMMPS data file of atom_style sphere (module docstring), positions
     shifted to [0, L)."""
-    try:
-        lines = open(path, encoding="utf-8").read().splitlines()
-    except OSError as exc:
-        raise FileFormatError(f"{path}: cannot be read ({exc.strerror})") from None
+    from fricjam.importers import read_text
+
+    lines = read_text(path, "lammps-data")
     bounds, n, k0 = {}, None, None
     for k, raw in enumerate(lines, start=1):
         f = raw.split("#", 1)[0].split()
@@ -82,7 +81,7 @@ def read_data_file(path: str):
             continue
         if len(f) < 7:
             raise FileFormatError(f"{path}, line {k}: an atom_style sphere line has 7 values "
-                                  "(id type diameter density x y z), got {len(f)}")
+                                  f"(id type diameter density x y z), got {len(f)}")
         rows.append([k] + _numbers(path, k, f[:7], "atom"))
     if len(rows) != n:
         raise FileFormatError(f"{path}: {n} atoms declared, {len(rows)} in 'Atoms'")
@@ -95,16 +94,19 @@ def read_data_file(path: str):
 def _last_snapshot(path: str):
     """(box bounds {x: (lo, hi), y: ...}, column names, rows with their line numbers) of the
     last snapshot of a LAMMPS dump file (custom or local)."""
-    try:
-        lines = open(path, encoding="utf-8").read().splitlines()
-    except OSError as exc:
-        raise FileFormatError(f"{path}: cannot be read ({exc.strerror})") from None
+    from fricjam.importers import read_text
+
+    lines = read_text(path, "LAMMPS dump")
     starts = [k for k, s in enumerate(lines) if s.startswith("ITEM: TIMESTEP")]
     if not starts:
         raise FileFormatError(f"{path}: not a LAMMPS dump (no 'ITEM: TIMESTEP')")
-    bounds, cols, rows, k = {}, None, [], starts[-1]
+    bounds, cols, rows, k, declared = {}, None, [], starts[-1], None
     while k < len(lines):
         s = lines[k]
+        if s.startswith(("ITEM: NUMBER OF ATOMS", "ITEM: NUMBER OF ENTRIES")) and k + 1 < len(lines):
+            declared = int(_numbers(path, k + 2, lines[k + 1].split()[:1], s[6:].lower())[0])
+            k += 2
+            continue
         if s.startswith("ITEM: BOX BOUNDS"):
             for axis, b in zip("xy", lines[k + 1:k + 3]):
                 bounds[axis] = tuple(_numbers(path, k + 2, b.split()[:2], f"{axis} bounds"))
@@ -117,7 +119,18 @@ def _last_snapshot(path: str):
         k += 1
     if cols is None or set(bounds) != {"x", "y"}:
         raise FileFormatError(f"{path}: its last snapshot has no BOX BOUNDS or no ATOMS / ENTRIES")
+    if declared is not None and declared != len(rows):
+        raise FileFormatError(f"{path}: its last snapshot declares {declared} rows and has {len(rows)} "
+                              "(a truncated file?)")
     return bounds, cols, rows
+
+
+def _check_rows(path: str, cols, rows) -> None:
+    """FileFormatError naming the line of the first row with another count of values than cols."""
+    for k, f in rows:
+        if len(f) != len(cols):
+            raise FileFormatError(f"{path}, line {k}: {len(f)} values, the dump has {len(cols)} columns "
+                                  f"({' '.join(cols)}): a truncated or corrupt line")
 
 
 def read_atoms_dump(path: str):
@@ -127,8 +140,9 @@ def read_atoms_dump(path: str):
     if missing:
         raise FileFormatError(f"{path}: the dump's columns {' '.join(cols)!r} lack {', '.join(missing)} "
                               "(dump custom ... id x y radius)")
+    _check_rows(path, cols, rows)
     at = [cols.index(c) for c in ("id", "x", "y", "radius")]
-    a = np.array([_numbers(path, k, [f[c] for c in at], "id x y radius") for k, f in rows])
+    a = np.array([_numbers(path, k, [f[c] for c in at], "id x y radius") for k, f in rows]).reshape(-1, 4)
     order = np.argsort(a[:, 0], kind="stable")
     xlo, ylo, L = _square(path, bounds)
     return a[order, 0].astype(np.int64), (a[order, 1] - xlo) % L, (a[order, 2] - ylo) % L, a[order, 3], L
@@ -144,8 +158,13 @@ def read_pairs_dump(path: str, ids, x, y, L):
     if len(cols) < 6:
         raise FileFormatError(f"{path}: a pairs dump needs the columns patom1 patom2 dist force p1 p2, "
                               f"got {' '.join(cols)!r}")
+    _check_rows(path, cols, rows)
     a = np.array([_numbers(path, k, f[:6], "patom1 patom2 dist force p1 p2") for k, f in rows]).reshape(-1, 6)
     line = np.array([k for k, _ in rows])
+    bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
+    if bad.size:
+        raise FileFormatError(f"{path}, line {line[bad[0]]}: patom1 patom2 dist force p1 p2 = "
+                              f"{' '.join(rows[bad[0]][1][:6])!r}: not finite")
     touch = a[:, 3] > 0
     a, line = a[touch], line[touch]
     index = {int(v): k for k, v in enumerate(ids)}
@@ -187,13 +206,14 @@ def read(path: str, mu: float, pairs: str | None = None, dump: bool = False, see
          balance_tol: float = 1e-2, poisson: float = 0.5, kn0: float = 1.0):
     """The :class:`fricjam.records.Packing` of a LAMMPS data file (dump False) or dump, its
     tangential forces from the pairs dump when given (module docstring)."""
-    from fricjam.importers import as_packing
+    from fricjam.importers import as_packing, check_count
 
     if dump:
         ids, x, y, R, L = read_atoms_dump(path)
     else:
         x, y, R, L = read_data_file(path)
         ids = np.arange(1, x.size + 1)
+    check_count(path, x.size, mu, L, R)
     fmt = "lammps-dump" if dump else "lammps-data"
     if pairs is not None:
         i, j, f_n, f_t = read_pairs_dump(pairs, ids, x, y, L)
