@@ -92,8 +92,8 @@ def read_data_file(path: str):
 
 
 def _last_snapshot(path: str):
-    """(box bounds {x: (lo, hi), y: ...}, column names, rows with their line numbers) of the
-    last snapshot of a LAMMPS dump file (custom or local)."""
+    """(box bounds {x: (lo, hi), y: ...}, column names, rows with their line numbers, the
+    declared number of rows or None) of the last snapshot of a LAMMPS dump file (custom or local)."""
     from fricjam.importers import read_text
 
     lines = read_text(path, "LAMMPS dump")
@@ -119,28 +119,30 @@ def _last_snapshot(path: str):
         k += 1
     if cols is None or set(bounds) != {"x", "y"}:
         raise FileFormatError(f"{path}: its last snapshot has no BOX BOUNDS or no ATOMS / ENTRIES")
-    if declared is not None and declared != len(rows):
-        raise FileFormatError(f"{path}: its last snapshot declares {declared} rows and has {len(rows)} "
-                              "(a truncated file?)")
-    return bounds, cols, rows
+    return bounds, cols, rows, declared
 
 
-def _check_rows(path: str, cols, rows) -> None:
-    """FileFormatError naming the line of the first row with another count of values than cols."""
+def _check_rows(path: str, cols, rows, declared) -> None:
+    """FileFormatError naming the line of the first row with another count of values than cols,
+    or the snapshot if it has another number of rows than it declares (NUMBER OF ATOMS /
+    ENTRIES; None: not declared)."""
     for k, f in rows:
         if len(f) != len(cols):
             raise FileFormatError(f"{path}, line {k}: {len(f)} values, the dump has {len(cols)} columns "
                                   f"({' '.join(cols)}): a truncated or corrupt line")
+    if declared is not None and declared != len(rows):
+        raise FileFormatError(f"{path}: its last snapshot declares {declared} rows and has {len(rows)} "
+                              "(a truncated file?)")
 
 
 def read_atoms_dump(path: str):
     """(ids, x, y, R, L) of the last snapshot of a dump custom with id x y radius."""
-    bounds, cols, rows = _last_snapshot(path)
+    bounds, cols, rows, declared = _last_snapshot(path)
     missing = [c for c in ("id", "x", "y", "radius") if c not in cols]
     if missing:
         raise FileFormatError(f"{path}: the dump's columns {' '.join(cols)!r} lack {', '.join(missing)} "
                               "(dump custom ... id x y radius)")
-    _check_rows(path, cols, rows)
+    _check_rows(path, cols, rows, declared)
     at = [cols.index(c) for c in ("id", "x", "y", "radius")]
     a = np.array([_numbers(path, k, [f[c] for c in at], "id x y radius") for k, f in rows]).reshape(-1, 4)
     order = np.argsort(a[:, 0], kind="stable")
@@ -154,11 +156,11 @@ def read_pairs_dump(path: str, ids, x, y, L):
     distances are not the positions'."""
     from fricjam.contactset import separations
 
-    _, cols, rows = _last_snapshot(path)
+    _, cols, rows, declared = _last_snapshot(path)
     if len(cols) < 6:
         raise FileFormatError(f"{path}: a pairs dump needs the columns patom1 patom2 dist force p1 p2, "
                               f"got {' '.join(cols)!r}")
-    _check_rows(path, cols, rows)
+    _check_rows(path, cols, rows, declared)
     a = np.array([_numbers(path, k, f[:6], "patom1 patom2 dist force p1 p2") for k, f in rows]).reshape(-1, 6)
     line = np.array([k for k, _ in rows])
     bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
