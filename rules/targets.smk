@@ -173,7 +173,10 @@ def preparation_targets():
 # --- claims (rules/claims.smk) -----
 def claims_inputs():
     """What the ledger reads beyond the default target, at the smallest p: the frictionless
-    treatment's spectra and the lowest eigenvectors of every packing (fricjam.claims)."""
+    treatment's spectra and the lowest eigenvectors of every packing (fricjam.claims), and the
+    packings and classes files whose slip matrices claim 10 doctors (fricjam.counting)."""
     return dict(dataset="results/dataset.nc",
                 frictionless=[point("modes", mu, P_MIN, s, "frictionless") for mu in MUS for s in SEEDS],
-                vectors=[point("vectors", mu, P_MIN, s, "slip") for mu in MUS for s in SEEDS])
+                vectors=[point("vectors", mu, P_MIN, s, "slip") for mu in MUS for s in SEEDS],
+                doctored=[point(stage, mu, P_MIN, s) for stage in ("packings", "classes") for mu in MUS
+                          for s in SEEDS])

@@ -45,7 +45,7 @@ def test_no_study_run_every_claim_says_so(tmp_path):
     src = C.Sources(str(tmp_path), scans=())
     for claim in C.all_claims(src, n_boot=10):
         assert claim.verdict == "not tested here", claim.number
-        assert "`" in claim.lines[0]  # the command that would test it
+        assert "`" in claim.lines[0] or "What it would take" in claim.lines[0]  # how it would be tested
 
 
 def test_report_claims_needs_the_dataset(tmp_path):
@@ -53,3 +53,173 @@ def test_report_claims_needs_the_dataset(tmp_path):
 
     with pytest.raises(FileNotFoundError, match="dataset.nc"):
         page("claims", str(tmp_path))
+
+
+# ------------------------------------------------------------------------------ the rules
+# For every rule of fricjam.verdicts: an input that must make it fail, one that must make it
+# hold, and (where the rule has one) the reading of too little data, as constructed numbers.
+from fricjam import verdicts as V  # noqa: E402
+
+NAN = float("nan")
+FIT_OK = dict(slope=0.2, slope_low=0.18, slope_high=0.22, **{f"{k}_{e}": v for k in
+              ("intercept", "quadratic", "mu_slope", "p_slope") for e, v in (("low", -0.01), ("high", 0.01))})
+CASES = {
+    "approach": (dict(alpha_low=[0.1, 0.2], dz0=[(0.0, 0.03), (0.0, 0.04)]),
+                 dict(alpha_low=[0.1, 0.2], dz0=[(0.05, 0.08), (0.0, 0.04)]),
+                 dict(alpha_low=[NAN, NAN], dz0=[])),
+    "pressure": (dict(z_rise=[(0.4, 0.02), (0.5, 0.02)], modes={0.001: [False, True, True], 0.3: [False, False]}),
+                 dict(z_rise=[(0.4, 0.02), (0.5, 0.02)], modes={0.001: [False, False], 0.3: [False]}),
+                 dict(z_rise=[(0.4, 0.02)], modes={})),
+    "damping": (dict(slopes=[(0.5, 0.1), (0.1, 0.2)]), dict(slopes=[(-0.5, 0.1), (0.1, 0.2)]), dict(slopes=[])),
+    "limits": (dict(n0_interval=(0.93, 1.02), alpha_interval=(0.2, 0.3)),
+               dict(n0_interval=(0.6, 0.8), alpha_interval=(0.2, 0.3)),
+               dict(n0_interval=(NAN, NAN), alpha_interval=(NAN, NAN))),
+    "plateau": (dict(slip_s=[0.0, 0.1], s_fall=[(0.5, 0.1), (0.6, 0.1)], gap=(1.0, 0.1)),
+                dict(slip_s=[0.0, 0.9], s_fall=[(0.5, 0.1), (0.6, 0.1)], gap=(1.0, 0.1)),
+                dict(slip_s=[NAN], s_fall=[], gap=(NAN, NAN))),
+    "mu_zero": (dict(slip_step=(0.05, 0.01), elastic_gap=(0.1, 0.01)),
+                dict(slip_step=(0.0, 0.01), elastic_gap=(0.1, 0.01)),
+                dict(slip_step=(NAN, NAN), elastic_gap=(NAN, NAN))),
+    "kt_zero": (dict(counts_ok=True, gap=(0.1, 0.01)), dict(counts_ok=False, gap=(0.0, 0.01)),
+                dict(counts_ok=None, gap=(NAN, NAN))),
+    "law": (dict(primary=FIT_OK, others=[FIT_OK], populations=[(0.21, 0.004, 0.20, 0.0)]),
+            dict(primary={**FIT_OK, "mu_slope_low": 0.0001, "mu_slope_high": 0.0009}, others=[FIT_OK], populations=[]),
+            dict(primary=None, others=[], populations=[])),
+    "sliding": (dict(per_mu=[(0.5, 0.05, 0.9, 0.05)]), dict(per_mu=[(0.0, 0.05, 0.0, 0.05)]), dict(per_mu=[])),
+    "floppy": (dict(rows=[(-0.1, 100, 12, 0), (0.1, 100, 2, 0)]), dict(rows=[(-0.1, 100, 5, 0), (0.1, 100, 2, 0)]),
+               dict(rows=[])),
+    "coupling": (dict(share=(0.44, 0.03)), dict(share=(0.97, 0.01)), dict(share=(NAN, NAN))),
+    "debye": (dict(intervals=[(0.8, 1.2)]), dict(intervals=[(-0.2, 0.3)]), dict(intervals=[])),
+    "w_star_p": (dict(slopes=[(0.1, 0.01), (0.2, 0.02)]), dict(slopes=[(-0.1, 0.01)]), dict(slopes=[(NAN, NAN)])),
+    "half_mobilized": (dict(interval=(0.47, 0.52)), dict(interval=(0.2, 0.3)), dict(interval=(NAN, NAN))),
+    "left_of_line": (dict(dz=[0.05, 0.1]), dict(dz=[0.05, -0.02]), dict(dz=[])),
+    "normal": (dict(per_mu=[(0.01, 0.005)]), dict(per_mu=[(0.9, 0.05)]), dict(per_mu=[])),
+    "scaling": (dict(pairs=[(0.3, 0.05)]), dict(pairs=[(-0.3, 0.05)]), dict(pairs=[])),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_rule_holds_fails_and_reads_too_little_data_as_not_tested(name):
+    rule = getattr(V, f"rule_{name}")
+    holds, fails, little = CASES[name]
+    assert rule(**holds)[0] == "holds", rule(**holds)
+    assert rule(**fails)[0] == "fails", rule(**fails)
+    assert rule(**little)[0] == "not tested here", rule(**little)
+    assert name in V.RULES and all(isinstance(r, str) and r for r in rule(**holds))
+
+
+def test_every_rule_is_tested_and_stated():
+    assert set(CASES) == {n[len("rule_"):] for n in dir(V) if n.startswith("rule_")} == set(V.RULES)
+
+
+def test_one_outlier_among_six_is_one_mode_and_two_groups_are_two():
+    assert V.two_modes([0.0, 0.0, 0.0, 0.0, 0.0, 0.03], 1 / 900)[0] is False
+    assert V.two_modes([0.0, 0.0, 0.002, 1.0, 1.02, 1.04], 1 / 900) == (True, 3, 3)
+    assert V.two_modes([0.0, 0.1, 0.2, 0.3, 0.4, 0.5], 1 / 900)[0] is False  # evenly spread: no gap wider than a mode
+
+
+def test_an_equivalence_verdict_does_not_flip_to_fails_as_the_se_shrinks():
+    """n0 = 0.95 with ever smaller SE: holds, never fails (a margin, not 'within 2 SE')."""
+    for se in (0.02, 0.005, 0.0001):
+        assert V.rule_limits((0.95 - 1.96 * se, 0.95 + 1.96 * se), (0.2, 0.3))[0] == "holds"
+
+
+def _law_inputs(rng, shuffle: bool):
+    """A per-packing table as fricjam.claims.packing_w_stars gives it: w* = 0.2 dz exactly (plus
+    a counting error), every packing resolved at h and h/2; dz shuffled across packings if asked."""
+    n = 60
+    mu = np.repeat([0.001, 0.01, 0.1, 0.3, 1.0, 1000.0], n // 6)
+    p = np.tile([1e-5, 1e-4, 1e-3], n // 3)
+    dz = rng.uniform(0.2, 1.2, n)
+    X = np.column_stack([np.ones(n), dz, np.log10(mu), np.log10(p)])
+    noise = rng.normal(0, 0.004, n)
+    noise -= X @ np.linalg.lstsq(X, noise, rcond=None)[0]  # no trend in dz, log mu or log p: an exact law
+    w = 0.2 * dz + noise
+    pw = {"dz": rng.permutation(dz) if shuffle else dz, "sigma_dz": np.full(n, 0.005), "mu": mu, "p": p}
+    for f in C.H_FACTORS:
+        pw[(f, "w")] = w + rng.normal(0, 0.001, n)
+        pw[(f, "limit")], pw[(f, "error")], pw[(f, "flag")] = np.full(n, 0.02), np.full(n, 0.004), np.ones(n)
+    return pw
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("shuffle,verdict", [(False, "holds"), (True, "fails")])
+def test_claim_8_rule_on_a_law_and_on_its_dz_shuffled(shuffle, verdict):
+    """The claim's own fits (fricjam.claims.estimator_fits) on a table where w* = a dz holds, and
+    on the same table with dz shuffled across packings (no law): holds, then fails. The law's
+    scatter is made free of trends in log mu and log p: the rule tests four 95 % intervals on
+    the primary estimator, so a noisy exact law would fail it by chance in about 1 - 0.95^4 =
+    19 % of draws."""
+    fits = C.estimator_fits(_law_inputs(np.random.default_rng(3), shuffle), n_boot=40)
+    primary = next(r for r in fits if r["estimator"] == "h" and r["censored"] and r["weighted"])
+    got = V.rule_law(primary, [r for r in fits if r is not primary], [])
+    assert got[0] in ((verdict,) if verdict == "fails" else ("holds", "holds with a caveat")), got
+
+
+def test_doctored_networks_obey_maxwell_below_the_line(packings):
+    """fricjam.counting on a small packing: every doctored matrix at dz < 0 has at least -N' dz
+    zero and negative modes (Maxwell's count cannot fail there)."""
+    from fricjam.classify import classify
+    from fricjam.contactset import from_packing
+    from fricjam.counting import doctored_rows
+
+    pk = packings(n=48, mu=0.3, p=1e-4)
+    cs = from_packing(pk)
+    c = classify(cs, pk.n, 0.3, 1e-6, eps_f=1e-5)
+    rows = doctored_rows(cs.subset(c["carries_force"]), pk.radius, c["rattler"], 2 / 3, c["n_nonrattlers"], c["dz"],
+                         targets=(0.1, -0.1, -0.3))
+    left = [r for r in rows if r[0] < 0]
+    assert left and all(r[2] >= -r[1] * r[0] - 0.5 for r in left)
+
+
+def test_readme_ledger_is_the_page_ledger():
+    """README's ledger is written by `python -m fricjam report claims --readme README.md` from the
+    page's: the two tables are the same lines."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    block = readme.split(C.LEDGER_BEGIN, 1)[1].split(C.LEDGER_END, 1)[0].strip().splitlines()
+    assert block == C.ledger_of_page((root / "docs" / "results" / "claims.md").read_text())
+    assert C.with_ledger(readme, block) == readme
+
+
+CAVEATS = {
+    "approach": dict(alpha_low=[0.1], dz0=[]),
+    "pressure": dict(z_rise=[(0.4, 0.02)], modes={0.001: [True, False]}),
+    "damping": dict(slopes=[(0.5, 0.1), (-0.5, 0.1)]),
+    "limits": dict(n0_interval=(0.85, 1.0), alpha_interval=(0.2, 0.3)),
+    "plateau": dict(slip_s=[0.0], s_fall=[(0.0, 0.1)], gap=(1.0, 0.1)),
+    "mu_zero": dict(slip_step=(0.05, 0.01), elastic_gap=(0.0, 0.01)),
+    "kt_zero": dict(counts_ok=True, gap=(0.0, 0.01)),
+    "law": dict(primary=FIT_OK, others=[{**FIT_OK, "intercept_low": 0.01, "intercept_high": 0.02}], populations=[]),
+    "sliding": dict(per_mu=[(0.5, 0.05, 0.9, 0.05), (0.0, 0.05, 0.0, 0.05)]),
+    "floppy": dict(rows=[(-0.1, 100, 12, 0)]),
+    "coupling": dict(share=(0.12, 0.02)),
+    "debye": dict(intervals=[(0.3, 1.2)]),
+    "w_star_p": dict(slopes=[(0.1, 0.01), (0.01, 0.02)]),
+    "half_mobilized": dict(interval=(0.42, 0.5)),
+    "normal": dict(per_mu=[(0.2, 0.01)]),
+    "scaling": dict(pairs=[(0.3, 0.05), (0.0, 0.05)]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CAVEATS))
+def test_rule_can_hold_with_a_caveat(name):
+    assert getattr(V, f"rule_{name}")(**CAVEATS[name])[0] == "holds with a caveat"
+
+
+def test_left_of_line_has_no_caveat_and_the_law_fails_on_populations_that_follow_z():
+    """left_of_line is a bound: it holds or fails. The law fails where two populations' w*
+    differ as z alone says (here: not at all) and not as the law says."""
+    assert set(CAVEATS) | {"left_of_line"} == set(CASES)
+    assert V.rule_law(FIT_OK, [FIT_OK], [(0.0, 0.004, 0.20, 0.0)])[0] == "fails"
+
+
+def test_the_page_lists_the_verdicts_that_changed():
+    head = "# x\n\n## The ledger\n\n| # | claim | verdict | key number |\n|---|---|---|---|\n"
+    old = head + "| 1 | A | holds | 1 |\n| 2 | B | holds | 2 |\n\nText.\n\n## 1. A\n"
+    new = head + "| 1 | A | holds | 1 |\n| 2 | B | fails | 2 |\n| 3 | C | holds | 3 |\n\nText.\n\n## 1. A\n"
+    out = C.with_changes(new, old, "before")
+    assert "- 2. B: holds -> **fails**" in out and "3. C (holds)" in out and "A: holds" not in out
+    assert out.index("Verdicts changed") < out.index("## 1. A") and C.with_changes(new, None, "x") == new

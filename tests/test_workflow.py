@@ -301,6 +301,8 @@ def test_claims_target_builds_the_ledger(study):
     ledger = [l for l in text.split("## The ledger")[1].split("\n## ")[0].splitlines() if l.startswith("| ") and l[2].isdigit()]
     assert len(ledger) == len(CLAIMS)
     assert all(l.split(" | ")[2] in VERDICTS for l in ledger)
+    # too little data (2 seeds, N = 24) reads "not tested here", never "fails" on nan numbers
+    assert not [l for l in ledger if l.split(" | ")[2] == "fails" and "nan" in l.split(" | ")[3]], ledger
     for k in range(1, len(CLAIMS) + 1):
         assert f"\n## {k}. " in text and text.split(f"\n## {k}. ")[1].count("**Test.**") >= 1
     assert planned(study) == {}  # the default target is untouched

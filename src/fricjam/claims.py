@@ -14,9 +14,10 @@ Contract
   benchmarks/RESULTS.md §26), for the damping claim when the preparation study has not run.
 
 Each claim function takes the :class:`Sources` and returns a :class:`Claim`: the paper's
-words (a short quote, its section), the test (stated before the numbers: what would make
-it fail), the numbers (means +- standard errors over seeds unless said otherwise), the
-verdict (one of :data:`VERDICTS`) and the files and commands behind them. A claim whose data
+words (a short quote, its section), the test with its rule (fricjam.verdicts.RULES, stated
+before the numbers), the numbers (means +- standard errors over seeds unless said otherwise),
+the verdict and its reason from the rule's function (fricjam.verdicts.rule_*, one of
+:data:`VERDICTS`) and the files and commands behind them. A claim whose data
 is missing is "not tested here", with the command that would test it. No number is typed
 by hand. The measures are :mod:`fricjam.measures`; w* and the fits are :mod:`fricjam.dos`
 and :mod:`fricjam.linearity`.
@@ -32,9 +33,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fricjam import measures as M
+from fricjam import verdicts as V
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
-
-VERDICTS = ("holds", "holds with a caveat", "fails", "not tested here")
+from fricjam.verdicts import RULES, VERDICTS
 SCANS = ("benchmarks/results/fixed_damping_scan_N256.jsonl", "benchmarks/results/fixed_damping_scan_N1000.jsonl")
 W_CUT = 0.2  # claim 7: modes below this w count as the soft treatment's near-zero modes
 
@@ -50,6 +51,7 @@ class Claim:
     section: str
     test: str
     verdict: str = "not tested here"
+    reason: str = ""
     key: str = "-"
     lines: list = field(default_factory=list)
     sources: list = field(default_factory=list)
@@ -165,16 +167,27 @@ class Sources:
         dx, dy, r = separations(pk.x, pk.y, ci, cj, pk.box_length)
         rows = []
         rot = M.rotational_share(mo.vectors)
+        mob = cl.fully_mobilized[back]
         for k in range(mo.vectors.shape[1]):
             u = _mode_displacement(mo, k, pk.n)
             dt = contact_slip(u, pk.radius, ci, cj, dx / r, dy / r)
-            rows.append(dict(M.contact_sliding(dt, cl.fully_mobilized[back]), rotational=float(rot[k])))
+            dn = (u[cj, 0] - u[ci, 0]) * dx / r + (u[cj, 1] - u[ci, 1]) * dy / r
+            ratio = (float(np.sqrt(np.mean(dn[mob] ** 2) / np.mean(dt[mob] ** 2)))
+                     if mob.any() and np.mean(dt[mob] ** 2) > 0 else np.nan)
+            rows.append(dict(M.contact_sliding(dt, mob), rotational=float(rot[k]), normal_ratio=ratio))
         return s, rows
 
 
 # ------------------------------------------------------------------------------ helpers
+def _decide(c: Claim, outcome: tuple) -> Claim:
+    """Set the claim's verdict and reason from its rule's (verdict, reason)."""
+    c.verdict, c.reason = outcome
+    return c
+
+
 def _missing(c: Claim, command: str, what: str = "the default study", reason: str | None = None) -> Claim:
     c.verdict, c.key = "not tested here", f"needs {what}"
+    c.reason = reason or f"{what} has not run"
     c.lines = [f"Not tested here: {reason or what + ' has not run'}. `{command}` runs it, then "
                "regenerate this page."]
     return c
@@ -221,12 +234,10 @@ def claim_approach(src: Sources) -> Claim:
     c = Claim(1, "Packings approach the generalized isostaticity line as p -> 0",
               "for sufficiently gentle preparation methods, packings approach the generalized "
               "isostaticity line in the limit p -> 0", "Simulation method",
-              f"per mu, over the pressures p <= {APPROACH_P_MAX:g} (below the change of n_m): dz at the "
-              "smallest p and the power law dz = A p^alpha (fricjam.approach, 95 % bootstrap over "
-              "seeds), whose alpha > 0 says dz falls as p -> 0; the limit itself, dz0 of dz = dz0 + "
-              "A p^alpha, needs >= 4 such pressures (the approach study): holds if alpha > 0 at every "
-              "mu and every dz0 interval reaches 0; holds with a caveat if alpha > 0 everywhere but "
-              "the limit is not tested or dz0 > 0 somewhere")
+              f"per mu, over the pressures p <= {APPROACH_P_MAX:g} (below the change of n_m) of the default "
+              "study: dz at the smallest p and the power law dz = A p^alpha (fricjam.approach, 95 % "
+              "bootstrap over seeds); the limit dz0 of dz = dz0 + A p^alpha from the approach study "
+              "(configs/approach.yaml, more and smaller pressures). Rule: " + RULES["approach"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     ds = src.default
@@ -235,34 +246,61 @@ def claim_approach(src: Sources) -> Claim:
     if ap is None:
         return _missing(c, "snakemake -j2 claims", f"3 pressures <= {APPROACH_P_MAX:g}",
                         f"the default grid has fewer than 3 pressures <= {APPROACH_P_MAX:g} (config pressures)")
-    rows, falls = [], []
+    rows, alpha_low = [], []
     for i, mu in enumerate(mus):
         a = ap.sel(mu=mu)
         al = [float(a[k]) for k in ("alpha", "alpha_low", "alpha_high")]
-        falls.append(np.isfinite(al[1]) and al[1] > 0)
+        alpha_low.append(al[1])
         rows.append((f"{mu:g}", _pm(*_mean_se(_seeds_of(ds, "dz", i, 0))), f"{al[0]:.3f} [{al[1]:.3f}, {al[2]:.3f}]"))
     c.lines = _table(("mu", f"dz at p = {ps[0]:.3g}", f"alpha (p <= {APPROACH_P_MAX:g}) [95 %]"), rows)
     c.lines += ["", f"Source: the default study ({src.root}/dataset.nc, {len(src.seeds)} seeds, N = {src.n}); "
                 "the fit over its classes files (fricjam.approach.build_approach)."]
-    reach = None
+    reach, dz0 = None, []
     if src.approach is not None:
         a = src.approach
-        reach = [bool(np.isfinite(v) and v <= 1e-9) for v in a["dz0_low"].values]
-        c.lines += ["", "The approach study (results/approach/approach.nc, its own protocol and pressures):", ""]
-        c.lines += _table(("mu", "smallest p", "dz there", "dz0 [95 %]"),
+        dz0 = [(float(lo), float(hi)) for lo, hi in zip(a["dz0_low"].values, a["dz0_high"].values)]
+        reach = [bool(np.isfinite(lo) and lo <= 1e-9) for lo, _ in dz0]
+        c.lines += ["", f"The approach study ({src.root}/approach/approach.nc, N = {a.attrs.get('n_discs', '?')}, "
+                    "its own pressures and protocol, configs/approach.yaml):", ""]
+        c.lines += _table(("mu", "smallest p", "dz there", "dz0 [95 %]", "width"),
                           [(f"{float(m):g}", f"{float(a['p'].values[0]):.3g}",
                             _pm(float(a["dz_mean"].values[i, 0]), float(a["dz_se"].values[i, 0])),
-                            f"{float(a['dz0'].values[i]):.3f} [{float(a['dz0_low'].values[i]):.3f}, "
-                            f"{float(a['dz0_high'].values[i]):.3f}]") for i, m in enumerate(a["mu"].values)])
+                            f"{float(a['dz0'].values[i]):.3f} [{dz0[i][0]:.3f}, {dz0[i][1]:.3f}]",
+                            f"{dz0[i][1] - dz0[i][0]:.3f}") for i, m in enumerate(a["mu"].values)])
+        c.command = "snakemake -j2 claims; snakemake -j2 --configfile configs/approach.yaml"
+        wide = [(float(m), hi - lo) for m, (lo, hi) in zip(a["mu"].values, dz0) if hi - lo > V.DZ0_WIDTH]
+        seeds = a.sizes.get("seed", 0)
+        if wide:
+            c.lines += ["", f"dz0's interval is wider than {V.DZ0_WIDTH} at " + ", ".join(
+                f"mu = {m:g} ({w:.3f}: about {int(np.ceil(seeds * (w / V.DZ0_WIDTH) ** 2))} seeds would narrow it "
+                f"to {V.DZ0_WIDTH}, as 1 / sqrt(seeds))" for m, w in wide) + f"; the study ran {seeds} seeds a point."]
     else:
         c.lines += ["", "The limit dz0 is not tested here: the approach study (more and smaller pressures, "
                     "`snakemake -j2 --configfile configs/approach.yaml`) has not run."]
-    c.verdict = ("fails" if not all(falls) else "holds" if reach and all(reach) else "holds with a caveat")
+    _decide(c, V.rule_approach(alpha_low, dz0))
+    falls = [np.isfinite(x) and x > 0 for x in alpha_low]
     dz = [float(np.nanmean(_seeds_of(ds, "dz", i, 0))) for i in range(len(mus))]
     c.key = (f"dz at p = {ps[0]:.3g}: {min(dz):.3f} to {max(dz):.3f}; alpha > 0 at {sum(falls)} of {len(mus)} mu"
-             + ("" if reach is None else f"; dz0 reaches 0 at {sum(reach)} of {len(reach)} mu"))
-    c.sources = [f"{src.root}/dataset.nc", "classes files of the default study"]
+             + ("" if reach is None else f"; dz0's interval reaches 0 at {sum(reach)} of {len(reach)} mu"))
+    c.sources = [f"{src.root}/dataset.nc", "classes files of the default study"] + (
+        [f"{src.root}/approach/approach.nc"] if src.approach is not None else [])
     return c
+
+
+def n_m_modes(ds) -> dict:
+    """{(i, j): (two modes, n_low, n_high, dBIC, p-value)} of n_m over the converged seeds of
+    every (mu, p) with >= 4 of them: fricjam.verdicts.two_modes (>= 2 seeds a mode, a gap wider
+    than either mode's range and than 1/N') and the dataset's dBIC > 0 with p < 0.05."""
+    out = {}
+    for i, j in np.ndindex(ds["n_m_bimodal_dbic"].shape):
+        x = _seeds_of(ds, "n_m", i, j)
+        if np.isfinite(x).sum() < 4:
+            continue
+        npr = _seeds_of(ds, "n_nonrattlers", i, j)
+        ok, lo, hi = V.two_modes(list(x), 1.0 / max(float(np.nanmax(npr)), 1.0))
+        dbic, pv = float(ds["n_m_bimodal_dbic"].values[i, j]), float(ds["n_m_bimodal_pvalue"].values[i, j])
+        out[(i, j)] = (bool(ok and dbic > 0 and pv < 0.05), lo, hi, dbic, pv)
+    return out
 
 
 def claim_pressure(src: Sources) -> Claim:
@@ -271,34 +309,39 @@ def claim_pressure(src: Sources) -> Claim:
               "For larger pressures, packings attain higher contact numbers, and we find a range of "
               "pressures where the distribution of n_m is bimodal (see e.g. the configurations for "
               "(mu = 0.001, p = 2.4e-4))", "Simulation method",
-              "z(largest p) - z(smallest p) > 0 by 2 SE at every mu, and two modes of n_m (dBIC > 0 "
-              "and parametric-bootstrap p < 0.05, fricjam.dataset.bimodal) at mu = 0.001, p = 2.4e-4")
+              "z(largest p) - z(smallest p) per mu (+- SE), and the modes of n_m at every (mu, p) "
+              "with their count of pressures per mu. Rule: " + RULES["pressure"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
-    from fricjam.preparation import two_populations
-
     ds = src.default
     mus, ps = _grid(src)
     rows, rise = [], []
     for i, mu in enumerate(mus):
         lo, hi = (_mean_se(_seeds_of(ds, "z", i, j)) for j in (0, len(ps) - 1))
         d, e = hi[0] - lo[0], float(np.hypot(lo[1], hi[1]))
-        rise.append(_beyond(d, e))
+        rise.append((d, e) if len(ps) > 1 else (np.nan, np.nan))
         rows.append((f"{mu:g}", _pm(*lo), _pm(*hi), _pm(d, e)))
     c.lines = _table(("mu", f"z at p = {ps[0]:.3g}", f"z at p = {ps[-1]:.3g}", "difference"), rows)
-    bi = []
-    for i, j in zip(*np.nonzero(np.isfinite(ds["n_m_population"].values).any(axis=-1))):
-        lo_m, n_lo, hi_m, n_hi = two_populations(_seeds_of(ds, "n_m", i, j))
-        bi.append((f"{mus[i]:g}", f"{ps[j]:.3g}", f"{float(ds['n_m_bimodal_dbic'].values[i, j]):.1f}",
-                   f"{float(ds['n_m_bimodal_pvalue'].values[i, j]):.3f}", f"{lo_m:.3f} ({n_lo})", f"{hi_m:.3f} ({n_hi})"))
-    c.lines += ["", "Points with two populations of n_m:", ""]
-    c.lines += _table(("mu", "p", "dBIC", "p-value", "low: n_m (seeds)", "high: n_m (seeds)"), bi) if bi else ["none"]
-    example = [r for r in bi if r[0] == "0.001" and r[1] == "0.00024"]
-    if 0.00024 not in [round(p, 8) for p in ps] or 0.001 not in mus:
-        c.lines += ["", "The grid lacks the paper's example point (0.001, 2.4e-4)."]
-    c.verdict = "holds" if all(rise) and example else ("holds with a caveat" if all(rise) or example else "fails")
-    c.key = (f"z rises with p at {sum(rise)} of {len(mus)} mu; (0.001, 2.4e-4): "
-             + (f"bimodal, {example[0][4]} / {example[0][5]}" if example else "not bimodal"))
+    modes = n_m_modes(ds)
+    per_mu = {mu: [modes[(i, j)][0] for j in range(len(ps)) if (i, j) in modes] for i, mu in enumerate(mus)}
+    two = [(i, j) for (i, j), m in modes.items() if m[0]]
+    c.lines += ["", "Points with two modes of n_m (the rule's test):", ""]
+    c.lines += _table(("mu", "p", "seeds low / high", "low: n_m", "high: n_m", "dBIC", "p-value"),
+                      [(f"{mus[i]:g}", f"{ps[j]:.3g}", f"{modes[(i, j)][1]} / {modes[(i, j)][2]}",
+                        _pm(*_mean_se(np.sort(_seeds_of(ds, 'n_m', i, j))[:modes[(i, j)][1]])),
+                        _pm(*_mean_se(np.sort(_seeds_of(ds, 'n_m', i, j))[modes[(i, j)][1]:])),
+                        f"{modes[(i, j)][3]:.1f}", f"{modes[(i, j)][4]:.3f}") for i, j in two]) if two else ["none"]
+    looser = [(i, j) for (i, j), m in modes.items() if not m[0] and m[3] > 0 and m[4] < 0.05]
+    if looser:
+        c.lines += ["", "Two modes by dBIC and p-value alone, but not by the rule (a mode of fewer than 2 seeds, or "
+                    "a gap not wider than the modes): " + "; ".join(
+                        f"mu = {mus[i]:g}, p = {ps[j]:.3g} ({modes[(i, j)][1]} / {modes[(i, j)][2]})"
+                        for i, j in looser) + "."]
+    c.lines += ["", "Pressures with two modes per mu: " + ", ".join(
+        f"{mu:g}: {sum(v)} of {len(v)}" for mu, v in per_mu.items()) + "."]
+    _decide(c, V.rule_pressure(rise, per_mu))
+    c.key = (f"z rises by 2 SE at {sum(_beyond(d, e) for d, e in rise)} of {len(mus)} mu; two modes at "
+             f"{len(two)} (mu, p): " + (", ".join(f"({mus[i]:g}, {ps[j]:.3g})" for i, j in two) or "none"))
     c.sources = [f"{src.root}/dataset.nc"]
     return c
 
@@ -309,8 +352,7 @@ def claim_damping(src: Sources) -> Claim:
               "packings prepared with higher viscous damping have larger n_m", "Conclusion",
               "d n_m / d log10 gamma between protocols that differ only in the drag gamma_g, or only "
               "in the contact dashpots gamma_n = gamma_t (fricjam.preparation.family_slopes; means +- "
-              "SE over seeds): holds if it is > 0 by 2 SE wherever it differs from 0 by 2 SE, and > 0 somewhere; holds with a caveat if "
-              "also < 0 by 2 SE somewhere")
+              "SE over seeds), and where n_m switches, the damping of the switch. Rule: " + RULES["damping"])
     if src.preparation is not None:
         table, origin = src.preparation, f"{src.root}/preparation/preparation.nc (the preparation study)"
         c.command = "snakemake -j2 --configfile configs/preparation.yaml"
@@ -322,17 +364,30 @@ def claim_damping(src: Sources) -> Claim:
                      "benchmarks/results/fixed_damping_scan_N{256,1000}.jsonl (the commands of RESULTS §26.2)")
     else:
         return _missing(c, "snakemake -j2 --configfile configs/preparation.yaml", "the preparation study")
-    from fricjam.preparation import family_slopes
+    from fricjam.preparation import damping_families, damping_switch, family_slopes
 
-    rows = []
+    rows, switches = [], []
+    families = damping_families(table)
     for n in table["N"].values:
         rows += [(int(n), *r) for r in family_slopes(table, int(n))]
+    for n, f, mu, p, _, _ in rows:
+        key, names = families[f]
+        sw = damping_switch(table, mu, p, n, names, key)
+        if np.isfinite(sw[0]):
+            switches.append((n, f, f"{mu:g}", f"{p:.3g}", f"{sw[0]:.3g}", f"{sw[1]:.3g} - {sw[2]:.3g}",
+                             f"{np.log10(sw[2] / sw[1]):.2f}"))
     pos = [r for r in rows if _beyond(r[4], r[5])]
     neg = [r for r in rows if _beyond(-r[4], r[5])]
     c.lines = _table(("N", "damping family", "mu", "p", "d n_m / d log10 gamma"),
                      [(n, f, f"{mu:g}", f"{p:.3g}", _pm(d, e)) for n, f, mu, p, d, e in rows])
-    c.lines += ["", f"Source: {origin}. {len(pos)} of {len(rows)} points > 0 by 2 SE, {len(neg)} < 0 by 2 SE."]
-    c.verdict = ("holds" if pos and not neg else "holds with a caveat" if pos else "fails")
+    c.lines += ["", f"Source: {origin}. {len(pos)} of {len(rows)} points > 0 by 2 SE, {len(neg)} < 0 by 2 SE. "
+                "A slope summarises a switch where n_m jumps between two dampings (its error does not "
+                "include the misfit of a line to a step): where n_m crosses half its largest value along "
+                "a family, the damping of the crossing (linear in log10 gamma between the bracketing "
+                "dampings, which bound the switch's width):", ""]
+    c.lines += _table(("N", "damping family", "mu", "p", "switch at gamma", "between", "width (decades), at most"),
+                      switches) if switches else ["no family crosses half its largest n_m"]
+    _decide(c, V.rule_damping([(r[4], r[5]) for r in rows]))
     big = max(pos, key=lambda r: r[4] / r[5]) if pos else None
     c.key = (f"{len(pos)} of {len(rows)} points > 0 by 2 SE, {len(neg)} < 0"
              + (f"; most significant {big[4]:.2f} ± {big[5]:.2f} at mu = {big[2]:g}, p = {big[3]:.3g}, N = {big[0]}" if big else ""))
@@ -372,8 +427,7 @@ def claim_limits(src: Sources) -> Claim:
               "at the smallest p: n_m at the smallest mu, and its mu -> 0 limit n0 through the three "
               "smallest mu (n_m = n0 - A mu^beta, exact, SE from a bootstrap over seeds); z at the "
               "largest mu, and z - 3 there as p -> 0 (claim 1's alpha at that mu; n_m = 0 there, so "
-              "dz = z - 3): holds if the 95 % interval of n0 (+- 2 SE) contains 1 and alpha > 0 at the "
-              "largest mu; fails if either misses")
+              "dz = z - 3); n0's 95 % interval is n0 +- 1.96 SE. Rule: " + RULES["limits"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     ds = src.default
@@ -392,13 +446,11 @@ def claim_limits(src: Sources) -> Claim:
     c.lines = _table(("limit", "mu", f"at p = {ps[0]:.3g}", "the limit's estimate", "paper"), rows)
     c.lines += ["", "n_m at the smallest p for every mu: " + ", ".join(f"{m:g}: {np.mean(x):.3f}" for m, x in zip(mus, nm))
                 + f". Source: {src.root}/dataset.nc and the default study's classes files."]
-    ok_n = np.isfinite(n0) and abs(n0 - 1) <= 2 * n0_se
-    ok_z = np.isfinite(al[1]) and al[1] > 0
-    c.verdict = "holds" if ok_n and ok_z else "fails"
-    if not ok_n and np.isfinite(n0):
-        c.lines += ["", f"n_m -> 1 fails here: the limit of the three smallest mu is {_pm(n0, n0_se)}, "
-                    f"{abs(1 - n0) / n0_se:.1f} SE from 1 (this protocol, p = {ps[0]:.3g}); z -> 3 "
-                    + ("holds (alpha > 0)." if ok_z else "fails too.")]
+    n_int = (n0 - 1.96 * n0_se, n0 + 1.96 * n0_se)
+    _decide(c, V.rule_limits(n_int, (al[1], al[2])))
+    if np.isfinite(n0):
+        c.lines += ["", f"n0 = {_pm(n0, n0_se)}: 95 % interval [{n_int[0]:.3f}, {n_int[1]:.3f}] against the "
+                    f"margin 1 +- {V.N_M_MARGIN} (fixed in fricjam.verdicts before the numbers)."]
     c.key = f"n_m(mu -> 0) = {_pm(n0, n0_se)}; z - 3 = {z[0] - 3:.3f} at mu = {mus[-1]:g}, alpha = {al[0]:.2f}"
     c.sources = [f"{src.root}/dataset.nc", "classes files of the default study"]
     return c
@@ -427,6 +479,17 @@ def _dist(src, ta, tb, mu, p, lo=0.0):
                             [a["counts"][ia], b["counts"][ib]])
 
 
+def _dist_between(src, t, mu_a, mu_b, p, lo=0.0):
+    """(TV distance between the seed-pooled DOS of treatment t at mu_a and at mu_b, both at p,
+    SE by a bootstrap that draws the same seed numbers of the two independent sets)."""
+    a, b = src.spectra(t, mu_a, p), src.spectra(t, mu_b, p)
+    if a is None or b is None:
+        return np.nan, np.nan
+    _, ia, ib = _common(a, b)
+    e = _edges(src, lo)
+    return M.seed_bootstrap(lambda x, y: M.total_variation(a["w_grid"], x, y, e), [a["counts"][ia], b["counts"][ib]])
+
+
 def claim_plateau(src: Sources) -> Claim:
     """5. Near the line the slip DOS has a plateau."""
     c = Claim(5, "Near the line the DOS with slipping mobilized contacts has a plateau",
@@ -434,12 +497,11 @@ def claim_plateau(src: Sources) -> Claim:
               "the generalized isostaticity line is approached", "Abstract; fig 3a-b",
               "at the smallest p, the slope s = d ln D / d ln w over 0.1 <= w <= 1 (fricjam.measures."
               "dos_slope; 0 on a plateau, 1 for 2D Debye modes; SE from a bootstrap over seeds) per "
-              "mu: holds if s < 0.5 (nearer a plateau than Debye) at every mu under slip, and the "
-              "elastic treatment's s exceeds slip's by 2 SE at the smallest mu (its plateau goes)")
+              "mu, at the smallest and at the largest p (the approach to the line). Rule: " + RULES["plateau"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     mus, ps = _grid(src)
-    rows, flat, key = [], [], {}
+    rows, key = [], {}
     for mu in mus:
         cell = []
         for t in ("slip", "elastic", "frictionless"):
@@ -448,16 +510,24 @@ def claim_plateau(src: Sources) -> Claim:
                  else (np.nan, np.nan))
             key[(t, mu)] = v
             cell.append(_pm(*v))
-        flat.append(key[("slip", mu)][0] < 0.5)
         rows.append((f"{mu:g}", *cell))
-    c.lines = _table(("mu", "slip s", "elastic s", "frictionless (k_t = 0) s"), rows)
+    fall = []
+    for k, mu in enumerate(mus):
+        s_hi = src.spectra("slip", mu, ps[-1])
+        v = (M.seed_bootstrap(lambda x: M.dos_slope(s_hi["w_grid"], x), [s_hi["counts"]]) if s_hi is not None
+             and len(ps) > 1 else (np.nan, np.nan))
+        lo = key[("slip", mu)]
+        fall.append((v[0] - lo[0], float(np.hypot(v[1], lo[1]))))
+        rows[k] = rows[k] + (_pm(*v), _pm(*fall[-1]))
+    c.lines = _table(("mu", "slip s", "elastic s", "frictionless (k_t = 0) s", f"slip s at p = {ps[-1]:.3g}",
+                      "slip s there - here"), rows)
     gap = (key[("elastic", mus[0])][0] - key[("slip", mus[0])][0],
            float(np.hypot(key[("elastic", mus[0])][1], key[("slip", mus[0])][1])))
     c.lines += ["", f"At mu = {mus[0]:g}: elastic s - slip s = {_pm(*gap)}. Source: the default study's modes "
                 f"files at p = {ps[0]:.3g} ({src.tree}/modes/<treatment>/...)."]
     if not np.isfinite(key[("slip", mus[0])][0]):
         return _missing(c, DEFAULT_CMD, "the slip spectra of the default study")
-    c.verdict = "holds" if all(flat) and _beyond(*gap) else ("holds with a caveat" if all(flat) else "fails")
+    _decide(c, V.rule_plateau([key[("slip", m)][0] for m in mus], fall, gap))
     sl = [key[("slip", m)][0] for m in mus]
     c.key = f"slip s = {min(sl):.2f} to {max(sl):.2f} over mu; elastic - slip at mu = {mus[0]:g}: {_pm(*gap, '.2f')}"
     c.sources = ["modes files (slip, elastic, frictionless) at the smallest p"]
@@ -470,11 +540,11 @@ def claim_mu_zero(src: Sources) -> Claim:
               "the frictionless limit mu -> 0, which appears singular when fully mobilized contacts "
               "are treated elastically, becomes smooth when fully mobilized contacts are allowed to "
               "slip", "Abstract",
-              "at the smallest p, the total-variation distance (fricjam.measures.total_variation, "
-              "0: the same DOS, 1: disjoint; SE from a bootstrap over seeds) of the slip and of the "
-              "elastic DOS from the frictionless DOS (k_t = 0 on the same packings): holds if at the "
-              "smallest mu the slip distance is below the elastic one by 2 SE and falls from "
-              "mu = 0.1 to the smallest mu by 2 SE (the slip DOS tends to the frictionless one)")
+              "at the smallest p, total-variation distances (fricjam.measures.total_variation, 0: the "
+              "same DOS, 1: disjoint; SE from a bootstrap over seeds): between the slip DOS of "
+              "consecutive mu (the slip DOS converges as mu -> 0 where the distance between the two "
+              "smallest mu is below that of the next pair), and of the slip and elastic DOS from the "
+              "k_t = 0 DOS of the same packings. Rule: " + RULES["mu_zero"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     mus, ps = _grid(src)
@@ -490,9 +560,20 @@ def claim_mu_zero(src: Sources) -> Claim:
     c.lines += ["", f"At mu = {m0:g}: elastic - slip = {_pm(*sep)}; slip distance at mu = {m1:g} minus at "
                 f"{m0:g} = {_pm(*fall)}. The frictionless DOS is the k_t = 0 dynamical matrix of the same "
                 "packings (their spins are zero modes, outside the DOS), not packings made at mu = 0."]
-    c.verdict = ("holds" if _beyond(*sep) and _beyond(*fall) else
-                 "holds with a caveat" if _beyond(*sep) else "fails")
-    c.key = f"at mu = {m0:g}: slip {_pm(*d[('slip', m0)])}, elastic {_pm(*d[('elastic', m0)])}"
+    steps = {t: [_dist_between(src, t, a, b, ps[0]) for a, b in zip(mus[:3], mus[1:3])] for t in ("slip", "elastic")}
+    step = {t: ((v[1][0] - v[0][0], float(np.hypot(v[0][1], v[1][1]))) if len(v) == 2 else (np.nan, np.nan))
+            for t, v in steps.items()}
+    if len(mus) >= 3:
+        c.lines += ["", f"Between consecutive mu at p = {ps[0]:.3g}:", ""]
+        c.lines += _table(("DOS", f"mu {mus[0]:g} to {mus[1]:g}", f"mu {mus[1]:g} to {mus[2]:g}", "difference"),
+                          [(t, _pm(*steps[t][0]), _pm(*steps[t][1]), _pm(*step[t])) for t in ("slip", "elastic")])
+    c.lines += ["", "The paper's remark that the slip DOS as mu -> 0 stays noticeably different from that of "
+                "packings made at mu = 0 needs packings prepared at mu = 0 exactly, which no study here makes: "
+                "not tested here."]
+    _decide(c, V.rule_mu_zero(step["slip"], sep))
+    c.key = (f"slip DOS between the smallest mu {_pm(*steps['slip'][0])}, next pair {_pm(*steps['slip'][1])}; "
+             f"at mu = {m0:g} to k_t = 0: slip {_pm(*d[('slip', m0)])}, elastic {_pm(*d[('elastic', m0)])}"
+             if len(mus) >= 3 else f"at mu = {m0:g}: slip {_pm(*d[('slip', m0)])}, elastic {_pm(*d[('elastic', m0)])}")
     c.sources = ["modes files (slip, elastic, frictionless) at the smallest p"]
     return c
 
@@ -505,8 +586,7 @@ def claim_kt_zero(src: Sources) -> Claim:
               f"at the smallest mu and p, with k_t = s^2 k_n (s of fig 3d): the modes below w = {W_CUT} "
               "(zero and negative modes included) against N' + those of the frictionless treatment "
               "(k_t = 0: N' spins + 2 translations exactly), and the distance of the DOS above "
-              f"w = {W_CUT} from the frictionless one against slip's: holds if the counts agree within "
-              "1 % of N' and the soft distance is below slip's by 2 SE")
+              f"w = {W_CUT} from the frictionless one against slip's. Rule: " + RULES["kt_zero"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     mus, ps = _grid(src)
@@ -533,7 +613,7 @@ def claim_kt_zero(src: Sources) -> Claim:
                 "s -> 0 itself is not taken."]
     gap = (ds_slip[0] - ds_soft[0], float(np.hypot(ds_slip[1], ds_soft[1])))
     counts_ok = bool(np.all(np.abs(dev) <= 0.01))
-    c.verdict = "holds" if counts_ok and _beyond(*gap) else ("holds with a caveat" if counts_ok or _beyond(*gap) else "fails")
+    _decide(c, V.rule_kt_zero(counts_ok, gap))
     c.key = (f"soft - frictionless modes below w = {W_CUT}: {np.mean(dev):+.4f} N' (mean); "
              f"DOS distance soft {ds_soft[0]:.3f}, slip {ds_slip[0]:.3f}")
     c.sources = ["modes files (soft, frictionless, slip) at the smallest mu and p"]
@@ -642,12 +722,11 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
     c = Claim(8, "w* is linear in dz = z - 3 - n_m, through the origin, in spite of the change of n_m",
               "The relation is linear, in spite of the change of the mu-n_m-relation at larger pressures",
               "fig 2a",
-              "the censored per-packing fit w* = a dz + b [+ c dz^2] (fricjam.linearity) for w* at the "
-              "bandwidth h, at h/2 and extrapolated to h -> 0, each censored (upper limits kept) and "
-              "resolved-only, weighted (measurement errors) and unweighted: holds if in every one "
-              "a > 0 and the 95 % intervals of b and c contain 0; otherwise the page says which "
-              "estimators disagree and by how much; the estimator's own bias is measured on spectra "
-              "with a known crossing")
+              "the censored per-packing fit w* = a dz + b [+ c dz^2] with residual slopes in log10 mu and "
+              "log10 p (fricjam.linearity) for w* at the bandwidth h, at h/2 and extrapolated to h -> 0, "
+              "each censored (upper limits kept) and resolved-only, weighted (measurement errors) and "
+              "unweighted, and the two populations of n_m at one (mu, p); the estimator's own bias is "
+              "measured on spectra with a known crossing. Rule: " + RULES["law"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     ds = src.default
@@ -675,16 +754,25 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
                 "fricjam.measures.synthetic_counts): error of w* (estimate - truth):", ""]
     c.lines += _table(("DOS above w0", "modes", "w0", "true w*", "at h", "at h/2", "extrapolated"),
                       [(s, n, f"{w0:g}", f"{t:.3f}", f"{a:+.4f}", f"{b:+.4f}", f"{x:+.4f}") for s, n, w0, t, a, b, x in bias])
-    flat = [r for r in bias if r[0] == "flat"]
-    c.lines += ["", f"A flat onset is found {np.mean([r[4] for r in flat]):+.4f} (= {np.mean([r[4] for r in flat]) / h:+.2f} h) "
-                f"off at h and {np.mean([r[6] for r in flat]):+.4f} after extrapolation: the bias is linear in h "
-                "and the extrapolation removes it. A linear onset has almost no bias at h; at 3000 modes (one "
-                "packing at N = 1000) the mode spacing near w* is comparable to h/2, so w*(h/2) and the "
-                "extrapolation carry counting noise of up to a few 0.01 that the bias at h does not have."]
+    c.lines += ["", _bias_sentence(bias, h)]
     c.lines += [""] + _law_summary(fits, bias, h)
     c.lines += [""] + _law_populations(ds)
     c.lines += [""] + _law_finite_size(src)
-    c.verdict = "holds" if not bad else ("holds with a caveat" if len(bad) < len(fits) else "fails")
+    primary = next(r for r in fits if r["estimator"] == "h" and r["censored"] and r["weighted"])
+    others = [r for r in fits if r is not primary]
+    from fricjam.linearity import across_populations
+
+    pops = [(r["dw_observed"], r["dw_observed_se"], r["dw_law"], r["dw_z_only"]) for r in across_populations(ds)]
+    _decide(c, V.rule_law(primary, others, pops))
+    res = pw[(1.0, "flag")] == 1
+    if res.any():
+        lo_dz = float(np.nanmin(pw["dz"][res]))
+        c.lines += ["", f"w* is resolved (above max(h, the lowest mode)) in {int(res.sum())} of {res.size} packings, "
+                    f"at dz >= {lo_dz:.3f}; the law is not tested below dz = {lo_dz:.3f}, where every packing's w* "
+                    "is an upper limit."]
+    c.lines += ["", f"The primary estimator (h, censored, weighted): a = {_interval(primary, 'slope')}, b = "
+                f"{_interval(primary, 'intercept')}, c = {_interval(primary, 'quadratic')}, residual slope in "
+                f"log10 mu {_interval(primary, 'mu_slope')}, in log10 p {_interval(primary, 'p_slope')}."]
     a_, b_ = ([r[k] for r in fits] for k in ("slope", "intercept"))
     c.key = (f"a = {min(a_):.3f} to {max(a_):.3f}, b = {min(b_):+.3f} to {max(b_):+.3f} over {len(fits)} "
              f"estimators; {len(fits) - len(bad)} of {len(fits)} find a line through 0")
@@ -692,6 +780,20 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
         c.lines += ["", "Estimators that do not find a line through the origin: " + "; ".join(bad) + "."]
     c.sources = [f"{src.root}/dataset.nc", "slip modes files of every packing"]
     return c
+
+
+def _bias_sentence(bias, h) -> str:
+    """What the synthetic spectra say of the estimator's bias, from their numbers: its size at h
+    in units of h, and how much of it the extrapolation h -> 0 removes."""
+    flat = [r for r in bias if r[0] == "flat"]
+    at_h, after = float(np.mean([r[4] for r in flat])), float(np.mean([r[6] for r in flat]))
+    spread = float(np.std([r[4] / h for r in flat]))
+    kept = abs(after) / abs(at_h) if at_h else np.nan
+    how = ("removes most of it" if kept < 0.25 else "removes part of it" if kept < 0.75 else "does not remove it")
+    return (f"A flat onset is found {at_h:+.4f} (= {at_h / h:+.2f} h, spread {spread:.2f} h over the onsets and "
+            f"mode counts) off at h and {after:+.4f} after extrapolation: the extrapolation {how} "
+            f"({kept:.0%} of it left). A linear onset is found "
+            f"{float(np.mean([r[4] for r in bias if r[0] == 'linear'])):+.4f} off at h.")
 
 
 def _law_summary(fits, bias, h) -> list[str]:
@@ -758,9 +860,8 @@ def claim_sliding(src: Sources) -> Claim:
               "over every packing at the smallest p and its stored lowest modes (fig 4's count): the "
               "share of the contacts' squared slip delta t at mobilized contacts against the share of "
               "contacts that are mobilized, and the rms slip at non-mobilized over mobilized contacts "
-              "(fricjam.measures.contact_sliding; mean over modes, then over seeds +- SE): holds if "
-              "the share exceeds the mobilized share by 2 SE and the rms ratio is below 1 by 2 SE at "
-              "every mu with n_m > 0.05")
+              "(fricjam.measures.contact_sliding; mean over modes, then over seeds +- SE). Rule: "
+              + RULES["sliding"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     mus, ps = _grid(src)
@@ -773,14 +874,14 @@ def claim_sliding(src: Sources) -> Claim:
         nm = float(np.nanmean(_seeds_of(ds, "n_m", i, 0)))
         d = (share[mu][0] - mob[mu][0], float(np.hypot(share[mu][1], mob[mu][1])))
         if nm > 0.05:
-            ok.append(_beyond(*d) and _beyond(1 - ratio[mu][0], ratio[mu][1]))
+            ok.append((*d, 1 - ratio[mu][0], ratio[mu][1]))
         rows.append((f"{mu:g}", f"{nm:.3f}", share[mu][2], _pm(*share[mu][:2]), _pm(*mob[mu][:2]), _pm(*ratio[mu][:2])))
     c.lines = _table(("mu", "n_m", "packings", "slip share at mobilized", "mobilized share of contacts",
                       "rms slip non-mobilized / mobilized"), rows)
     k = int(src.settings.get("config", {}).get("figures", {}).get("fig4", {}).get("vectors", 6))
     c.lines += ["", f"Source: the {k} lowest non-trivial modes of each packing at p = {ps[0]:.3g} "
                 f"({src.tree}/vectors/slip/...)."]
-    c.verdict = "holds" if ok and all(ok) else ("holds with a caveat" if any(ok) else "fails")
+    _decide(c, V.rule_sliding(ok))
     m0 = mus[0]
     c.key = (f"mu = {m0:g}: {_pm(*share[m0][:2], '.2f')} of the slip at the {_pm(*mob[m0][:2], '.2f')} "
              f"mobilized; rms ratio {_pm(*ratio[m0][:2])}")
@@ -788,59 +889,82 @@ def claim_sliding(src: Sources) -> Claim:
     return c
 
 
+FLOPPY_SEEDS = 2  # claim 10: packings per mu (the first seeds) whose slip matrix is doctored
+
+
+def doctored(src: Sources) -> list[tuple]:
+    """(mu, seed, dz', N', zero + negative modes, free spins) of fricjam.counting.packing_rows
+    for the first FLOPPY_SEEDS converged packings of every mu at the smallest p."""
+    from fricjam.counting import packing_rows
+
+    if "doctored" not in src._cache:
+        mus, ps = _grid(src)
+        eps_m = float(src.settings.get("config", {}).get("classify", {}).get("eps_m", 1e-6))
+        rows = []
+        for mu in mus:
+            done = 0
+            for s in src.seeds:
+                f, g = src.path("packings", mu, ps[0], s), src.path("classes", mu, ps[0], s)
+                if done >= FLOPPY_SEEDS or not (os.path.exists(f) and os.path.exists(g)):
+                    continue
+                got = packing_rows(f, g, seed=s, eps_m=eps_m)
+                rows += [(mu, s, *r) for r in got]
+                done += bool(got)
+        src._cache["doctored"] = rows
+    return src._cache["doctored"]
+
+
 def claim_floppy(src: Sources) -> Claim:
     """10. Floppy modes appear at generalized isostaticity (Maxwell counting)."""
+    from fricjam.counting import TARGETS
+
     c = Claim(10, "Floppy modes arise at generalized isostaticity z = 3 + n_m",
               "the number of constraints of the motion is exactly equal to the number of degrees of "
               "freedom only if z = z_iso^m = 3 + n_m --- floppy modes arise at generalized isostaticity",
               "Nature of the low-energy displacements",
-              "the counting (fricjam.measures.floppy_bound): the slip treatment's zero and negative "
-              "modes beyond the 2 translations and the free spins, in every packing, against "
-              "max(0, -N' dz); the frictionless treatment (k_t = 0, 3 N' - N_c) at the smallest p, "
-              "where large mu puts z below 4: the stable packings reach only dz > 0, so at best "
-              "holds with a caveat: if every count is at least its bound and no packing with dz > 0 "
-              "has more than 2 floppy modes (none extensive in N'); fails otherwise")
+              "no stable packing reaches dz <= 0, so the counting is tested on doctored networks "
+              f"(fricjam.counting): in {FLOPPY_SEEDS} packings per mu at the smallest p, a random share of "
+              "the sticking contacts is treated as sliding (k_t = 0), to dz = "
+              + ", ".join(f"{t:+g}" for t in TARGETS) + ", and the zero and negative modes of each slip "
+              "matrix (dense) are set against Maxwell's bound -N' dz. Rule: " + RULES["floppy"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     ds = src.default
-    mus, ps = _grid(src)
+    rows = doctored(src)
+    if not rows:
+        return _missing(c, DEFAULT_CMD, "the packings and classes files at the smallest p")
+    _decide(c, V.rule_floppy([r[2:] for r in rows]))
+    table = []
+    for t in TARGETS:
+        near = [r for r in rows if abs(r[2] - t) < 0.5 * 0.05]
+        if not near:
+            continue
+        npr = np.array([r[3] for r in near], float)
+        modes = np.array([r[4] for r in near], float)
+        free = np.array([r[5] for r in near], float)
+        bound = -npr * np.array([r[2] for r in near])
+        table.append((f"{t:+g}", len(near), f"{np.mean(modes / npr):.4f}", f"{np.mean(bound / npr):+.4f}",
+                      f"{np.min(modes - bound):+.0f}", f"{np.max((modes - 2 - free) / npr):.4f}"))
+    c.lines = [f"{len(rows)} doctored slip matrices of {len({(r[0], r[1]) for r in rows})} packings "
+               f"(N = {src.n}, p = {_grid(src)[1][0]:.3g}); per target dz:", ""]
+    c.lines += _table(("dz", "matrices", "zero + negative modes / N'", "bound -dz", "smallest count - bound",
+                       "largest floppy beyond translations and free spins / N'"), table)
     s = ds.sel(treatment="slip")
     ok = (ds["converged"].values == 1) & np.isfinite(s["n_zero"].values)
     extra = (s["n_zero"] + s["n_negative"] - 2 - s["n_free_rotations"]).values[ok]
-    dz = ds["dz"].values[ok]
-    npr = ds["n_nonrattlers"].values[ok]
-    bound = np.maximum(-npr * dz, 0)
-    below = int(np.sum(extra < bound))
-    where = [f"mu = {float(ds['mu'].values[i]):g}, p = {float(ds['p'].values[j]):.3g}, seed {k}: "
-             f"{int(v)} (dz = {float(ds['dz'].values[i, j, k]):.3f})"
-             for (i, j, k), v in zip(np.argwhere(ok), extra) if v > 0]
-    c.lines = [f"Slip treatment, {ok.sum()} packings: dz from {dz.min():.3f} to {dz.max():.3f}; floppy modes "
-               f"(zero + negative - 2 - free spins) {int(extra.min())} to {int(extra.max())}; "
-               f"{len(where)} packings with any" + (f" ({'; '.join(where)})" if where else "")
-               + f"; {below} below the bound.", ""]
-    rows, fl_ok = [], []
-    for i, mu in enumerate(mus):
-        sp = src.spectra("frictionless", mu, ps[0])
-        if sp is None:
-            continue
-        idx = sp["seeds"].astype(int)
-        z = ds["z"].values[i, 0, idx]
-        n0 = sp["n_zero"] + sp["n_negative"]
-        b = np.array([M.floppy_bound("frictionless", n, zz) for n, zz in zip(sp["n_prime"], z)])
-        fl_ok.append(bool(np.all(n0 >= b)))
-        rows.append((f"{mu:g}", _pm(*_mean_se(z)), _pm(*_mean_se(n0 / sp["n_prime"])), _pm(*_mean_se(b / sp["n_prime"])),
-                     _pm(*_mean_se((n0 - b) / sp["n_prime"]), ".4f")))
-    if rows:
-        c.lines += [f"Frictionless treatment at p = {ps[0]:.3g} (per N'):", ""]
-        c.lines += _table(("mu", "z", "zero + negative modes / N'", "bound (3 N' - N_c) / N'", "excess / N' (self-stresses)"), rows)
-    c.lines += ["", "A packing at dz > 0 has more constraints than degrees of freedom, so it needs no floppy "
-                "mode; the line dz = 0 itself, where the paper's floppy modes appear, is the p -> 0 limit "
-                "that no stable packing reaches."]
-    stable = int(extra.max()) <= 2 and below == 0 and all(fl_ok)
-    c.verdict = "holds with a caveat" if stable else "fails"
-    c.key = (f"{int(np.sum(extra > 0))} of {ok.sum()} packings (dz >= {dz.min():.3f}) have a floppy mode; "
-             f"counts >= bound in {len(fl_ok) - fl_ok.count(False)} of {len(fl_ok)} frictionless cells")
-    c.sources = [f"{src.root}/dataset.nc", "frictionless modes files at the smallest p"]
+    c.lines += ["", f"The undoctored packings (slip treatment, {int(ok.sum())} packings, dz >= "
+                f"{float(np.nanmin(ds['dz'].values[ok])):.3f}): {int(np.sum(extra > 0))} have floppy modes beyond the "
+                f"translations and free spins (at most {int(extra.max())})."]
+    right = [r for r in rows if r[2] > 0 and r[4] - 2 - r[5] > 0]
+    if right:
+        c.lines += ["", f"{len(right)} doctored matrices at dz > 0 have floppy modes: Maxwell's count is global, "
+                    "and a random choice of sliding contacts leaves regions with fewer constraints than degrees "
+                    "of freedom inside a network that has more, which are floppy before the whole reaches "
+                    "dz = 0. The packings' own mobilized contacts are not placed at random (the undoctored "
+                    "count above), so this tests the counting on networks the preparation does not make."]
+    c.key = (f"{len(rows)} doctored matrices, dz from {min(r[2] for r in rows):+.3f} to {max(r[2] for r in rows):+.3f}: "
+             + c.reason)
+    c.sources = [f"{src.root}/dataset.nc", "packings and classes files at the smallest p"]
     return c
 
 
@@ -851,9 +975,8 @@ def claim_coupling(src: Sources) -> Claim:
               "Nature of the low-energy displacements",
               "the rotational share of the lowest modes' kinetic energy (fricjam.measures."
               "rotational_share; 0 pure translation, 1 pure spin) at the smallest p per mu, mean "
-              "over modes and seeds +- SE: holds if it lies between 0.1 and 0.9 at the smallest mu "
-              "(neither the rotational modes in a gap of the ellipsoids' spherical limit nor pure "
-              "translations)")
+              "over modes and seeds +- SE (neither the rotational modes in a gap of the ellipsoids' "
+              "spherical limit, share near 1, nor pure translations, near 0). Rule: " + RULES["coupling"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     mus, ps = _grid(src)
@@ -865,14 +988,243 @@ def claim_coupling(src: Sources) -> Claim:
     m, e, _ = rot[mus[0]]
     c.lines += ["", "For comparison, the frictionless treatment's spins are pure rotations (share 1) at w = 0, "
                 "apart from the translations."]
-    c.verdict = "holds" if 0.1 < m - 2 * e and m + 2 * e < 0.9 else "fails"
+    _decide(c, V.rule_coupling((m, e)))
     c.key = f"rotational share {_pm(m, e, '.2f')} at mu = {mus[0]:g}"
     c.sources = ["vectors files at the smallest p"]
     return c
 
 
+# ------------------------------------------------------------------------------ claims 12-17
+def _w_star(ds, i, j):
+    """(mean, SE over seeds) of the resolved per-packing w* at (mu_i, p_j); NaN for fewer than 2."""
+    w = ds["omega_star_packing_raw"].values[i, j]
+    ok = (ds["omega_star_packing_resolved"].values[i, j] == 1) & (ds["converged"].values[i, j] == 1)
+    return _mean_se(w[ok]) if ok.sum() >= 2 else (np.nan, np.nan)
+
+
+def claim_debye(src: Sources) -> Claim:
+    """12. Below w*, the DOS rises as Debye's 2D law, D ~ w."""
+    c = Claim(12, "Below w* the DOS rises as Debye's 2D law, D ~ w",
+              "The low-frequency part of the DOS shows linear D(w) ~ w Debye-like behavior up to a "
+              "normalized frequency w*", "fig 3c",
+              "at every (mu, p) of the slip spectra, the exponent s of D ~ w^s below w* from the pooled "
+              "integrated count C (C ~ w^(s+1)): s + 1 = ln(C(w*) / C(w*/4)) / ln 4 with w* the "
+              "study's pooled estimate; 95 % interval from a bootstrap over seeds. Rule: " + RULES["debye"])
+    if src.default is None:
+        return _missing(c, DEFAULT_CMD)
+    ds = src.default
+    mus, ps = _grid(src)
+    rows, intervals = [], []
+    for i, mu in enumerate(mus):
+        for j, p in enumerate(ps):
+            w = float(ds["omega_star"].sel(treatment="slip").values[i, j]) if "treatment" in ds["omega_star"].dims \
+                else float(ds["omega_star"].values[i, j])
+            sp = src.spectra("slip", mu, p)
+            if sp is None or not np.isfinite(w) or w / 4 <= float(np.nanmax(sp["lowest"])):
+                continue
+            g, n_seeds = sp["w_grid"], len(sp["seeds"])
+
+            def exponent(cts, g=g, w=w, n_seeds=n_seeds):  # cts: counts summed over the seeds drawn
+                a, b = np.interp(w / 4, g, cts), np.interp(w, g, cts)
+                return np.log(b / a) / np.log(4) - 1 if a >= n_seeds and b > a else np.nan
+
+            est, se = M.seed_bootstrap(exponent, [sp["counts"]])
+            if np.isfinite(est) and np.isfinite(se):
+                intervals.append((est - 1.96 * se, est + 1.96 * se))
+                rows.append((f"{mu:g}", f"{p:.3g}", f"{w:.3f}", _pm(est, se)))
+    c.lines = _table(("mu", "p", "w*", "s below w*"), rows) if rows else [
+        f"No point to test: at N = {src.n} the packings' lowest modes lie within a factor 4 below w*, or the "
+        f"{len(src.seeds)} seeds pool fewer than one mode a packing below w*/4, at every (mu, p): the Debye "
+        "range below w* holds a handful of modes at this N. A box of N = 16000 (the finite-size study) holds "
+        "16 times as many modes there and its lowest mode lies 4 times lower."]
+    _decide(c, V.rule_debye(intervals))
+    c.key = (f"s below w* at {len(rows)} points: {min(float(r[3].split()[0]) for r in rows):.2f} to "
+             f"{max(float(r[3].split()[0]) for r in rows):.2f}" if rows else "no point where w*/4 is resolved")
+    c.sources = [f"{src.root}/dataset.nc", "slip modes files"]
+    return c
+
+
+def claim_w_star_p(src: Sources) -> Claim:
+    """13. w* grows with p at fixed mu."""
+    c = Claim(13, "w* grows with p at fixed mu", "a normalized frequency w* which increases with pressure", "fig 3c",
+              "per mu, the least-squares slope of the per-(mu, p) mean of the resolved per-packing w* "
+              "(+- SE over seeds) against log10 p (fricjam.preparation._ols_slope, its SE from the "
+              "points' spread and errors). Rule: " + RULES["w_star_p"])
+    if src.default is None:
+        return _missing(c, DEFAULT_CMD)
+    from fricjam.preparation import _ols_slope
+
+    ds = src.default
+    mus, ps = _grid(src)
+    rows, slopes = [], []
+    for i, mu in enumerate(mus):
+        w = np.array([_w_star(ds, i, j) for j in range(len(ps))])
+        ok = np.isfinite(w[:, 0])
+        d, e = _ols_slope(np.log10(np.asarray(ps))[ok], w[ok, 0], w[ok, 1]) if ok.sum() >= 2 else (np.nan, np.nan)
+        slopes.append((d, e))
+        rows.append((f"{mu:g}", int(ok.sum()), ", ".join(_pm(*x) if np.isfinite(x[0]) else "-" for x in w), _pm(d, e)))
+    c.lines = _table(("mu", "resolved p", "w* at p = " + ", ".join(f"{p:.3g}" for p in ps), "d w* / d log10 p"), rows)
+    _decide(c, V.rule_w_star_p(slopes))
+    c.key = c.reason
+    c.sources = [f"{src.root}/dataset.nc"]
+    return c
+
+
+def claim_half_mobilized(src: Sources) -> Claim:
+    """14. n_m -> 1 as mu -> 0: every other contact is mobilized."""
+    c = Claim(14, "n_m -> 1 as mu -> 0 means every other contact is fully mobilized",
+              "n_m -> 1 (every other contact is fully mobilized)", "Nature of the low-energy displacements",
+              "at the smallest mu and p, the share of backbone contacts that are fully mobilized, "
+              "n_m / (z / 2) per packing, mean +- SE over seeds, interval +- 1.96 SE. Rule: "
+              + RULES["half_mobilized"])
+    if src.default is None:
+        return _missing(c, DEFAULT_CMD)
+    ds = src.default
+    mus, ps = _grid(src)
+    share = _seeds_of(ds, "n_m", 0, 0) / (_seeds_of(ds, "z", 0, 0) / 2)
+    m, e = _mean_se(share)
+    _decide(c, V.rule_half_mobilized((m - 1.96 * e, m + 1.96 * e)) if np.isfinite(e) else
+            (VERDICTS[3], "fewer than 2 packings at the smallest mu and p"))
+    c.lines = [f"At mu = {mus[0]:g}, p = {ps[0]:.3g}: mobilized share {_pm(m, e)} over {share.size} packings "
+               f"(n_m {_pm(*_mean_se(_seeds_of(ds, 'n_m', 0, 0)))}, z {_pm(*_mean_se(_seeds_of(ds, 'z', 0, 0)))})."]
+    c.key = f"mobilized share {_pm(m, e)} at mu = {mus[0]:g}"
+    c.sources = [f"{src.root}/dataset.nc"]
+    return c
+
+
+def claim_left_of_line(src: Sources) -> Claim:
+    """15. No stable packing lies left of the line."""
+    c = Claim(15, "No stable packing lies left of the generalized isostaticity line",
+              "Stable packings can not exist left of this line", "fig 1 (caption)", "dz of every converged packing of the default study. Rule: " + RULES["left_of_line"])
+    if src.default is None:
+        return _missing(c, DEFAULT_CMD)
+    ds = src.default
+    dz = ds["dz"].values[ds["converged"].values == 1]
+    _decide(c, V.rule_left_of_line(list(dz[np.isfinite(dz)])))
+    c.lines = [c.reason + "."]
+    c.key = c.reason
+    c.sources = [f"{src.root}/dataset.nc"]
+    return c
+
+
+def claim_normal(src: Sources) -> Claim:
+    """16. The low modes at mobilized contacts are purely tangential."""
+    c = Claim(16, "The low modes' motion at mobilized contacts is purely tangential",
+              "For m = 1 contacts, the movement still has to be tangential, but sliding at the contact "
+              "is permitted", "Nature of the low-energy displacements",
+              "over the stored lowest modes of every packing at the smallest p: at the fully mobilized "
+              "contacts, the rms normal relative displacement (u_j - u_i) . n over the rms slip delta t, "
+              "mean over modes, then over seeds +- SE. Rule: " + RULES["normal"])
+    if src.default is None:
+        return _missing(c, DEFAULT_CMD)
+    ds = src.default
+    mus, ps = _grid(src)
+    ratio = _per_mu_shapes(src, ps[0], "normal_ratio")
+    rows, per = [], []
+    for i, mu in enumerate(mus):
+        nm = float(np.nanmean(_seeds_of(ds, "n_m", i, 0)))
+        if nm > 0.05:
+            per.append(ratio[mu][:2])
+        rows.append((f"{mu:g}", f"{nm:.3f}", ratio[mu][2], _pm(*ratio[mu][:2])))
+    c.lines = _table(("mu", "n_m", "packings", "normal / slip at mobilized contacts"), rows)
+    _decide(c, V.rule_normal(per))
+    c.key = f"mu = {mus[0]:g}: normal / slip {_pm(*ratio[mus[0]][:2])}"
+    c.sources = ["vectors, packings and classes files at the smallest p"]
+    return c
+
+
+DZ_PAIR = 0.03  # claim 17: cells whose mean dz agree within this are "at equal dz"
+
+
+def _shares(g, counts, edges):
+    """Shares of the modes in the bins edges (points of any w) of integrated counts on grid g."""
+    c = np.interp(edges, g, counts, right=np.nan)
+    d = np.diff(c)
+    return d / np.nansum(d)
+
+
+def claim_scaling(src: Sources) -> Claim:
+    """17. w = omega / p^(1/6) removes the Hertzian softening."""
+    c = Claim(17, "w = omega / p^(1/6) removes the Hertzian softening",
+              "the rescaled frequencies w = omega/p^(1/6), appropriate for Hertz-Mindlin forces which "
+              "exhibit a trivial softening with frequencies scaling as sqrt(k) ~ p^(1/6)", "DOS", "the slip DOS of two cells at equal dz (within "
+              f"{DZ_PAIR}) and pressures a decade or more apart, compared in w and in omega "
+              "(total variation over the bins 0.1 <= w <= 2 of the lower p, the same omega bins for both; "
+              "SE from a bootstrap over seeds). Rule: " + RULES["scaling"])
+    if src.default is None:
+        return _missing(c, DEFAULT_CMD)
+    ds = src.default
+    mus, ps = _grid(src)
+    dz = {(i, j): np.nanmean(_seeds_of(ds, "dz", i, j)) for i in range(len(mus)) for j in range(len(ps))}
+    pairs, rows = [], []
+    cells = sorted(dz, key=lambda k: (k[1], k[0]))
+    for a in cells:
+        for b in cells:
+            if not (ps[b[1]] >= 10 * ps[a[1]] * (1 - 1e-9) and abs(dz[a] - dz[b]) < DZ_PAIR):
+                continue
+            sa, sb = src.spectra("slip", mus[a[0]], ps[a[1]]), src.spectra("slip", mus[b[0]], ps[b[1]])
+            if sa is None or sb is None or len(sa["seeds"]) < 2 or len(sb["seeds"]) < 2:
+                continue
+            k = min(len(sa["seeds"]), len(sb["seeds"]))
+            e_w = np.linspace(0.1, 2.0, 39)
+            ratio = (ps[b[1]] / ps[a[1]]) ** (1 / 6)  # omega_b / omega_a at one w
+
+            def gap(ca, cb, g=sa["w_grid"], e_w=e_w, ratio=ratio):
+                in_w = 0.5 * np.nansum(np.abs(_shares(g, ca, e_w) - _shares(g, cb, e_w)))
+                in_omega = 0.5 * np.nansum(np.abs(_shares(g, ca, e_w) - _shares(g, cb, e_w / ratio)))
+                return in_omega - in_w
+
+            d, e = M.seed_bootstrap(gap, [sa["counts"][:k], sb["counts"][:k]])
+            pairs.append((d, e))
+            rows.append((f"({mus[a[0]]:g}, {ps[a[1]]:.3g})", f"({mus[b[0]]:g}, {ps[b[1]]:.3g})",
+                         f"{dz[a]:.3f}, {dz[b]:.3f}", _pm(d, e)))
+    c.lines = _table(("cell (mu, p)", "cell at larger p", "mean dz", "omega distance - w distance"), rows) \
+        if rows else ["no pair of cells a decade apart in p with equal dz"]
+    _decide(c, V.rule_scaling(pairs))
+    c.key = f"{len(pairs)} pairs at equal dz: " + c.reason
+    c.sources = [f"{src.root}/dataset.nc", "slip modes files"]
+    return c
+
+
+def claim_not_tested(number: int, title: str, quote: str, section: str, why: str, cost: str) -> Claim:
+    """A claim of the paper that no study here measures: "not tested here", with why and what it takes."""
+    c = Claim(number, title, quote, section, "none here: " + why)
+    c.reason = why
+    c.key = "not measured here"
+    c.lines = [f"Not tested here: {why}. What it would take: {cost}."]
+    c.command = "-"
+    return c
+
+
+def claim_rotational_band(src: Sources) -> Claim:
+    """18. No gapped rotational band as mu -> 0."""
+    return claim_not_tested(
+        18, "No gapped rotational band as mu -> 0",
+        "Unlike in the case of the spherical limit of ellipsoids, where the rotational modes appear in the "
+        "gap of translational modes, here translations and rotations remain strongly coupled",
+        "Nature of the low-energy displacements",
+        "the rotational share resolved in frequency needs every eigenvector of a packing; the study stores "
+        "the 6 lowest of one packing per (mu) at the smallest p",
+        "`fricjam dos --vectors` of all 3 N' modes at the smallest mu and p (dense eigh of 3000 x 3000: "
+        "seconds a packing at N = 1000) and the share binned in w")
+
+
+def claim_ft_term(src: Sources) -> Claim:
+    """19. The neglected O(f_t) term of the dynamical matrix is small."""
+    return claim_not_tested(
+        19, "The neglected O(f_t) term of the dynamical matrix is small",
+        "This effect is of the order of f_t itself [...] the contribution of these terms can be neglected",
+        "Dynamical matrix",
+        "fricjam.dynmat builds eq. (2) without the O(f_t) term (model §5), so eigenvalues with it cannot "
+        "be compared here",
+        "the term's Hessian blocks in fricjam.dynmat as a fifth treatment, then the eigenvalue shifts "
+        "on the same packings")
+
+
 CLAIMS = (claim_approach, claim_pressure, claim_damping, claim_limits, claim_plateau, claim_mu_zero,
-          claim_kt_zero, claim_law, claim_sliding, claim_floppy, claim_coupling)
+          claim_kt_zero, claim_law, claim_sliding, claim_floppy, claim_coupling, claim_debye,
+          claim_w_star_p, claim_half_mobilized, claim_left_of_line, claim_normal, claim_scaling,
+          claim_rotational_band, claim_ft_term)
 
 
 def all_claims(src: Sources, n_boot: int = 200) -> list[Claim]:
@@ -882,20 +1234,84 @@ def all_claims(src: Sources, n_boot: int = 200) -> list[Claim]:
 def claims_page(root: str = "results", n_boot: int = 200) -> str:
     """The ledger (module contract): the table of claims, verdicts and key numbers, then one
     section per claim."""
+    src = Sources(root)
+    return render_page(src, all_claims(src, n_boot), root)
+
+
+LEDGER_BEGIN, LEDGER_END = "<!-- claims-ledger: written by `python -m fricjam report claims --readme README.md` -->", \
+    "<!-- /claims-ledger -->"
+
+
+def ledger_lines(cl: list[Claim]) -> list[str]:
+    """The ledger's table: number, claim, verdict, key number (the page's and README's)."""
+    return _table(("#", "claim", "verdict", "key number"), [(k.number, k.title, k.verdict, k.key) for k in cl])
+
+
+def with_ledger(text: str, table: list[str]) -> str:
+    """text (README.md) with the lines between LEDGER_BEGIN and LEDGER_END replaced by table;
+    ValueError if the markers are missing."""
+    if LEDGER_BEGIN not in text or LEDGER_END not in text:
+        raise ValueError(f"README has no ledger markers ({LEDGER_BEGIN!r} ... {LEDGER_END!r})")
+    head, rest = text.split(LEDGER_BEGIN, 1)
+    _, tail = rest.split(LEDGER_END, 1)
+    return head + LEDGER_BEGIN + "\n" + "\n".join(table) + "\n" + LEDGER_END + tail
+
+
+def ledger_of_page(text: str) -> list[str]:
+    """The ledger's table lines of a claims page (the rows under '## The ledger')."""
+    rest = text.split("## The ledger", 1)[1].lstrip("\n").splitlines()
+    out = []
+    for line in rest:
+        if not line.startswith("|"):
+            break
+        out.append(line)
+    return out
+
+
+def _rows(ledger: list[str]) -> dict:
+    """{claim title: (number, verdict)} of a ledger table's lines."""
+    out = {}
+    for line in ledger[2:]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) >= 3 and cells[0].isdigit():
+            out[cells[1]] = (int(cells[0]), cells[2])
+    return out
+
+
+def with_changes(text: str, previous: str | None, label: str) -> str:
+    """The claims page text with a section, after the ledger, listing the claims whose verdict
+    differs from those of the previous page (its text, None: none) and the claims it lacked."""
+    if previous is None or "## The ledger" not in previous:
+        return text
+    old, new = _rows(ledger_of_page(previous)), _rows(ledger_of_page(text))
+    changed = [(t, old[t][1], v) for t, (_, v) in new.items() if t in old and old[t][1] != v]
+    added = [t for t in new if t not in old]
+    lines = ["", f"## Verdicts changed since the previous page ({label})", ""]
+    lines += [f"- {new[t][0]}. {t}: {a} -> **{b}**" for t, a, b in changed] or ["- none"]
+    if added:
+        lines += ["", "New claims: " + "; ".join(f"{new[t][0]}. {t} ({new[t][1]})" for t in added) + "."]
+    head, tail = text.split("\n## 1. ", 1)
+    return head.rstrip("\n") + "\n" + "\n".join(lines) + "\n\n## 1. " + tail
+
+
+def render_page(src: Sources, cl: list[Claim], root: str) -> str:
+    """The page of the claims cl (claims_page)."""
     from fricjam import __version__
 
-    src = Sources(root)
-    cl = all_claims(src, n_boot)
     lines = ["# Every claim of the paper, tested", "",
              f"Generated by `python -m fricjam report claims --file {root} --out docs/results/claims.md` "
              f"(fricjam {__version__}; `snakemake -j2 claims` builds what it reads). Means ± standard "
              "errors over seeds; intervals 95 %. Verdicts: " + ", ".join(VERDICTS) + ".", ""]
     lines += _sources_lines(src)
     lines += ["", "## The ledger", ""]
-    lines += _table(("#", "claim", "verdict", "key number"), [(k.number, k.title, k.verdict, k.key) for k in cl])
+    lines += ledger_lines(cl)
+    lines += ["", "Each verdict is decided by its rule (fricjam.verdicts; stated under Test below), from the "
+              "numbers on the page; tests/test_claims.py holds, for every rule, an input that must make it "
+              "fail and one that must make it hold. Equivalence claims use margins fixed in the code before "
+              "the numbers; too little data reads \"not tested here\", with its reason."]
     for k in cl:
         lines += ["", f"## {k.number}. {k.title}", "", f"> \"{k.quote}\" ({k.section})", "",
-                  f"**Test.** {k.test}.", "", f"**Verdict: {k.verdict}.**", ""] + k.lines
+                  f"**Test.** {k.test}.", "", f"**Verdict: {k.verdict}** ({k.reason}).", ""] + k.lines
         lines += ["", f"**Made by** `{k.command}`, then `python -m fricjam report claims`; from "
                   + "; ".join(k.sources) + "." if k.sources else ""]
     return "\n".join(lines) + "\n"
@@ -917,5 +1333,6 @@ def _sources_lines(src) -> list[str]:
     return ["".join(out)]
 
 
-__all__ = ["Claim", "Sources", "VERDICTS", "CLAIMS", "all_claims", "claims_page", "packing_w_stars",
+__all__ = ["Claim", "Sources", "VERDICTS", "CLAIMS", "all_claims", "claims_page", "render_page", "ledger_lines",
+           "with_ledger", "ledger_of_page", "with_changes", "LEDGER_BEGIN", "LEDGER_END", "n_m_modes", "doctored", "packing_w_stars",
            "estimator_sets", "estimator_fits", "synthetic_bias"] + [f.__name__ for f in CLAIMS]

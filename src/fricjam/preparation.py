@@ -437,6 +437,30 @@ def damping_slope(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") 
     return _ols_slope(g, t["n_m_mean"].values, t["n_m_se"].values)
 
 
+def damping_switch(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") -> tuple:
+    """Where n_m switches along a damping family at (mu, p, N = n): (gamma_half, gamma_below,
+    gamma_above), the damping at which the mean n_m crosses half its largest value over the
+    family (linear in log10 gamma between the two dampings that bracket the crossing, the first
+    one from below), and that bracket: the switch is no wider than it. NaN where the largest
+    mean n_m is below 0.1 or n_m does not cross half of it from below."""
+    names = list(names)
+    t = ds.sel(N=n, protocol=names).sel(mu=mu, p=p)
+    g = np.asarray([float(ds[key].sel(protocol=k)) for k in names])
+    order = np.argsort(g)
+    g, m = g[order], np.asarray(t["n_m_mean"].values, float)[order]
+    ok = np.isfinite(m)
+    g, m = g[ok], m[ok]
+    if m.size < 2 or np.max(m) < 0.1:
+        return np.nan, np.nan, np.nan
+    half = 0.5 * np.max(m)
+    up = np.flatnonzero((m[:-1] < half) & (m[1:] >= half))
+    if up.size == 0:
+        return np.nan, np.nan, np.nan
+    k = int(up[0])
+    lg = np.log10(g[k]) + (half - m[k]) / (m[k + 1] - m[k]) * (np.log10(g[k + 1]) - np.log10(g[k]))
+    return float(10**lg), float(g[k]), float(g[k + 1])
+
+
 def family_slopes(ds, n: int) -> list[tuple]:
     """(family label, mu, p, slope, se) of :func:`damping_slope` for every family of
     :func:`damping_families` and every (mu, p) at N = n where it is defined."""

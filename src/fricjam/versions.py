@@ -31,7 +31,7 @@ APPROACH_VERSION = 1  # the approach table (fricjam.approach)
 SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
 LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
 PREPARATION_VERSION = 2  # 2: n_near, n_high and m_mean, the mobilization near the threshold (fricjam.preparation)
-CLAIMS_VERSION = 1  # the ledger of the paper's claims (fricjam.claims, fricjam.measures)
+CLAIMS_VERSION = 2  # 2: every verdict by its rule (fricjam.verdicts), 19 claims, claim 10 on doctored matrices
 
 DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)
 PAIRWISE_VERSION = 1  # the pairwise exact dashpot substep (fricjam.integrate.dashpot_sweep)

@@ -58,15 +58,31 @@ def run_preparation(a):
 def run_report(a):
     from fricjam.report import page
 
+    if a.readme and a.study != "claims":
+        raise ValueError("parameter 'readme' is for the claims page (its ledger goes into README)")
+    if a.readme and not os.path.isfile(a.readme):
+        raise ValueError(f"parameter 'readme' = {a.readme!r}: no such file")
     text = page(a.study, a.file)
+    if a.study == "claims" and a.out != "-" and os.path.isfile(a.out):
+        from fricjam.claims import with_changes
+
+        text = with_changes(text, open(a.out).read(), f"the {a.out} this command replaced")
+    if a.readme:
+        from fricjam.claims import ledger_of_page, with_ledger
+
+        _write_text(a.readme, with_ledger(open(a.readme).read(), ledger_of_page(text)))
     if a.out == "-":
         print(text, end="")
         return 0
-    tmp = f"{a.out}.tmp"
+    _write_text(a.out, text)
+    return 0
+
+
+def _write_text(path: str, text: str) -> None:
+    tmp = f"{path}.tmp"
     with open(tmp, "w") as f:
         f.write(text)
-    os.replace(tmp, a.out)
-    return 0
+    os.replace(tmp, path)
 
 
 def run_figure(a):
@@ -155,6 +171,8 @@ def add_commands(sub):
     p.add_argument("--file", default=None, help="the study's result file (default: its path under results/; "
                    "finite_size and claims: the results folder, default results)")
     p.add_argument("--out", default="-", help="Markdown file to write (default: stdout)")
+    p.add_argument("--readme", default=None,
+                   help="claims: also write the ledger into this file (README.md) between its ledger markers")
     p.set_defaults(run=run_report)
 
     p = sub.add_parser("figure", help="draw one of the paper's figures")
