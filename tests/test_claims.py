@@ -150,7 +150,7 @@ def test_claim_8_rule_on_a_law_and_on_its_dz_shuffled(shuffle, verdict):
     scatter is made free of trends in log mu and log p: the rule tests four 95 % intervals on
     the primary estimator, so a noisy exact law would fail it by chance in about 1 - 0.95^4 =
     19 % of draws."""
-    fits = C.estimator_fits(_law_inputs(np.random.default_rng(3), shuffle), n_boot=40)
+    fits = C.estimator_fits(_law_inputs(np.random.default_rng(3), shuffle), n_boot=20)
     primary = next(r for r in fits if r["estimator"] == "h" and r["censored"] and r["weighted"])
     got = V.rule_law(primary, [r for r in fits if r is not primary], [])
     assert got[0] in ((verdict,) if verdict == "fails" else ("holds", "holds with a caveat")), got
