@@ -57,3 +57,19 @@ def test_size_steps_pool_the_protocols_and_count_a_packing_once():
     (a1, b1, d1, e1, k1), (a2, b2, d2, e2, k2) = size_steps(t, "n_m", 0.3, 1e-4)
     assert (a1, b1, a2, b2) == (256, 1000, 1000, 4000) and k1 == k2 == 2
     assert d1 == pytest.approx(-0.05, abs=3 * e1) and d2 == pytest.approx(-0.025, abs=3 * e2)
+
+
+def test_size_law_tells_a_power_law_limit_from_a_log_fall():
+    """fricjam.intensive.size_law on constructed samples: a power law with a limit is found
+    with that limit inside its 95 % interval; a straight fall in log N gives no limit."""
+    from fricjam.intensive import size_law
+
+    rng = np.random.default_rng(1)
+    ns = (256, 1000, 4000, 16000, 64000)
+    power = {n: 0.05 + 0.3 * (n / 1000) ** -0.5 + rng.normal(0, 0.01, 16) for n in ns}
+    r = size_law(power, n_boot=100)
+    assert r["winner"] == "power" and r["q_inf_low"] <= 0.05 <= r["q_inf_high"], r
+    fall = {n: 0.2 - 0.04 * np.log10(n / 1000) + rng.normal(0, 0.005, 16) for n in ns}
+    r = size_law(fall, n_boot=100)
+    assert r["winner"] != "power" and np.isnan(r["q_inf_low"]), r
+    assert size_law({256: [0.1, 0.2], 1000: [0.1, 0.2]})["winner"] == "too few sizes"

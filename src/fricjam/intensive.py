@@ -15,6 +15,10 @@ has the preparation table's variables over (protocol, N, mu, p, seed), with n_ne
   a finite-size trend, and (from N = 1000 to the largest N) the correction to a study at
   N = 1000.
 * :func:`protocol_verdicts`: per protocol, the points where z and n_m stay within 2 SE.
+* :func:`size_law`: q against N by the two laws q = q_inf + c N^(-x) and q = a + b log10 N,
+  weighted least squares on the per-N means, compared by AIC (chi^2 + 2 parameters); q_inf with
+  a 95 % bootstrap interval over the seeds of every N where the power law wins, else "no limit"
+  within the sizes (issue #40).
 * :func:`size_steps`: q(N_b) - q(N_a) between consecutive sizes, pooled over the protocols
   (inverse-variance weights; every protocol's seeds are its own): a finite-size correction
   that converges shrinks from one step to the next (as N^-1/2, the step from 1000 to 4000 is
@@ -67,6 +71,69 @@ def log_slope(ds, protocol: str, q: str, mu: float, p: float, n_min: int = 0) ->
     return float(slope), float(1.0 / np.sqrt(sxx))
 
 
+X_MAX = 2.0  # the largest exponent of the power law (a 1/N correction is x = 1)
+
+
+def _fit_laws(n, mean, se):
+    """(power fit (q_inf, c, x, chi2), log fit (a, b, chi2)) of per-N means with errors se."""
+    from scipy.optimize import curve_fit
+
+    n, mean, se = (np.asarray(v, float) for v in (n, mean, se))
+    w = np.maximum(se, 1e-12)
+    lg = np.log10(n)
+    X = np.column_stack([np.ones_like(lg), lg])
+    ab = np.linalg.lstsq(X / w[:, None], mean / w, rcond=None)[0]
+    chi_log = float(np.sum(((X @ ab - mean) / w) ** 2))
+    law = lambda N, q, c, x: q + c * (N / 1000.0) ** (-x)  # noqa: E731
+    best = None
+    for x0 in (0.25, 0.5, 1.0):
+        try:
+            par, _ = curve_fit(law, n, mean, p0=(mean[-1], mean[0] - mean[-1], x0), sigma=w,
+                               absolute_sigma=True, bounds=([-np.inf, -np.inf, 1e-3], [np.inf, np.inf, X_MAX]),
+                               maxfev=20000)
+        except (RuntimeError, ValueError):
+            continue
+        chi = float(np.sum(((law(n, *par) - mean) / w) ** 2))
+        if best is None or chi < best[3]:
+            best = (*map(float, par), chi)
+    return best, (float(ab[0]), float(ab[1]), chi_log)
+
+
+def size_law(samples: dict, n_boot: int = 400, seed: int = 0) -> dict:
+    """The finite-size law of one quantity from samples {N: per-seed values} (>= 4 sizes, >= 2
+    seeds each): the power fit (q_inf, c, x) and the log fit (a, b) with their chi^2 and AIC,
+    which wins (AIC lower by >= 2, else 'neither'), and q_inf's 95 % bootstrap interval (seeds
+    resampled within each N; NaN where the power law does not win, or a resample's x reaches
+    its bound). NaNs for too few sizes."""
+    ns = sorted(k for k, v in samples.items() if np.isfinite(v).sum() >= 2)
+    out = dict(sizes=ns, q_inf=np.nan, q_inf_low=np.nan, q_inf_high=np.nan, winner="too few sizes")
+    if len(ns) < 4:
+        return out
+    vals = [np.asarray(samples[k], float)[np.isfinite(samples[k])] for k in ns]
+    mean = np.array([v.mean() for v in vals])
+    se = np.array([v.std(ddof=1) / np.sqrt(v.size) for v in vals])
+    power, log = _fit_laws(ns, mean, se)
+    aic_p = power[3] + 2 * 3 if power else np.inf
+    aic_l = log[2] + 2 * 2
+    winner = "power" if aic_p <= aic_l - 2 else "log" if aic_l <= aic_p - 2 else "neither"
+    out.update(mean=mean, se=se, power=power, log=log, aic_power=aic_p, aic_log=aic_l, winner=winner)
+    if winner != "power":
+        return out
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(n_boot):
+        b = [v[rng.integers(0, v.size, v.size)] for v in vals]
+        m = np.array([x.mean() for x in b])
+        e = np.array([max(x.std(ddof=1), 1e-12) / np.sqrt(x.size) for x in b])
+        f = _fit_laws(ns, m, e)[0]
+        draws.append(f[0] if f and f[2] < X_MAX * (1 - 1e-6) and f[2] > 1e-3 * (1 + 1e-6) else np.nan)
+    draws = np.asarray(draws)
+    out["q_inf"] = power[0]
+    if np.isfinite(draws).mean() >= 0.95:
+        out["q_inf_low"], out["q_inf_high"] = map(float, np.nanpercentile(draws, [2.5, 97.5]))
+    return out
+
+
 def protocol_verdicts(ds) -> dict:
     """{protocol: {q: [(mu, p, t, N_a, N_b, diff), ...]}} for q in z, n_m, dz, n_high."""
     out = {}
@@ -116,7 +183,7 @@ def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
     return good
 
 
-__all__ = ["size_test", "log_slope", "protocol_verdicts", "size_steps", "intensive_protocols", "K_SE"]
+__all__ = ["size_law", "size_test", "log_slope", "protocol_verdicts", "size_steps", "intensive_protocols", "K_SE"]
 
 
 def _points(ds):
