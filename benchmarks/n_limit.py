@@ -56,7 +56,7 @@ def main(argv=None):
         pw, lg = r["power"], r["log"]
         limit = (f"q_inf = {r['q_inf']:.3f} [{r['q_inf_low']:.3f}, {r['q_inf_high']:.3f}]"
                  if r["winner"] == "power" and np.isfinite(r["q_inf_low"]) else
-                 f"no limit within N <= {max(s)} ({r['winner']} law preferred)")
+                 f"no limit within N <= {max(r['sizes'])} ({r['winner']} law preferred)")
         print(f"| {q} | {pw[0]:.3f}, {pw[2]:.2f}, {pw[3]:.1f} | {lg[1]:+.4f}, {lg[2]:.1f} | "
               f"{r['aic_power']:.1f}, {r['aic_log']:.1f} | {limit} |")
 
