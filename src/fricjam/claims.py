@@ -470,24 +470,25 @@ def _common(a, b):
 
 def _dist(src, ta, tb, mu, p, lo=0.0):
     """(TV distance of the seed-pooled DOS of treatments ta and tb on the same packings, SE)."""
-    a, b = src.spectra(ta, mu, p), src.spectra(tb, mu, p)
+    return _tv(src, (ta, mu), (tb, mu), p, lo)
+
+
+def _dist_between(src, t, mu_a, mu_b, p, lo=0.0):
+    """(TV distance between the seed-pooled DOS of treatment t at mu_a and at mu_b, both at p,
+    SE by a bootstrap that draws the same seed numbers of the two independent sets)."""
+    return _tv(src, (t, mu_a), (t, mu_b), p, lo)
+
+
+def _tv(src, cell_a, cell_b, p, lo=0.0):
+    """(TV distance of the seed-pooled DOS of two (treatment, mu) cells at p over their common
+    seeds, bootstrap SE over those seeds); NaN where either spectrum is missing."""
+    a, b = src.spectra(cell_a[0], cell_a[1], p), src.spectra(cell_b[0], cell_b[1], p)
     if a is None or b is None:
         return np.nan, np.nan
     _, ia, ib = _common(a, b)
     e = _edges(src, lo)
     return M.seed_bootstrap(lambda x, y: M.total_variation(a["w_grid"], x, y, e),
                             [a["counts"][ia], b["counts"][ib]])
-
-
-def _dist_between(src, t, mu_a, mu_b, p, lo=0.0):
-    """(TV distance between the seed-pooled DOS of treatment t at mu_a and at mu_b, both at p,
-    SE by a bootstrap that draws the same seed numbers of the two independent sets)."""
-    a, b = src.spectra(t, mu_a, p), src.spectra(t, mu_b, p)
-    if a is None or b is None:
-        return np.nan, np.nan
-    _, ia, ib = _common(a, b)
-    e = _edges(src, lo)
-    return M.seed_bootstrap(lambda x, y: M.total_variation(a["w_grid"], x, y, e), [a["counts"][ia], b["counts"][ib]])
 
 
 def claim_plateau(src: Sources) -> Claim:
