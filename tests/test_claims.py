@@ -223,3 +223,15 @@ def test_the_page_lists_the_verdicts_that_changed():
     out = C.with_changes(new, old, "before")
     assert "- 2. B: holds -> **fails**" in out and "3. C (holds)" in out and "A: holds" not in out
     assert out.index("Verdicts changed") < out.index("## 1. A") and C.with_changes(new, None, "x") == new
+
+
+def test_the_page_beside_another_lists_each_verdict_that_differs_with_both_numbers():
+    head = "# x\n\n## The ledger\n\n| # | claim | verdict | key number |\n|---|---|---|---|\n"
+    small = head + "| 1 | A | holds | 1.0 |\n| 2 | B | holds | 2.0 |\n\nText.\n\n## 1. A\n"
+    large = head + "| 1 | A | holds | 1.1 |\n| 2 | B | fails | 2.5 |\n\nText.\n\n## 1. A\n"
+    out = C.with_comparison(large, small, "`small.md`")
+    assert "- 2. B: **fails** here (2.5); holds there (2.0)" in out and "- 1. A" not in out
+    assert "1 of 2 claims have the same verdict" in out and out.index("beside `small.md`") < out.index("## 1. A")
+    assert "no verdict differs" in C.with_comparison(small, small, "itself")
+    with pytest.raises(ValueError, match="small.md has no"):
+        C.with_comparison(large, "# no ledger\n", "small.md")

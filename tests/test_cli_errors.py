@@ -115,6 +115,9 @@ CASES = {
     "dos --vectors 10000 at N = 64": (
         lambda t, c: ["dos", dynmat_file(t, c), "--vectors", "10000"],
         BAD_INPUT, r"parameter 'vectors' = 10000: \S*D\.nc has \d+ degrees of freedom, so at most \d+"),
+    "report claims --beside a page that is not there": (
+        lambda t, c: ["report", "claims", "--file", t, "--beside", t / "nope.md", "--out", t / "out.md"],
+        BAD_INPUT, r"parameter 'beside' = '\S*nope\.md': no such file"),
 }
 
 

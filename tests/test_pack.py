@@ -279,3 +279,26 @@ def test_cli_barostat_time_ref_n(tmp_path):
     assert main(["pack", "--n", "20", "--mu", "0.5", "--p", "1e-3", "--seed", "3",
                  "--barostat-time-ref-n", "80", "--out", str(out)]) == 0
     assert xr.open_dataset(out).attrs["barostat_time_ref_n"] == 80
+
+
+def test_contact_events_between_two_records():
+    """Made, broken, onto and off the cap, from constructed contact sets (keys i N + j)."""
+    from fricjam.pack import contact_events
+
+    prev = (np.array([1, 2, 3, 4]), np.array([2, 3]))  # 2 and 3 at the cap
+    now = (np.array([2, 3, 5, 6]), np.array([3, 5]))   # 1, 4 broken; 5, 6 made; 2 off; 5 onto
+    assert contact_events(prev, now) == dict(made=2, broken=2, onto_cap=1, off_cap=1, off_cap_broken=0)
+    now = (np.array([3, 4]), np.array([4]))            # 2 broken at the cap, 3 off, 4 onto
+    assert contact_events(prev, now) == dict(made=0, broken=2, onto_cap=1, off_cap=1, off_cap_broken=1)
+
+
+def test_trace_events_account_for_the_counts():
+    """Along a preparation the trace's events add up: contacts now = before + made - broken,
+    and contacts at the cap now = before + onto - off - off_broken, at every record."""
+    trace = []
+    prepare(64, 3, ContactParams(mu=0.3), 1e-4, ProtocolParams(), progress=None, trace=trace)
+    assert len(trace) > 3 and trace[0]["made"] == 0
+    for a, b in zip(trace, trace[1:]):
+        assert b["n_contacts"] == a["n_contacts"] + b["made"] - b["broken"]
+        assert b["n_sliding"] == a["n_sliding"] + b["onto_cap"] - b["off_cap"] - b["off_cap_broken"]
+    assert sum(r["onto_cap"] for r in trace) > 0

@@ -150,9 +150,9 @@ def test_a_dashpot_family_varies_gamma_n_equal_to_gamma_t_alone():
 def test_damping_slope_is_not_pinned_by_points_at_zero():
     """n_m = 0, 0, 0.8 +- 0.1 over gamma = 0.05, 0.1, 0.2 (two points with every seed at 0, SE 0):
     the slope is (0.8 - 0) / log10(4) with SE 0.1 / (2 log10 2), not the 0 a weighted fit gives."""
-    from fricjam.preparation import _ols_slope
+    from fricjam.preparation import ols_slope
 
     x = np.log10([0.05, 0.1, 0.2])
-    d, e = _ols_slope(x, np.array([0.0, 0.0, 0.8]), np.array([0.0, 0.0, 0.1]))
+    d, e = ols_slope(x, np.array([0.0, 0.0, 0.8]), np.array([0.0, 0.0, 0.1]))
     assert d == pytest.approx(0.8 / np.log10(4)) and e == pytest.approx(0.1 / (2 * np.log10(2)))
-    assert np.isnan(_ols_slope(x[:1], np.zeros(1), np.zeros(1))[0])
+    assert np.isnan(ols_slope(x[:1], np.zeros(1), np.zeros(1))[0])

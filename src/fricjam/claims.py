@@ -1049,11 +1049,11 @@ def claim_w_star_p(src: Sources) -> Claim:
     """13. w* grows with p at fixed mu."""
     c = Claim(13, "w* grows with p at fixed mu", "a normalized frequency w* which increases with pressure", "fig 3c",
               "per mu, the least-squares slope of the per-(mu, p) mean of the resolved per-packing w* "
-              "(+- SE over seeds) against log10 p (fricjam.preparation._ols_slope, its SE from the "
+              "(+- SE over seeds) against log10 p (fricjam.preparation.ols_slope, its SE from the "
               "points' spread and errors). Rule: " + RULES["w_star_p"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
-    from fricjam.preparation import _ols_slope
+    from fricjam.preparation import ols_slope
 
     ds = src.default
     mus, ps = _grid(src)
@@ -1061,7 +1061,7 @@ def claim_w_star_p(src: Sources) -> Claim:
     for i, mu in enumerate(mus):
         w = np.array([_w_star(ds, i, j) for j in range(len(ps))])
         ok = np.isfinite(w[:, 0])
-        d, e = _ols_slope(np.log10(np.asarray(ps))[ok], w[ok, 0], w[ok, 1]) if ok.sum() >= 2 else (np.nan, np.nan)
+        d, e = ols_slope(np.log10(np.asarray(ps))[ok], w[ok, 0], w[ok, 1]) if ok.sum() >= 2 else (np.nan, np.nan)
         slopes.append((d, e))
         rows.append((f"{mu:g}", int(ok.sum()), ", ".join(_pm(*x) if np.isfinite(x[0]) else "-" for x in w), _pm(d, e)))
     c.lines = _table(("mu", "resolved p", "w* at p = " + ", ".join(f"{p:.3g}" for p in ps), "d w* / d log10 p"), rows)
@@ -1232,11 +1232,11 @@ def all_claims(src: Sources, n_boot: int = 200) -> list[Claim]:
     return [f(src, n_boot) if f is claim_law else f(src) for f in CLAIMS]
 
 
-def claims_page(root: str = "results", n_boot: int = 200) -> str:
+def claims_page(root: str = "results", n_boot: int = 200, out: str = "docs/results/claims.md") -> str:
     """The ledger (module contract): the table of claims, verdicts and key numbers, then one
-    section per claim."""
+    section per claim; out: the page's path, named in its first line."""
     src = Sources(root)
-    return render_page(src, all_claims(src, n_boot), root)
+    return render_page(src, all_claims(src, n_boot), root, out)
 
 
 LEDGER_BEGIN, LEDGER_END = "<!-- claims-ledger: written by `python -m fricjam report claims --readme README.md` -->", \
@@ -1270,13 +1270,19 @@ def ledger_of_page(text: str) -> list[str]:
 
 
 def _rows(ledger: list[str]) -> dict:
-    """{claim title: (number, verdict)} of a ledger table's lines."""
+    """{claim title: (number, verdict, key number)} of a ledger table's lines."""
     out = {}
     for line in ledger[2:]:
         cells = [c.strip() for c in line.strip("|").split("|")]
         if len(cells) >= 3 and cells[0].isdigit():
-            out[cells[1]] = (int(cells[0]), cells[2])
+            out[cells[1]] = (int(cells[0]), cells[2], cells[3] if len(cells) > 3 else "")
     return out
+
+
+def _insert_section(text: str, lines: list[str]) -> str:
+    """text (a claims page) with lines inserted after the ledger, before the first claim."""
+    head, tail = text.split("\n## 1. ", 1)
+    return head.rstrip("\n") + "\n" + "\n".join(lines) + "\n\n## 1. " + tail
 
 
 def with_changes(text: str, previous: str | None, label: str) -> str:
@@ -1285,22 +1291,39 @@ def with_changes(text: str, previous: str | None, label: str) -> str:
     if previous is None or "## The ledger" not in previous:
         return text
     old, new = _rows(ledger_of_page(previous)), _rows(ledger_of_page(text))
-    changed = [(t, old[t][1], v) for t, (_, v) in new.items() if t in old and old[t][1] != v]
+    changed = [(t, old[t][1], v) for t, (_, v, _) in new.items() if t in old and old[t][1] != v]
     added = [t for t in new if t not in old]
     lines = ["", f"## Verdicts changed since the previous page ({label})", ""]
     lines += [f"- {new[t][0]}. {t}: {a} -> **{b}**" for t, a, b in changed] or ["- none"]
     if added:
         lines += ["", "New claims: " + "; ".join(f"{new[t][0]}. {t} ({new[t][1]})" for t in added) + "."]
-    head, tail = text.split("\n## 1. ", 1)
-    return head.rstrip("\n") + "\n" + "\n".join(lines) + "\n\n## 1. " + tail
+    return _insert_section(text, lines)
 
 
-def render_page(src: Sources, cl: list[Claim], root: str) -> str:
+def with_comparison(text: str, other: str, label: str) -> str:
+    """The claims page text with a section, after the ledger, setting it beside another ledger
+    page (other: its text, e.g. the same claims on a study of another size; label: what it is):
+    every claim whose verdict differs, with both verdicts and both key numbers, then the count
+    of claims with the same verdict. ValueError if other has no ledger."""
+    if "## The ledger" not in other:
+        raise ValueError(f"{label} has no '## The ledger' table")
+    here, there = _rows(ledger_of_page(text)), _rows(ledger_of_page(other))
+    common = [t for t in here if t in there]
+    differ = [t for t in common if here[t][1] != there[t][1]]
+    lines = ["", f"## Verdicts beside {label}", "", f"Written by `--beside {label.strip('`')}`: each claim "
+             "whose verdict differs, here and there, with both key numbers.", ""]
+    lines += [f"- {here[t][0]}. {t}: **{here[t][1]}** here ({here[t][2]}); {there[t][1]} there ({there[t][2]})"
+              for t in differ] or ["- no verdict differs"]
+    lines += ["", f"{len(common) - len(differ)} of {len(common)} claims have the same verdict on both pages."]
+    return _insert_section(text, lines)
+
+
+def render_page(src: Sources, cl: list[Claim], root: str, out: str = "docs/results/claims.md") -> str:
     """The page of the claims cl (claims_page)."""
     from fricjam import __version__
 
     lines = ["# Every claim of the paper, tested", "",
-             f"Generated by `python -m fricjam report claims --file {root} --out docs/results/claims.md` "
+             f"Generated by `python -m fricjam report claims --file {root} --out {out}` "
              f"(fricjam {__version__}; `snakemake -j2 claims` builds what it reads). Means ± standard "
              "errors over seeds; intervals 95 %. Verdicts: " + ", ".join(VERDICTS) + ".", ""]
     lines += _sources_lines(src)
@@ -1335,5 +1358,5 @@ def _sources_lines(src) -> list[str]:
 
 
 __all__ = ["Claim", "Sources", "VERDICTS", "CLAIMS", "all_claims", "claims_page", "render_page", "ledger_lines",
-           "with_ledger", "ledger_of_page", "with_changes", "LEDGER_BEGIN", "LEDGER_END", "n_m_modes", "doctored", "packing_w_stars",
+           "with_ledger", "ledger_of_page", "with_changes", "with_comparison", "LEDGER_BEGIN", "LEDGER_END", "n_m_modes", "doctored", "packing_w_stars",
            "estimator_sets", "estimator_fits", "synthetic_bias"] + [f.__name__ for f in CLAIMS]

@@ -300,17 +300,27 @@ class Preparation:
                     ke=float(ke[keep].sum() / n_keep) if n_keep else np.inf)
 
     def trace_row(self, s: dict, scaled: dict, wall: float) -> dict:
-        """One diagnostic record of a static_state(): the scaled residuals, the box, and z,
-        n_m and the number of contacts at the Coulomb cap among the non-rattlers."""
+        """One diagnostic record of a static_state(): the scaled residuals, the box, z, n_m and
+        the number of contacts at the Coulomb cap among the non-rattlers, and the contact events
+        since the previous record (:func:`contact_events`: made, broken, onto_cap, off_cap,
+        off_cap_broken; zeros at the first record). Events between two records that undo each
+        other are not seen: the counts are lower bounds, at the resolution of check_every."""
         mu, su = self.setup.contact.mu, self.setup
         back = ~(s["rattler"][s["ci"]] | s["rattler"][s["cj"]])
         at_cap = np.abs(s["f_t"][back]) >= (1.0 - 1e-6) * mu * s["f_n"][back]
         n_keep = max(s["n_keep"], 1)
+        n = self.x.shape[0]
+        ci, cj = s["ci"][back], s["cj"][back]
+        keys = np.minimum(ci, cj).astype(np.int64) * n + np.maximum(ci, cj)
+        now = (keys, keys[at_cap])
+        prev = getattr(self, "_trace_contacts", None)
+        self._trace_contacts = now
+        events = contact_events(prev, now) if prev is not None else dict.fromkeys(EVENTS, 0)
         return dict(step=self.steps, wall_s=wall, p_ratio=s["p"] / su.p, f_res=scaled["f"],
                     t_res=scaled["t"], ke=scaled["k"], edot_tau_c=float(self.box[1]) * su.tau_c,
                     L=self.L, n_nonrattlers=s["n_keep"], n_contacts=int(back.sum()),
                     n_sliding=int(at_cap.sum()), z=2.0 * back.sum() / n_keep,
-                    n_m=at_cap.sum() / n_keep)
+                    n_m=at_cap.sum() / n_keep, **events)
 
     def converged(self, s: dict) -> tuple[bool, dict]:
         """model §3 convergence test on a static_state(); returns (ok, scaled residuals)."""
@@ -323,6 +333,23 @@ class Preparation:
         ok = (scaled["dp"] <= pr.tol_p and scaled["f"] <= pr.tol_f and scaled["t"] <= pr.tol_f
               and scaled["k"] <= pr.tol_k)
         return ok, scaled
+
+
+EVENTS = ("made", "broken", "onto_cap", "off_cap", "off_cap_broken")
+
+
+def contact_events(prev: tuple[np.ndarray, np.ndarray], now: tuple[np.ndarray, np.ndarray]) -> dict:
+    """The contact events between two records of a preparation's trace. prev, now: (keys of the
+    contacts, keys of those at the Coulomb cap |f_t| = mu f_n), a key naming a pair i < j as
+    i N + j. Returns counts: made (in contact now, not before), broken (the reverse), onto_cap
+    (at the cap now, not before, new contacts included), off_cap (at the cap before, in
+    contact below it now) and off_cap_broken (at the cap before, broken now)."""
+    (c0, m0), (c1, m1) = prev, now
+    broken = np.setdiff1d(c0, c1)
+    return dict(made=int(np.setdiff1d(c1, c0).size), broken=int(broken.size),
+                onto_cap=int(np.setdiff1d(m1, m0).size),
+                off_cap=int(np.intersect1d(np.setdiff1d(m0, m1), c1).size),
+                off_cap_broken=int(np.intersect1d(m0, broken).size))
 
 
 def prepare(n: int, seed: int, contact: ContactParams, p: float,

@@ -381,7 +381,7 @@ def _slope(x, y, e):
     return float(b), float(np.sqrt(1.0 / sxx))
 
 
-def _ols_slope(x, y, e):
+def ols_slope(x, y, e):
     """Least-squares slope of y against x with equal weights, and its standard error from the
     points' own errors e (independent): sqrt(sum (x - xm)^2 e^2) / sum (x - xm)^2. Unlike the
     weighted slope it stays unbiased where some points have e = 0 (every seed at n_m = 0);
@@ -426,7 +426,7 @@ def damping_slope(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") 
     """d n_m / d log10(gamma) at (mu, p, N = n) over the protocols `names` (a family of
     :func:`damping_families`, gamma its key: the drag gamma_g or the dashpots gamma_n), with its
     standard error: the paper's third observation ("higher viscous damping gives larger n_m") as
-    a number; NaN for fewer than two protocols. An equal-weight fit (:func:`_ols_slope`): n_m
+    a number; NaN for fewer than two protocols. An equal-weight fit (:func:`ols_slope`): n_m
     jumps between 0 (SE 0 when every seed is there) and 1 across a family, which a weighted fit
     would pin to its zero-SE points."""
     names = list(names)
@@ -434,7 +434,7 @@ def damping_slope(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") 
         return np.nan, np.nan
     t = ds.sel(N=n, protocol=names).sel(mu=mu, p=p)
     g = np.log10(np.asarray([float(ds[key].sel(protocol=k)) for k in names]))
-    return _ols_slope(g, t["n_m_mean"].values, t["n_m_se"].values)
+    return ols_slope(g, t["n_m_mean"].values, t["n_m_se"].values)
 
 
 def damping_switch(ds, mu: float, p: float, n: int, names, key: str = "gamma_g") -> tuple:
@@ -599,7 +599,7 @@ def scan_table(paths, eps_f: float):
 
 
 __all__ = ["preparation_table", "observations", "largest_gap", "two_populations", "damping_families", "family_slopes",
-           "damping_slope",
+           "damping_slope", "ols_slope",
            "difference", "high_p_drop", "BASE", "axis_keys", "axis_fixed", "protocol_design", "protocol_values", "study_points", "study_files", "bimodality",
            "build_preparation", "closest_protocol", "intermediate_mu", "smallest_n", "parse_variant",
            "scan_rows", "scan_table"]

@@ -466,12 +466,12 @@ def _finite_size_from(results: str) -> str:
     return finite_size_page(dss, beyond_datasets(results))
 
 
-def _claims_from(results: str) -> str:
+def _claims_from(results: str, out: str = "docs/results/claims.md") -> str:
     from fricjam.claims import claims_page
 
     if not os.path.exists(f"{results}/dataset.nc"):
         raise FileNotFoundError(f"report claims: no {results}/dataset.nc; run snakemake -j2 claims first")
-    return claims_page(results)
+    return claims_page(results, out=out)
 
 
 def _intensive_page(ds) -> str:
@@ -484,9 +484,9 @@ PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_p
              finite_size=finite_size_page, claims=_claims_from, intensive=_intensive_page)
 
 
-def page(study: str, path: str | None = None) -> str:
+def page(study: str, path: str | None = None, out: str | None = None) -> str:
     """The Markdown page of one study, read from its result file (FILES[study] by default; for
-    finite_size, the results folder)."""
+    finite_size, the results folder); out: claims only, the page's path named on it."""
     from fricjam.ncio import open_dataset_checked
 
     if study not in PAGES:
@@ -494,7 +494,7 @@ def page(study: str, path: str | None = None) -> str:
     if study == "finite_size":  # a folder of datasets, not one file
         return _finite_size_from(path or FILES[study])
     if study == "claims":  # every study's files under the results folder (fricjam.claims)
-        return _claims_from(path or FILES[study])
+        return _claims_from(path or FILES[study], **({"out": out} if out else {}))
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 

@@ -62,11 +62,23 @@ def run_report(a):
         raise ValueError("parameter 'readme' is for the claims page (its ledger goes into README)")
     if a.readme and not os.path.isfile(a.readme):
         raise ValueError(f"parameter 'readme' = {a.readme!r}: no such file")
-    text = page(a.study, a.file)
+    if a.beside and a.study != "claims":
+        raise ValueError("parameter 'beside' is for the claims page (another ledger page to set it beside)")
+    if a.beside and not os.path.isfile(a.beside):
+        raise ValueError(f"parameter 'beside' = {a.beside!r}: no such file")
+    if a.study == "claims":
+        out = a.out if a.out != "-" else "docs/results/claims.md"
+        text = page(a.study, a.file, out=out)
+    else:
+        text = page(a.study, a.file)
     if a.study == "claims" and a.out != "-" and os.path.isfile(a.out):
         from fricjam.claims import with_changes
 
         text = with_changes(text, open(a.out).read(), f"the {a.out} this command replaced")
+    if a.beside:
+        from fricjam.claims import with_comparison
+
+        text = with_comparison(text, open(a.beside).read(), f"`{a.beside}`")
     if a.readme:
         from fricjam.claims import ledger_of_page, with_ledger
 
@@ -173,6 +185,9 @@ def add_commands(sub):
     p.add_argument("--out", default="-", help="Markdown file to write (default: stdout)")
     p.add_argument("--readme", default=None,
                    help="claims: also write the ledger into this file (README.md) between its ledger markers")
+    p.add_argument("--beside", default=None,
+                   help="claims: another ledger page (the default study's, for a page at another scale); "
+                        "the page lists every verdict that differs from it")
     p.set_defaults(run=run_report)
 
     p = sub.add_parser("figure", help="draw one of the paper's figures")
