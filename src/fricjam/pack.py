@@ -302,9 +302,11 @@ class Preparation:
     def trace_row(self, s: dict, scaled: dict, wall: float) -> dict:
         """One diagnostic record of a static_state(): the scaled residuals, the box, z, n_m and
         the number of contacts at the Coulomb cap among the non-rattlers, and the contact events
-        since the previous record (:func:`contact_events`: made, broken, onto_cap, off_cap,
-        off_cap_broken; zeros at the first record). Events between two records that undo each
-        other are not seen: the counts are lower bounds, at the resolution of check_every."""
+        since the previous record among the non-rattlers' contacts (:func:`contact_events`:
+        made, broken, onto_cap, off_cap, off_cap_broken; zeros at the first record; a contact
+        also joins or leaves that set when one of its discs stops or starts being a rattler).
+        Events between two records that undo each other are not seen: the counts are lower
+        bounds, at the resolution of check_every (benchmarks/creep_events.py)."""
         mu, su = self.setup.contact.mu, self.setup
         back = ~(s["rattler"][s["ci"]] | s["rattler"][s["cj"]])
         at_cap = np.abs(s["f_t"][back]) >= (1.0 - 1e-6) * mu * s["f_n"][back]
