@@ -19,7 +19,6 @@ with its creep's totals and its first and last records) go to a JSON-lines file.
 """
 import argparse
 import json
-import math
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -27,6 +26,7 @@ from dataclasses import replace
 
 from fricjam.pack import EVENTS, prepare
 from fricjam.params import ContactParams, ProtocolParams
+from fricjam.text import pm, seed_mean_se
 
 KEYS = ("step", "p_ratio", "z", "n_m", "n_sliding", "n_contacts", "n_nonrattlers") + EVENTS
 
@@ -50,13 +50,8 @@ def creep(tr):
     return dict(steps=tr[-1]["step"] - tr[k]["step"], contacts=contacts, start=tr[k], end=tr[-1], **tot)
 
 
-def mean_se(x):
-    return statistics.mean(x), statistics.stdev(x) / math.sqrt(len(x)) if len(x) > 1 else float("nan")
-
-
 def fmt(x):
-    m, s = mean_se(x)
-    return f"{m:.3f} ± {s:.3f}"
+    return pm(*seed_mean_se(x))
 
 
 def table(rows, ns):

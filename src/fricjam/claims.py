@@ -1232,11 +1232,14 @@ def all_claims(src: Sources, n_boot: int = 200) -> list[Claim]:
     return [f(src, n_boot) if f is claim_law else f(src) for f in CLAIMS]
 
 
-def claims_page(root: str = "results", n_boot: int = 200, out: str = "docs/results/claims.md") -> str:
+PAGE = "docs/results/claims.md"  # the ledger's page
+
+
+def claims_page(root: str = "results", n_boot: int = 200, out: str | None = None) -> str:
     """The ledger (module contract): the table of claims, verdicts and key numbers, then one
-    section per claim; out: the page's path, named in its first line."""
+    section per claim; out: the page's path, named in its first line (default PAGE)."""
     src = Sources(root)
-    return render_page(src, all_claims(src, n_boot), root, out)
+    return render_page(src, all_claims(src, n_boot), root, out or PAGE)
 
 
 LEDGER_BEGIN, LEDGER_END = "<!-- claims-ledger: written by `python -m fricjam report claims --readme README.md` -->", \
@@ -1318,7 +1321,7 @@ def with_comparison(text: str, other: str, label: str) -> str:
     return _insert_section(text, lines)
 
 
-def render_page(src: Sources, cl: list[Claim], root: str, out: str = "docs/results/claims.md") -> str:
+def render_page(src: Sources, cl: list[Claim], root: str, out: str = PAGE) -> str:
     """The page of the claims cl (claims_page)."""
     from fricjam import __version__
 

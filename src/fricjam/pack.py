@@ -244,6 +244,7 @@ class Preparation:
         self.fire_state = np.array([su.dt, 0.1, 0.0, max(dt_max, su.dt)]) if su.fire else np.zeros(0)
         self.steps, self.rebuilds = 0, 0
         self.p_max = 0.0
+        self._trace_contacts = None  # trace_row's previous (contact keys, keys at the cap)
 
     @property
     def L(self) -> float:
@@ -315,8 +316,7 @@ class Preparation:
         ci, cj = s["ci"][back], s["cj"][back]
         keys = np.minimum(ci, cj).astype(np.int64) * n + np.maximum(ci, cj)
         now = (keys, keys[at_cap])
-        prev = getattr(self, "_trace_contacts", None)
-        self._trace_contacts = now
+        prev, self._trace_contacts = self._trace_contacts, now
         events = contact_events(prev, now) if prev is not None else dict.fromkeys(EVENTS, 0)
         return dict(step=self.steps, wall_s=wall, p_ratio=s["p"] / su.p, f_res=scaled["f"],
                     t_res=scaled["t"], ke=scaled["k"], edot_tau_c=float(self.box[1]) * su.tau_c,

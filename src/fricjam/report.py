@@ -466,7 +466,7 @@ def _finite_size_from(results: str) -> str:
     return finite_size_page(dss, beyond_datasets(results))
 
 
-def _claims_from(results: str, out: str = "docs/results/claims.md") -> str:
+def _claims_from(results: str, out: str | None = None) -> str:
     from fricjam.claims import claims_page
 
     if not os.path.exists(f"{results}/dataset.nc"):
@@ -494,7 +494,7 @@ def page(study: str, path: str | None = None, out: str | None = None) -> str:
     if study == "finite_size":  # a folder of datasets, not one file
         return _finite_size_from(path or FILES[study])
     if study == "claims":  # every study's files under the results folder (fricjam.claims)
-        return _claims_from(path or FILES[study], **({"out": out} if out else {}))
+        return _claims_from(path or FILES[study], out)
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 

@@ -66,11 +66,7 @@ def run_report(a):
         raise ValueError("parameter 'beside' is for the claims page (another ledger page to set it beside)")
     if a.beside and not os.path.isfile(a.beside):
         raise ValueError(f"parameter 'beside' = {a.beside!r}: no such file")
-    if a.study == "claims":
-        out = a.out if a.out != "-" else "docs/results/claims.md"
-        text = page(a.study, a.file, out=out)
-    else:
-        text = page(a.study, a.file)
+    text = page(a.study, a.file, out=None if a.out == "-" else a.out)
     if a.study == "claims" and a.out != "-" and os.path.isfile(a.out):
         from fricjam.claims import with_changes
 
