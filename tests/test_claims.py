@@ -94,7 +94,8 @@ CASES = {
     "half_mobilized": (dict(interval=(0.47, 0.52)), dict(interval=(0.2, 0.3)), dict(interval=(NAN, NAN))),
     "left_of_line": (dict(dz=[0.05, 0.1]), dict(dz=[0.05, -0.02]), dict(dz=[])),
     "normal": (dict(per_mu=[(0.01, 0.005)]), dict(per_mu=[(0.9, 0.05)]), dict(per_mu=[])),
-    "scaling": (dict(pairs=[(0.3, 0.05)]), dict(pairs=[(-0.3, 0.05)]), dict(pairs=[])),
+    "scaling": (dict(pairs=[(0.1, 0.01, 0.02, 0.005)]), dict(pairs=[(0.1, 0.01, 0.02, 0.005), (-0.2, 0.01, 0.3, 0.01)]),
+                dict(pairs=[])),
 }
 
 
@@ -122,6 +123,31 @@ def test_an_equivalence_verdict_does_not_flip_to_fails_as_the_se_shrinks():
     """n0 = 0.95 with ever smaller SE: holds, never fails (a margin, not 'within 2 SE')."""
     for se in (0.02, 0.005, 0.0001):
         assert V.rule_limits((0.95 - 1.96 * se, 0.95 + 1.96 * se), (0.2, 0.3))[0] == "holds"
+
+
+def test_claim_17_does_not_flip_to_fails_as_the_se_shrinks():
+    """A pair moved apart by 0.006 of the modes (inside the margin): never "fails", however
+    small its SE (the flip that 30 seeds gave under the rule without a margin)."""
+    for se in (0.01, 0.001, 1e-5):
+        assert V.rule_scaling([(0.1, 0.01, 0.02, 0.005), (-0.006, se, 0.03, se)])[0] == "holds with a caveat"
+
+
+def _flat_counts(g, onset, top, n_dof, stretch=1.0):
+    """Integrated counts of a flat D over (onset, top) holding 80 % of n_dof modes, read at w * stretch."""
+    return 0.8 * n_dof * np.clip((g * stretch - onset) / (top - onset), 0, 1)
+
+
+@pytest.mark.parametrize("softened,verdict", [(False, "fails"), (True, "holds")])
+def test_claim_17_measure_on_spectra_with_and_without_the_hertz_softening(softened, verdict):
+    """Two cells a factor 17 apart in p, 3 seeds each. Softened: b's spectrum in w is a's, so
+    D_w = 0 < D_omega; not softened: b's spectrum in omega is a's (w_b = w_a / ratio), so the
+    rescaling moves it away and the rule fails."""
+    g, ratio = np.linspace(0, 3, 161), 17 ** (1 / 6)
+    a = dict(seeds=[0, 1, 2], w_grid=g, n_prime=np.full(3, 900.0), counts=np.array([_flat_counts(g, 0.2, 2.5, 2700)] * 3))
+    b = dict(a, counts=np.array([_flat_counts(g, 0.2, 2.5, 2700, 1.0 if softened else ratio)] * 3))
+    q = C.scaling_pair(a, b, ratio, n_boot=20)
+    assert (q["w"] < 0.01) == softened and (q["omega"] < 0.01) != softened  # 0.01: interpolation at the kinks
+    assert V.rule_scaling([(q["d"], q["d_se"], q["w"], q["w_se"])])[0] == verdict, q
 
 
 def _law_inputs(rng, shuffle: bool):
@@ -200,7 +226,7 @@ CAVEATS = {
     "w_star_p": dict(slopes=[(0.1, 0.01), (0.01, 0.02)]),
     "half_mobilized": dict(interval=(0.42, 0.5)),
     "normal": dict(per_mu=[(0.2, 0.01)]),
-    "scaling": dict(pairs=[(0.3, 0.05), (0.0, 0.05)]),
+    "scaling": dict(pairs=[(0.1, 0.01, 0.02, 0.005), (0.1, 0.01, 0.08, 0.005)]),
 }
 
 

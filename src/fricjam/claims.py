@@ -1135,13 +1135,39 @@ def claim_normal(src: Sources) -> Claim:
 
 
 DZ_PAIR = 0.03  # claim 17: cells whose mean dz agree within this are "at equal dz"
+SCALING_BINS = np.linspace(0.1, 2.0, 39)  # claim 17: the w bins of the lower pressure's cell
 
 
-def _shares(g, counts, edges):
-    """Shares of the modes in the bins edges (points of any w) of integrated counts on grid g."""
-    c = np.interp(edges, g, counts, right=np.nan)
-    d = np.diff(c)
-    return d / np.nansum(d)
+def _mode_shares(g, counts, n_dof, edges):
+    """Shares of all n_dof modes in the bins edges (points of any w) of integrated counts on
+    grid g (NaN beyond the grid). Not renormalized within the bins: a pure rescaling of a flat
+    D(w) moves these shares, while shares renormalized over a window would not see it."""
+    return np.diff(np.interp(edges, g, counts, right=np.nan)) / n_dof
+
+
+def dos_distances(g, counts_a, n_dof_a, counts_b, n_dof_b, ratio, edges=SCALING_BINS):
+    """(D_omega, D_w) of two seed-summed integrated counts on the w grid g, cell a at the lower p:
+    the total-variation distance 1/2 sum |share_a - share_b| over the bins edges of a's w, with
+    b read at the same w (D_w) or at the same omega, w_b = w / ratio with ratio =
+    (p_b / p_a)^(1/6) (D_omega). Shares of all modes (fractions of n_dof)."""
+    a = _mode_shares(g, counts_a, n_dof_a, edges)
+    in_w = 0.5 * np.nansum(np.abs(a - _mode_shares(g, counts_b, n_dof_b, edges)))
+    in_omega = 0.5 * np.nansum(np.abs(a - _mode_shares(g, counts_b, n_dof_b, edges / ratio)))
+    return float(in_omega), float(in_w)
+
+
+def scaling_pair(sa, sb, ratio, n_boot=200):
+    """{d: D_omega - D_w, d_se, w: D_w, w_se, omega: D_omega, omega_se} of two cells' spectra
+    (Sources.spectra), the same number of seeds from each, SEs from one bootstrap over seeds
+    (fricjam.measures.seed_bootstrap, the same resamples for all three)."""
+    k = min(len(sa["seeds"]), len(sb["seeds"]))
+    per_seed = [sa["counts"][:k], 3 * sa["n_prime"][:k], sb["counts"][:k], 3 * sb["n_prime"][:k]]
+    stats = {"omega": lambda om, w: om, "w": lambda om, w: w, "d": lambda om, w: om - w}
+    out = {}
+    for name, f in stats.items():
+        out[name], out[name + "_se"] = M.seed_bootstrap(
+            lambda ca, na, cb, nb, f=f: f(*dos_distances(sa["w_grid"], ca, na, cb, nb, ratio)), per_seed, n_boot=n_boot)
+    return out
 
 
 def claim_scaling(src: Sources) -> Claim:
@@ -1150,8 +1176,9 @@ def claim_scaling(src: Sources) -> Claim:
               "the rescaled frequencies w = omega/p^(1/6), appropriate for Hertz-Mindlin forces which "
               "exhibit a trivial softening with frequencies scaling as sqrt(k) ~ p^(1/6)", "DOS", "the slip DOS of two cells at equal dz (within "
               f"{DZ_PAIR}) and pressures a decade or more apart, compared in w and in omega "
-              "(total variation over the bins 0.1 <= w <= 2 of the lower p, the same omega bins for both; "
-              "SE from a bootstrap over seeds). Rule: " + RULES["scaling"])
+              f"(total variation of the shares of all 3 N' modes in the bins {SCALING_BINS[0]:g} <= w <= "
+              f"{SCALING_BINS[-1]:g} of the lower p, the same omega bins for both; SE from a bootstrap "
+              "over seeds). Rule: " + RULES["scaling"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     ds = src.default
@@ -1166,20 +1193,12 @@ def claim_scaling(src: Sources) -> Claim:
             sa, sb = src.spectra("slip", mus[a[0]], ps[a[1]]), src.spectra("slip", mus[b[0]], ps[b[1]])
             if sa is None or sb is None or len(sa["seeds"]) < 2 or len(sb["seeds"]) < 2:
                 continue
-            k = min(len(sa["seeds"]), len(sb["seeds"]))
-            e_w = np.linspace(0.1, 2.0, 39)
-            ratio = (ps[b[1]] / ps[a[1]]) ** (1 / 6)  # omega_b / omega_a at one w
-
-            def gap(ca, cb, g=sa["w_grid"], e_w=e_w, ratio=ratio):
-                in_w = 0.5 * np.nansum(np.abs(_shares(g, ca, e_w) - _shares(g, cb, e_w)))
-                in_omega = 0.5 * np.nansum(np.abs(_shares(g, ca, e_w) - _shares(g, cb, e_w / ratio)))
-                return in_omega - in_w
-
-            d, e = M.seed_bootstrap(gap, [sa["counts"][:k], sb["counts"][:k]])
-            pairs.append((d, e))
+            q = scaling_pair(sa, sb, (ps[b[1]] / ps[a[1]]) ** (1 / 6))
+            pairs.append((q["d"], q["d_se"], q["w"], q["w_se"]))
             rows.append((f"({mus[a[0]]:g}, {ps[a[1]]:.3g})", f"({mus[b[0]]:g}, {ps[b[1]]:.3g})",
-                         f"{dz[a]:.3f}, {dz[b]:.3f}", _pm(d, e)))
-    c.lines = _table(("cell (mu, p)", "cell at larger p", "mean dz", "omega distance - w distance"), rows) \
+                         f"{dz[a]:.3f}, {dz[b]:.3f}", _pm(q["omega"], q["omega_se"]), _pm(q["w"], q["w_se"]),
+                         _pm(q["d"], q["d_se"])))
+    c.lines = _table(("cell (mu, p)", "cell at larger p", "mean dz", "D_omega", "D_w", "D_omega - D_w"), rows) \
         if rows else ["no pair of cells a decade apart in p with equal dz"]
     _decide(c, V.rule_scaling(pairs))
     c.key = f"{len(pairs)} pairs at equal dz: " + c.reason

@@ -30,6 +30,7 @@ N_M_MARGIN = 0.1  # claim 4: n_m(mu -> 0) equals 1 within this margin
 SLOPE_FLAT = 0.5  # claim 5: d ln D / d ln w below this is nearer a plateau (0) than Debye (1)
 DEBYE_MARGIN = 0.5  # claim 12: the exponent of D ~ w^s below w* equals 1 within this margin
 SHARE_MARGIN = 0.05  # claim 14: the mobilized share of contacts equals 1/2 within this margin
+SCALING_MARGIN = 0.05  # claim 17: two DOS agree when at most this share of all modes changes bin
 LEFT_TOL = 1e-3  # claim 15: dz >= -LEFT_TOL (the classification's convergence tolerance)
 
 RULES = {
@@ -102,10 +103,12 @@ RULES = {
               "is below 0.1 at every mu with n_m > 0.05, fails if its mean - 2 SE exceeds 0.5 at some such "
               "mu, holds with a caveat otherwise",
     "scaling": "over pairs of (mu, p) cells a decade or more apart in p whose mean dz agree within "
-               "0.03: the total-variation distance of their DOS in w = omega / p^(1/6) against that in "
-               "omega; holds if the w distance is below the omega distance by 2 SE at every pair, fails "
-               "if above it by 2 SE at some pair, holds with a caveat otherwise; not tested without such "
-               "a pair",
+               "0.03: the total-variation distance D_w of their DOS in w = omega / p^(1/6) (shares of "
+               "all modes) and D_omega of the same in omega; fails if at some pair D_w exceeds D_omega "
+               f"by more than {SCALING_MARGIN} by 2 SE (the rescaling moves the DOS apart); holds if at "
+               f"every pair D_omega exceeds D_w by 2 SE (the softening is there and w removes it) and "
+               f"D_w is below {SCALING_MARGIN} by 2 SE (in w they agree); holds with a caveat otherwise; "
+               "not tested without such a pair",
     "left_of_line": f"fails if any converged packing has dz < -{LEFT_TOL:g} (left of the line, where a "
                     "rigid packing cannot be); holds otherwise",
 }
@@ -383,9 +386,21 @@ def rule_normal(per_mu: list) -> tuple[str, str]:
 
 
 def rule_scaling(pairs: list) -> tuple[str, str]:
-    """pairs: (omega distance - w distance, SE) per pair of cells with equal dz."""
-    return _all_positive(pairs, "no two cells a decade apart in p with equal dz",
-                         "w brings the DOS closer", "the rescaling separates the DOS", "pairs")
+    """pairs: per pair of cells with equal dz (D_omega - D_w, its SE, D_w, its SE), the
+    total-variation distances in shares of all modes. An equivalence claim: the margin
+    SCALING_MARGIN, so that a shrinking SE alone cannot turn a small separation into "fails"."""
+    ok = [q for q in pairs if _finite(*q)]
+    if not ok:
+        return UNTESTED, "no two cells a decade apart in p with equal dz"
+    n, m = len(ok), SCALING_MARGIN
+    apart = sum(1 for d, e, _, _ in ok if beyond(-d - m, e))
+    if apart:
+        return FAILS, f"the rescaling moves the DOS apart by more than {m} of the modes by 2 SE at {apart} of {n} pairs"
+    closer = sum(1 for d, e, _, _ in ok if beyond(d, e))
+    agree = sum(1 for _, _, dw, ew in ok if beyond(m - dw, ew))
+    return (HOLDS if closer == agree == n else CAVEAT), (
+        f"w brings the DOS closer by 2 SE at {closer} of {n} pairs; in w they agree within {m} of the modes "
+        f"by 2 SE at {agree} of {n}")
 
 
 def rule_left_of_line(dz: list) -> tuple[str, str]:
