@@ -1,24 +1,31 @@
-# The finite-size study: does w* converge with N once resolved, and does the w*(dz) line hold
-# near the isostaticity line (dz <= 0.1)? Slip spectra (by slicing above N = 1000) and the
-# classification at N = 256, 1000, 4000, 16000; seeds so that each (mu, p) pools >= 16000
-# discs (63, 16, 4, 2); p = 1.41e-6 up to N = 4000, and at N = 16000 for mu = 1000 only (a point
+# The finite-size study: do z, n_m, dz and w* have a large-box limit, and does the approach to
+# the line z = 3 + n_m survive a large box (issue #40)? Slip spectra (by slicing above N = 1000)
+# and the classification at N = 256, 1000, 4000, 16000 under the paper's protocol (the fixed
+# damping, as the default study); seeds so that each (mu, p) pools >= 16000 discs and has at
+# least 8 seeds (63, 16, 8, 8: n_m's seed-to-seed spread is 0.026 at N = 16000, so 2 seeds would
+# leave SE(n_m) ~ 0.02); p = 1.41e-6 up to N = 4000, and at N = 16000 for mu = 1000 only (a point
 # beyond the grid, on fig5 beside the fit). Writes results/finite_size/ only (per-N datasets, the
-# point's dataset and fig5); the per-packing files are shared with the other studies.
+# point's dataset and fig5); the per-packing files are shared with the other studies (N = 1000:
+# the default study's).
 #   snakemake -j2 --configfile configs/finite_size.yaml
 study: finite_size
-# The protocol of this study's results: the scaled damping (every damping in the units of the
-# contact at the target pressure), the default before issue #27 (fricjam.params.PROTOCOL_PRESETS).
-protocol: {preset: scaled_damping}
+# The protocol: the paper's fixed viscous damping, the default's (fricjam.params.PROTOCOL_PRESETS).
+protocol: {preset: fixed_damping}
 mu: [0.001, 0.3, 1000]
 pressures: [1.0e-4, 1.0e-5]
 finite_size:
   n_discs: [256, 1000, 4000, 16000]
   pooled_discs: 16000
+  min_seeds: 8
   low_pressure: 1.41e-6
   low_pressure_max_n: 4000
   # N = 16000 only at mu = 1000, the cheapest resolved w* below dz = 0.1 (RESULTS 21.5, 22.6)
   beyond_grid:
-    - {n_discs: 16000, mu: 1000, p: 1.41e-6}
+    - {n_discs: 16000, mu: 1000, p: 1.41e-6, seeds: 2}
+  # N = 64000 where n_m fell fastest with N (mu = 0.3, p = 1e-5): packed and classified, no
+  # spectrum (slicing it would take hours); the page's finite-size laws read its classes files
+  classify_only:
+    - {n_discs: 64000, mu: 0.3, p: 1.0e-5, seeds: 2}
 dos:
   method: auto
   zero_tol: 1.0e-9

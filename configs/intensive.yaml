@@ -27,7 +27,9 @@ preparation:
     gamma_n+gamma_t@gamma_g=0.005: [0.1]
   extra:
     # the earlier default: every damping in the units of the contact at the target p
-    # (preset scaled_damping, fricjam.params.SCALED_DAMPING)
+    # (preset scaled_damping, fricjam.params.SCALED_DAMPING); kept as one protocol compared
+    # beside the base (the fixed damping), since the page asks whether any protocol makes n_m
+    # intensive, the earlier one included (issue #40 keeps it only where protocols are compared)
     scaled_damping: {gamma_g: 0.3, damping_p_ref: null}
   sizes:
     - {n_discs: 1000, seeds: 16}

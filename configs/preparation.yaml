@@ -10,6 +10,10 @@
 study: preparation
 # The protocol of this study's results: the scaled damping (every damping in the units of the
 # contact at the target pressure), the default before issue #27 (fricjam.params.PROTOCOL_PRESETS).
+# Why it stays the scaled damping: this study compares protocols, and its page sets each one
+# beside this base; the paper's fixed damping is one of the protocols compared (the axis
+# gamma_g@damping_p_ref below). Scaled-damping results are kept only where a page compares
+# protocols (issue #40).
 protocol: {preset: scaled_damping}
 n_discs: 256
 mu: [0.001, 0.01, 0.1, 0.3, 1000]

@@ -3,9 +3,10 @@
 # Writes results/speed_error/: speed_error.csv (one tidy table), packings.csv, figures/.
 # The LAMMPS timings need the optional extra: pip install -c requirements.lock -e ".[lammps]".
 study: speed_error
-# The protocol of this study's results: the scaled damping (every damping in the units of the
-# contact at the target pressure), the default before issue #27 (fricjam.params.PROTOCOL_PRESETS).
-protocol: {preset: scaled_damping}
+# The protocol: the paper's fixed viscous damping, the default's (fricjam.params.PROTOCOL_PRESETS).
+# The tables of benchmarks/RESULTS.md §13 were measured before this switch (issue #40), under the
+# earlier scaled damping (every damping in the units of the contact at the target pressure).
+protocol: {preset: fixed_damping}
 speed_error:
   n_discs: 256
   mu: [0.001, 0.3, 1000]

@@ -22,8 +22,11 @@ FS_DIR = "results/finite_size"
 
 
 def fs_seeds(n):
-    """Seeds at N: enough that every (mu, p) pools at least pooled_discs discs, at least 2."""
-    return max(2, math.ceil(FS["pooled_discs"] / n))
+    """Seeds at N: enough that every (mu, p) pools at least pooled_discs discs, and at least
+    min_seeds (default 2, the bootstrap's least): n_m's seed-to-seed spread does not shrink as
+    N^(-1/2) (0.026 at N = 16000 against 0.036 at 1000), so pooled discs alone leave the large
+    boxes a 2-seed SE."""
+    return max(int(FS.get("min_seeds", 2)), math.ceil(FS["pooled_discs"] / n))
 
 
 def fs_pressures(n):
@@ -70,10 +73,17 @@ def fs_beyond_settings(n, mu, p):
     return fs_settings(n, [float(mu)], [float(p)], fs_beyond()[(n, mu, p)], beyond_grid=True)
 
 
+def fs_classify_only():
+    """The classes files of the points measured without spectra (finite_size.classify_only):
+    z, n_m and dz at a box too large for the slip spectrum (N = 64000)."""
+    return [point("classes", fnum(c["mu"]), fnum(c["p"]), s, n=int(c["n_discs"]))
+            for c in FS.get("classify_only", []) for s in range(int(c["seeds"]))]
+
+
 def finite_size_targets():
     figs = [f"{FS_DIR}/figures/fig5.{ext}" for ext in ("pdf", "png")]
     beyond = [fs_beyond_dataset(*k) for k in fs_beyond()]
-    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs
+    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs + fs_classify_only()
 
 
 # --- approach (rules/approach.smk) -----

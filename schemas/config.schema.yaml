@@ -79,9 +79,22 @@ properties:
     required: [n_discs, pooled_discs]
     properties:
       n_discs: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 8}}
-      pooled_discs: {type: integer, minimum: 8, description: "seeds per N = max(2, ceil(pooled_discs / N))"}
+      pooled_discs: {type: integer, minimum: 8, description: "seeds per N = max(min_seeds, ceil(pooled_discs / N))"}
+      min_seeds: {type: integer, minimum: 2, default: 2, description: "the fewest seeds at any N (the bootstrap needs two)"}
       low_pressure: {type: number, exclusiveMinimum: 0, description: "an extra pressure for the smaller N"}
       low_pressure_max_n: {type: integer, minimum: 8}
+      classify_only:
+        type: array
+        description: "(N, mu, p) points packed and classified without spectra (z, n_m, dz at a box too large for the slip spectrum); the page reads their classes files"
+        items:
+          type: object
+          additionalProperties: false
+          required: [n_discs, mu, p, seeds]
+          properties:
+            n_discs: {type: integer, minimum: 8}
+            mu: {type: number, minimum: 0}
+            p: {type: number, exclusiveMinimum: 0}
+            seeds: {type: integer, minimum: 2}
       beyond_grid:
         type: array
         description: "single (N, mu, p) points outside the grid: each a one-point dataset, drawn on fig5 beside (not in) the fit"
@@ -93,7 +106,7 @@ properties:
             n_discs: {type: integer, minimum: 8}
             mu: {type: number, minimum: 0}
             p: {type: number, exclusiveMinimum: 0}
-            seeds: {type: integer, minimum: 2, description: "default max(2, ceil(pooled_discs / N)); the bootstrap needs two"}
+            seeds: {type: integer, minimum: 2, description: "default max(min_seeds, ceil(pooled_discs / N)); the bootstrap needs two"}
   n_discs: {type: integer, minimum: 8, description: "discs per packing (below 8 the box is smaller than twice the contact range)"}
   mu:
     type: array

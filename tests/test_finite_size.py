@@ -57,3 +57,80 @@ def test_beyond_the_grid_is_read_against_the_band():
     assert out[0]["line"] == pytest.approx(0.014) and out[0]["band_low"] == 0.012
     f_nan = dict(f, band_low=np.full(6, np.nan), band_high=np.full(6, np.nan))
     assert read_beyond(f_nan, rows[:1], 2)[0]["where"] == "no fit"
+
+
+def per_seed(n, law, seeds, rng, mus=(0.3,), ps=(1e-5, 1e-4), resolved=True):
+    """A study dataset at N whose per-seed z, n_m, dz and w* scatter around law(N, q) with a
+    spread 0.05 (N / 1000)^(-1/2), every packing converged."""
+    sh = (len(mus), len(ps), seeds)
+    sd = 0.05 * (n / 1000) ** -0.5
+    v = {q: law(n, q) + sd * rng.standard_normal(sh) for q in ("z", "n_m", "dz", "w_star")}
+    return xr.Dataset(
+        dict(z=(("mu", "p", "seed"), v["z"]), n_m=(("mu", "p", "seed"), v["n_m"]), dz=(("mu", "p", "seed"), v["dz"]),
+             converged=(("mu", "p", "seed"), np.ones(sh, int)),
+             omega_star_packing=(("mu", "p", "seed"), v["w_star"]),
+             omega_star_packing_resolved=(("mu", "p", "seed"), np.full(sh, 1 if resolved else 0))),
+        coords=dict(mu=list(mus), p=list(ps), seed=np.arange(seeds)),
+        attrs=dict(config=json.dumps(dict(N=n))))
+
+
+def power(n, q):
+    return {"z": 3.4, "n_m": 0.1, "dz": 0.3, "w_star": 0.05}[q] + 0.2 * (n / 1000) ** -0.5
+
+
+def logarithmic(n, q):
+    return 0.4 - 0.05 * np.log10(n)
+
+
+@pytest.mark.parametrize("law,limit", [(power, "q_inf = "), (logarithmic, "no limit within N <= 64000")])
+def test_size_laws_give_a_limit_for_a_power_law_and_none_for_a_log_law(law, limit):
+    """A quantity converging as N^(-1/2) to a limit gets q_inf with an interval that holds the
+    limit; one falling as log10 N does not (the log law is preferred, no limit within N)."""
+    from fricjam.finite_size import limit_text, size_laws
+
+    rng = np.random.default_rng(1)
+    dss = {n: per_seed(n, law, 16, rng) for n in (256, 1000, 4000, 16000)}
+    extra = {(64000, 0.3, 1e-5): {q: law(64000, q) + 0.002 * rng.standard_normal(8) for q in ("z", "n_m", "dz")}}
+    laws = {(r["p"], r["q"]): r["law"] for r in size_laws(dss, extra, n_boot=100)}
+    assert set(laws) == {(p, q) for p in (1e-5, 1e-4) for q in ("z", "n_m", "dz", "w_star")}
+    r = laws[(1e-5, "n_m")]
+    assert r["sizes"] == [256, 1000, 4000, 16000, 64000] and limit_text(r).startswith(limit), limit_text(r)
+    if law is power:
+        assert r["q_inf_low"] <= 0.1 <= r["q_inf_high"]
+
+
+def test_precision_rows_say_which_points_meet_the_bounds_and_the_seeds_that_would():
+    from fricjam.finite_size import SE_BOUNDS, precision_rows
+
+    rng = np.random.default_rng(2)
+    dss = {256: per_seed(256, power, 8, rng), 16000: per_seed(16000, power, 8, rng)}
+    rows = {(r["N"], r["p"]): r for r in precision_rows(dss)}
+    small, big = rows[(256, 1e-5)], rows[(16000, 1e-5)]
+    assert small["seeds"] == 8 and not small["within"] and big["within"]  # SD 0.1 at N = 256: SE 0.035
+    sd = small["n_m"][2]
+    assert small["seeds_needed"] >= int(np.ceil((sd / SE_BOUNDS["n_m"]) ** 2)) > 8
+    assert small["n_m"][1] == pytest.approx(sd / np.sqrt(8))
+
+
+def test_dz_at_the_smallest_pressure_against_n():
+    from fricjam.finite_size import smallest_p_trend
+
+    rng = np.random.default_rng(3)
+    grows = lambda n, q: 0.1 + 0.05 * np.log10(n)  # noqa: E731
+    dss = {n: per_seed(n, grows, 12, rng, ps=(1.41e-6, 1e-5) if n <= 4000 else (1e-5,)) for n in (256, 1000, 4000, 16000)}
+    (r,) = smallest_p_trend(dss)
+    assert r["p"] == 1.41e-6 and [x[0] for x in r["per_n"]] == [256, 1000, 4000]
+    b, e = r["slope"]
+    assert b == pytest.approx(0.05, abs=3 * e) and b > 2 * e
+
+
+def test_the_page_prints_precision_laws_and_the_smallest_pressure():
+    """The page's new sections from synthetic datasets (the rest of the page needs the full
+    dataset variables, so those sections are checked through their writers)."""
+    from fricjam import report
+
+    rng = np.random.default_rng(4)
+    dss = {n: per_seed(n, power, 8, rng) for n in (256, 1000, 4000, 16000)}
+    text = "\n".join(report._fs_precision(dss, {}) + report._fs_laws(dss, {}, n_boot=40) + report._fs_smallest_p(dss))
+    assert "SE(n_m) <= 0.01" in text and "points are within them" in text
+    assert "q_inf = " in text and "| 0.3 | 1e-05 | n_m | 256, 1000, 4000, 16000 |" in text

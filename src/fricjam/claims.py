@@ -34,6 +34,7 @@ import numpy as np
 
 from fricjam import measures as M
 from fricjam import verdicts as V
+from fricjam.paths import protocol_tree
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
 from fricjam.verdicts import RULES, VERDICTS
 SCANS = ("benchmarks/results/fixed_damping_scan_N256.jsonl", "benchmarks/results/fixed_damping_scan_N1000.jsonl")
@@ -69,16 +70,6 @@ def _open(path, kind):
     return open_dataset_checked(path, kind) if os.path.exists(path) else None
 
 
-def _tree_of(protocol: dict) -> str:
-    """The results tree of a study dataset's protocol (fricjam.paths.tree_root)."""
-    from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
-    from fricjam.paths import tree_root
-
-    full = {k: protocol.get(k, v) for k, v in PROTOCOL_DEFAULTS.items()}
-    preset = next((k for k, v in PROTOCOL_PRESETS.items() if full == {**PROTOCOL_DEFAULTS, **v}), None)
-    return tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, preset)
-
-
 class Sources:
     """The result files the claims read, under the results folder ``root`` (missing ones
     None), with the default study's per-packing spectra and mode shapes read on demand."""
@@ -102,7 +93,7 @@ class Sources:
             self.n = int(st["N"])
             self.seeds = range(int(st["seeds"]))
             proto = st.get("config", {}).get("protocol", {})
-            tree = _tree_of(proto)
+            tree = protocol_tree(proto)
             self.tree = root + tree[len("results"):]
 
     def path(self, stage, mu, p, seed, treatment=None):

@@ -22,6 +22,13 @@ prints them.
   the grid (``finite_size.beyond_grid``, one-point datasets) read against that band at its dz
   (:func:`read_beyond`), and against the fit of the grid at its own N (the same smoothing
   width): what fig5 draws and the study's page (:mod:`fricjam.report`) prints.
+* :func:`precision_rows`: seeds, mean, SE and spread of z, n_m, dz per (N, mu, p), against the
+  study's bounds SE_BOUNDS (SE(n_m) <= 0.01, SE(dz) <= 0.02) with the seeds that would meet them.
+* :func:`size_laws`: per (mu, p) with >= 4 sizes the finite-size law of z, n_m, dz and w*
+  (fricjam.intensive.size_law), :func:`limit_text` its answer (q_inf, or no limit within N);
+  the points packed without spectra (finite_size.classify_only, N = 64000) enter through
+  :func:`classes_samples`.
+* :func:`smallest_p_trend`: dz at each mu's smallest pressure against N, and its slope in log10 N.
 
 w* and its limits are dimensionless (w = omega / p^(1/6)); dz = z - 3 - n_m.
 """
@@ -184,6 +191,143 @@ def read_beyond(f: dict, extra: list, n_grid: int) -> list:
     return out
 
 
+# ------------------------------------------------------------------ precision and the size laws
+SE_BOUNDS = {"n_m": 0.01, "dz": 0.02}  # issue #40: the study's standard errors at every (N, mu, p)
+QUANTITIES = ("z", "n_m", "dz")  # per packing, from the classification
+LAW_QUANTITIES = QUANTITIES + ("w_star",)  # w_star: the slip w* of each resolved packing
+
+
+def seed_values(ds, q: str, i: int, j: int) -> np.ndarray:
+    """The converged seeds' q at point (mu index i, p index j) of a study dataset: z, n_m, dz,
+    or w_star (each packing's slip w*, resolved packings only)."""
+    ok = ds["converged"].values[i, j] == 1
+    if q == "w_star":
+        v = ds["omega_star_packing"].values[i, j]
+        ok = ok & (ds["omega_star_packing_resolved"].values[i, j] == 1)
+    else:
+        v = ds[q].values[i, j]
+    return np.asarray(v[ok & np.isfinite(v)], float)
+
+
+def classes_samples(paths) -> dict:
+    """{(N, mu, p): {q: per-seed values}} of classes files (finite_size.classify_only: points
+    packed and classified without spectra); converged packings only, q in QUANTITIES."""
+    from fricjam.records import read_classes
+
+    out = {}
+    for f in paths:
+        a = read_classes(f).attrs
+        if not int(a.get("packing_converged", 0)):
+            continue
+        key = (int(a["n_particles"]), float(a["mu"]), float(a["p_target"]))
+        for q in QUANTITIES:
+            out.setdefault(key, {}).setdefault(q, []).append(float(a[q]))
+    return {k: {q: np.asarray(v) for q, v in d.items()} for k, d in sorted(out.items())}
+
+
+def classes_only_files(dss: dict, results: str = "results") -> list[str]:
+    """The classes files of the points packed without spectra (finite_size.classify_only of the
+    datasets' config) under a results folder, those that exist."""
+    from fricjam.paths import point, protocol_tree
+
+    if not dss:
+        return []
+    cfg = json.loads(next(iter(dss.values())).attrs["config"]).get("config", {})
+    tree = results + protocol_tree(cfg.get("protocol", {}))[len("results"):]
+    files = [point("classes", c["mu"], c["p"], s, n=int(c["n_discs"]), tree=tree)
+             for c in cfg.get("finite_size", {}).get("classify_only", []) for s in range(int(c["seeds"]))]
+    return [f for f in files if os.path.exists(f)]
+
+
+def _cells(dss, extra) -> list[tuple]:
+    """Every (mu, p) of the datasets and the extra points, in order."""
+    keys = {(float(m), float(p)) for ds in dss.values() for m in ds["mu"].values for p in ds["p"].values}
+    return sorted(keys | {(mu, p) for _, mu, p in extra})
+
+
+def samples_at(dss: dict, mu: float, p: float, q: str, extra=None) -> dict:
+    """{N: per-seed q} at (mu, p) over the datasets (by N) and the extra points (classes_samples)."""
+    out = {}
+    for n, ds in dss.items():
+        i = np.flatnonzero(np.isclose(ds["mu"].values, mu))
+        j = np.flatnonzero(np.isclose(ds["p"].values, p))
+        if i.size and j.size:
+            out[n] = seed_values(ds, q, int(i[0]), int(j[0]))
+    for (n, m, pp), d in (extra or {}).items():
+        if np.isclose(m, mu) and np.isclose(pp, p) and q in d:
+            out[n] = d[q]
+    return dict(sorted(out.items()))
+
+
+def precision_rows(dss: dict, extra=None) -> list[dict]:
+    """One row per (N, mu, p): seeds (converged), and per q in QUANTITIES its mean, SE and
+    standard deviation; within (SE <= SE_BOUNDS for n_m and dz) and seeds_needed (the seeds
+    that would bring both SEs within their bounds at this spread, as 1 / sqrt(seeds))."""
+    rows = []
+    for mu, p in _cells(dss, extra or {}):
+        per_n = {q: samples_at(dss, mu, p, q, extra) for q in QUANTITIES}
+        for n, v in per_n["dz"].items():
+            r = dict(N=n, mu=mu, p=p, seeds=int(v.size))
+            for q in QUANTITIES:
+                x = per_n[q][n]
+                sd = float(x.std(ddof=1)) if x.size > 1 else np.nan
+                r[q] = (float(x.mean()) if x.size else np.nan, sd / np.sqrt(x.size) if x.size else np.nan, sd)
+            need = [int(np.ceil((r[q][2] / b) ** 2)) for q, b in SE_BOUNDS.items() if np.isfinite(r[q][2])]
+            r["within"] = bool(need) and all(r[q][1] <= b for q, b in SE_BOUNDS.items())
+            r["seeds_needed"] = max(need + [2]) if need else np.nan
+            rows.append(r)
+    return rows
+
+
+def size_laws(dss: dict, extra=None, n_boot: int = 400) -> list[dict]:
+    """Per (mu, p) with 4 or more sizes and per q in LAW_QUANTITIES: dict(mu, p, q, law), law the
+    finite-size law of the per-seed values (fricjam.intensive.size_law: q_inf + c N^(-x)
+    against a + b log10 N by AIC, q_inf's 95 % interval where the power law wins)."""
+    from fricjam.intensive import size_law
+
+    out = []
+    for mu, p in _cells(dss, extra or {}):
+        for q in LAW_QUANTITIES:
+            s = {n: v for n, v in samples_at(dss, mu, p, q, extra).items() if v.size >= 2}
+            if len(s) >= 4:
+                out.append(dict(mu=mu, p=p, q=q, law=size_law(s, n_boot)))
+    return out
+
+
+def limit_text(law: dict) -> str:
+    """A size law's answer: its limit q_inf [95 %], or no limit within the sizes and why."""
+    top = max(law["sizes"]) if law.get("sizes") else 0
+    if law["winner"] == "power" and np.isfinite(law["q_inf_low"]):
+        return f"q_inf = {law['q_inf']:.3f} [{law['q_inf_low']:.3f}, {law['q_inf_high']:.3f}]"
+    if law["winner"] == "power":
+        return "power law preferred, but q_inf not bounded (the exponent reaches its bound in resamples)"
+    if law["winner"] == "log":
+        return f"no limit within N <= {top} (the log law is preferred)"
+    return f"no limit within N <= {top} (neither law preferred by AIC >= 2)" if top else law["winner"]
+
+
+def smallest_p_trend(dss: dict) -> list[dict]:
+    """Per mu: the smallest pressure present at two or more N, dz there per N (mean, SE,
+    seeds) and d dz / d log10 N with its SE (weighted least squares): does dz at the smallest p
+    fall, stay or grow with N?"""
+    from fricjam.intensive import weighted_log_slope
+
+    out = []
+    for mu in sorted({float(m) for ds in dss.values() for m in ds["mu"].values}):
+        ps = [p for m, p in _cells(dss, {}) if np.isclose(m, mu)]
+        for p in ps:
+            v = {n: x for n, x in samples_at(dss, mu, p, "dz").items() if x.size >= 2}
+            if len(v) >= 2:
+                m = [float(x.mean()) for x in v.values()]
+                e = [float(x.std(ddof=1) / np.sqrt(x.size)) for x in v.values()]
+                slope = weighted_log_slope(list(v), m, e)
+                out.append(dict(mu=mu, p=p, per_n=[(n, a, b, x.size) for (n, x), a, b in zip(v.items(), m, e)],
+                                slope=slope))
+                break
+    return out
+
+
 __all__ = ["datasets", "beyond_datasets", "point_rows", "resolved_points", "unresolved_near_line",
            "line_at", "against_band", "censored_fits", "fit_and_beyond", "read_beyond", "n_of",
-           "point_text", "w_text"]
+           "point_text", "w_text", "seed_values", "classes_samples", "classes_only_files", "samples_at",
+           "precision_rows", "size_laws", "limit_text", "smallest_p_trend", "SE_BOUNDS"]

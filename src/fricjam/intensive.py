@@ -60,7 +60,13 @@ def size_test(ds, protocol: str, q: str, mu: float, p: float) -> tuple:
 def log_slope(ds, protocol: str, q: str, mu: float, p: float, n_min: int = 0) -> tuple:
     """(d q / d log10 N, SE) by weighted least squares over the sizes >= n_min (NaN for fewer
     than two)."""
-    ns, m, e = _series(ds, protocol, q, mu, p)
+    return weighted_log_slope(*_series(ds, protocol, q, mu, p), n_min)
+
+
+def weighted_log_slope(ns, m, e, n_min: int = 0) -> tuple:
+    """(d q / d log10 N, SE) of per-N means m with errors e by weighted least squares over the
+    sizes ns >= n_min (NaN for fewer than two)."""
+    ns, m, e = (np.asarray(v, float) for v in (ns, m, e))
     ok = np.isfinite(m) & np.isfinite(e) & (e > 0) & (ns >= n_min)
     if ok.sum() < 2:
         return np.nan, np.nan
@@ -183,7 +189,7 @@ def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
     return good
 
 
-__all__ = ["size_law", "size_test", "log_slope", "protocol_verdicts", "size_steps", "intensive_protocols", "K_SE"]
+__all__ = ["size_law", "size_test", "log_slope", "weighted_log_slope", "protocol_verdicts", "size_steps", "intensive_protocols", "K_SE"]
 
 
 def _points(ds):

@@ -18,7 +18,7 @@ paths a rule writes and the paths a table reads cannot disagree. Pure Python.
 """
 from __future__ import annotations
 
-from fricjam.params import has_dashpots
+from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, has_dashpots
 
 
 PAPER_FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4")
@@ -77,3 +77,11 @@ def variant_point(root: str, stage: str, variant: str, mu, p, seed, n: int) -> s
 
 __all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root",
            "variant_point"]
+
+
+def protocol_tree(protocol: dict) -> str:
+    """The per-packing tree of a study dataset's protocol (its config's, keys beyond the
+    defaults ignored): :func:`tree_root` with the preset it equals, if any."""
+    full = {k: protocol.get(k, v) for k, v in PROTOCOL_DEFAULTS.items()}
+    preset = next((k for k, v in PROTOCOL_PRESETS.items() if full == {**PROTOCOL_DEFAULTS, **v}), None)
+    return tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, preset)

@@ -414,9 +414,57 @@ def _fs_lines(dss) -> list[str]:
     return out
 
 
-def finite_size_page(dss: dict, beyond=()) -> str:
+def _fs_precision(dss, extra) -> list[str]:
+    from fricjam.finite_size import SE_BOUNDS, precision_rows
+
+    rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", r["seeds"]) + tuple(_pm(*r[q][:2]) for q in ("z", "n_m", "dz"))
+            + ("yes" if r["within"] else "no", r["seeds_needed"]) for r in precision_rows(dss, extra)]
+    bounds = ", ".join(f"SE({q}) <= {b:g}" for q, b in SE_BOUNDS.items())
+    miss = [r for r in rows if r[7] == "no"]
+    return [f"Bounds: {bounds} at every (N, mu, p). Seeds for the bounds: at this point's spread, as "
+            f"1 / sqrt(seeds). {len(rows) - len(miss)} of {len(rows)} points are within them.", ""] + _table(
+        ("N", "mu", "p", "seeds", "z", "n_m", "dz", "within the bounds", "seeds for the bounds"), rows)
+
+
+def _fs_laws(dss, extra, n_boot: int = 400) -> list[str]:
+    from fricjam.finite_size import limit_text, size_laws
+
+    rows = []
+    for r in size_laws(dss, extra, n_boot):
+        law, q = r["law"], r["q"]
+        if "power" not in law:
+            continue
+        pw, lg = law["power"], law["log"]
+        means = ", ".join(f"{m:.3f}" for m in law["mean"])
+        rows.append((f"{r['mu']:g}", f"{r['p']:.3g}", q.replace("w_star", "w*"), ", ".join(map(str, law["sizes"])),
+                     means, f"{pw[0]:.3f}, {pw[2]:.2f}, {pw[3]:.1f}" if pw else "no fit",
+                     f"{lg[1]:+.4f}, {lg[2]:.1f}", f"{law['aic_power']:.1f}, {law['aic_log']:.1f}", limit_text(law)))
+    if not rows:
+        return ["No (mu, p) has 4 sizes with 2 or more seeds yet."]
+    return ["q = q_inf + c N^(-x) against q = a + b log10 N, weighted least squares on the per-N means "
+            "(fricjam.intensive.size_law); the law with the lower AIC (chi^2 + 2 parameters) by 2 or more "
+            "wins; q_inf's 95 % interval from a bootstrap over the seeds of every N. w*: each resolved "
+            "packing's slip w* (unresolved packings left out).", ""] + _table(
+        ("mu", "p", "q", "N", "means per N", "power: q_inf, x, chi^2", "log: b, chi^2", "AIC power, log", "the limit"),
+        rows)
+
+
+def _fs_smallest_p(dss) -> list[str]:
+    from fricjam.finite_size import smallest_p_trend
+
+    rows = []
+    for r in smallest_p_trend(dss):
+        b, e = r["slope"]
+        way = "grows" if _beyond(b, e) else "falls" if _beyond(-b, e) else "stays within 2 SE"
+        rows.append((f"{r['mu']:g}", f"{r['p']:.3g}", "; ".join(f"{n}: {_pm(m, s)} ({k})" for n, m, s, k in r["per_n"]),
+                     _pm(b, e), way))
+    return _table(("mu", "smallest p", "dz per N (seeds)", "d dz / d log10 N", "with N, dz"), rows)
+
+
+def finite_size_page(dss: dict, beyond=(), extra=None) -> str:
     """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
-    one-point datasets beyond the grid."""
+    one-point datasets beyond the grid, extra = the points packed without spectra
+    (fricjam.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}})."""
     from fricjam.finite_size import censored_fits, fit_and_beyond, point_text, w_text
 
     version = next(iter(dss.values())).attrs.get("fricjam_version", "?")
@@ -449,6 +497,10 @@ def finite_size_page(dss: dict, beyond=()) -> str:
     lines += _fs_grid(dss, lambda ds, i, j: f"{float(ds['z_mean'].values[i, j]):.3f}, "
                                             f"{float(ds['n_m_mean'].values[i, j]):.3f}",
                       lambda n, ds: f"z, n_m at N = {n}")
+    lines += ["", "## Seeds and precision per (N, mu, p) (means ± SE over converged seeds)", ""]
+    lines += _fs_precision(dss, extra or {})
+    lines += ["", "## The finite-size law of each quantity", ""] + _fs_laws(dss, extra or {})
+    lines += ["", "## dz at the smallest pressure against N", ""] + _fs_smallest_p(dss)
     lines += ["", "## w* at half, once and twice the bandwidth h (the smoothing's bias)", ""] + _fs_bandwidths(dss)
     lines += ["", "## Straight lines through the pooled resolved points (least squares, a description)", ""]
     lines += _fs_lines(dss)
@@ -457,13 +509,13 @@ def finite_size_page(dss: dict, beyond=()) -> str:
 
 
 def _finite_size_from(results: str) -> str:
-    from fricjam.finite_size import beyond_datasets, datasets
+    from fricjam.finite_size import beyond_datasets, classes_only_files, classes_samples, datasets
 
     dss = datasets(results)
     if not dss:
         raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
                                 "snakemake -j2 --configfile configs/finite_size.yaml first")
-    return finite_size_page(dss, beyond_datasets(results))
+    return finite_size_page(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)))
 
 
 def _claims_from(results: str, out: str | None = None) -> str:
