@@ -72,3 +72,27 @@ rule fig5:
     shell:
         "python -m fricjam figure fig5 --datasets {input.datasets} --beyond {input.beyond} "
         "--out {output.pdf} {output.png} 2> {log}"
+
+
+rule fig1_sizes:
+    input:
+        datasets=lambda wc: [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]],
+        classes=lambda wc: fs_classify_only(),
+    output:
+        pdf=report(f"{FS_DIR}/figures/fig1_sizes.pdf", caption="../report/fig1_sizes.rst", category="Finite size"),
+        png=f"{FS_DIR}/figures/fig1_sizes.png",
+    log:
+        "logs/finite_size/fig1_sizes.log",
+    benchmark:
+        "benchmarks/snakemake/finite_size/fig1_sizes.tsv"
+    params:
+        code=figure_hash("fig1_sizes", "finite_size.py", "intensive.py"),  # the laws behind its stars
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam figure fig1_sizes --datasets {input.datasets} --extra-classes {input.classes} "
+        "--out {output.pdf} {output.png} 2> {log}"

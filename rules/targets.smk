@@ -81,7 +81,7 @@ def fs_classify_only():
 
 
 def finite_size_targets():
-    figs = [f"{FS_DIR}/figures/fig5.{ext}" for ext in ("pdf", "png")]
+    figs = [f"{FS_DIR}/figures/{f}.{ext}" for f in ("fig5", "fig1_sizes") for ext in ("pdf", "png")]
     beyond = [fs_beyond_dataset(*k) for k in fs_beyond()]
     return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs + fs_classify_only()
 

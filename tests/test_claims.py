@@ -261,3 +261,45 @@ def test_the_page_beside_another_lists_each_verdict_that_differs_with_both_numbe
     assert "no verdict differs" in C.with_comparison(small, small, "itself")
     with pytest.raises(ValueError, match="small.md has no"):
         C.with_comparison(large, "# no ledger\n", "small.md")
+
+
+def test_a_verdict_as_n_grows_fails_to_hold_where_the_largest_n_differs():
+    """Written first: a number that moves by 2 SE at the largest N turns "holds" into "holds with a
+    caveat" (open as N grows); one that stays leaves it; "fails" and "not tested" stand; no study, no change."""
+    moved, still = [("dz", 0.09, 0.013)], [("dz", 0.01, 0.013)]
+    assert V.as_n_grows("holds", "r", moved)[0] == "holds with a caveat"
+    assert "open as N grows" in V.as_n_grows("holds", "r", moved)[1]
+    assert V.as_n_grows("holds", "r", still) == ("holds", "r")
+    assert V.as_n_grows("fails", "r", moved) == ("fails", "r")
+    assert V.as_n_grows("not tested here", "r", moved)[0] == "not tested here"
+    assert V.as_n_grows("holds", "r", []) == ("holds", "r")
+
+
+def _fs_dataset(n, dz, seeds=8, rng=None):
+    """A finite-size study dataset at N: mu 0.001, 0.3, 1000 and p 1e-5, 1e-4, per-seed z, n_m and
+    dz around the given dz (n_m 0.9, 0.2, 0; z = 3 + n_m + dz), spread 0.01."""
+    import json
+
+    import xarray as xr
+
+    rng = rng or np.random.default_rng(0)
+    sh = (3, 2, seeds)
+    nm = np.array([0.9, 0.2, 0.0])[:, None, None] + np.zeros(sh)
+    d = dz + 0.01 * rng.standard_normal(sh)
+    v = dict(n_m=nm, dz=d, z=3 + nm + d, converged=np.ones(sh, int))
+    return xr.Dataset({k: (("mu", "p", "seed"), a) for k, a in v.items()},
+                      coords=dict(mu=[0.001, 0.3, 1000.0], p=[1e-5, 1e-4], seed=np.arange(seeds)),
+                      attrs=dict(config=json.dumps(dict(N=n))))
+
+
+@pytest.mark.parametrize("dz_big,verdict", [(0.30, "holds with a caveat"), (0.20, "holds")])
+def test_claim_1_reads_the_finite_size_study_beside_n_1000(dz_big, verdict):
+    class Src:
+        root = "results"
+        finite_size = {1000: _fs_dataset(1000, 0.20), 16000: _fs_dataset(16000, dz_big, rng=np.random.default_rng(1))}
+
+    c = C.Claim(1, "t", "q", "s", "test")
+    c.verdict, c.reason, c.key, c.lines, c.sources = "holds", "r", "k", [], []
+    C._as_n_grows(c, Src(), C._approach_numbers)
+    assert c.verdict == verdict and "| number | N = 1000 | N = 16000 | difference |" in c.lines
+    assert "dz, mu = 0.001, p = 1e-05" in "\n".join(c.lines) and "N = 16000 beside 1000" in c.key

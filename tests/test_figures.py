@@ -1,5 +1,7 @@
 """Figures that need no study: the contact-geometry sketch draws the dt it writes; one
 packing's DOS is drawn with its w*."""
+import os
+
 import numpy as np
 
 from fricjam import figures
@@ -34,3 +36,20 @@ def test_one_packings_dos_is_drawn_with_its_w_star(tmp_path, capsys):
     assert 0.5 < area <= 1.0 + 1e-6  # unit area over the non-zero modes, less what lies above w = 3
     assert main(["figure", "fig_dos", "--out", str(tmp_path / "x.png")]) == 2
     assert "fig_dos needs --modes" in capsys.readouterr().err
+
+
+def test_fig1_sizes_draws_n_1000_beside_the_largest_n_and_the_limits(tmp_path):
+    """Synthetic per-N datasets whose z and n_m converge as N^(-1/2): panels at N = 1000 and
+    16000, and a star at (z_inf, n_m_inf) for each (mu, p), near the true limits."""
+    from test_finite_size import per_seed, power
+
+    from fricjam.figures import fig1_sizes
+
+    rng = np.random.default_rng(5)
+    dss = [per_seed(n, power, 12, rng) for n in (256, 1000, 4000, 16000)]
+    outs = [str(tmp_path / "f.pdf"), str(tmp_path / "f.png")]
+    r = fig1_sizes(dss, outs, n_boot=40)
+    assert r["shown"] == [1000, 16000] and all(os.path.getsize(o) > 0 for o in outs)
+    assert len(r["limits"]) == 2
+    for _, _, z, nm in r["limits"]:
+        assert abs(z - 3.4) < 0.05 and abs(nm - 0.1) < 0.05

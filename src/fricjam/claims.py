@@ -220,6 +220,82 @@ def _approach_table(src):
     return build_approach([f for f in files if os.path.exists(f)], n_boot=400)
 
 
+# ------------------------------------------------------------------------------ as N grows
+def _fs_pair(src):
+    """(N = 1000 dataset, largest-N dataset, that N, their common pressures) of the finite-size
+    study, or None without both."""
+    fs = src.finite_size
+    if 1000 not in fs or max(fs, default=0) <= 1000:
+        return None
+    n = max(fs)
+    ps = sorted(set(np.round(fs[1000]["p"].values, 15)) & set(np.round(fs[n]["p"].values, 15)))
+    return (fs[1000], fs[n], n, ps) if ps else None
+
+
+def _fs_mean(ds, q, mu, p):
+    """(mean, SE) over the converged seeds of a finite-size dataset at (mu, p); NaN if absent."""
+    from fricjam.finite_size import seed_values
+
+    i, j = np.flatnonzero(np.isclose(ds["mu"].values, mu)), np.flatnonzero(np.isclose(ds["p"].values, p))
+    return _mean_se(seed_values(ds, q, int(i[0]), int(j[0]))) if i.size and j.size else (np.nan, np.nan)
+
+
+def _fs_mus(ds):
+    return [float(m) for m in ds["mu"].values]
+
+
+def _as_n_grows(c: Claim, src: Sources, numbers) -> Claim:
+    """The claim's numbers at the largest N of the finite-size study beside N = 1000 (numbers(ds,
+    ps) -> [(label, value, SE)] on one dataset and the common pressures ps), and its verdict read
+    as N grows (fricjam.verdicts.as_n_grows)."""
+    pair = _fs_pair(src)
+    if pair is None:
+        c.lines += ["", "As N grows: not read here. The finite-size study (`snakemake -j2 --configfile "
+                    "configs/finite_size.yaml`) has no N = 1000 and larger N under "
+                    f"{src.root}/finite_size; the verdict is N = 1000's."]
+        return c
+    small, big, n, ps = pair
+    rows, diffs = [], []
+    for (label, m1, e1), (_, m2, e2) in zip(numbers(small, ps), numbers(big, ps)):
+        d, e = m2 - m1, float(np.hypot(e1, e2))
+        diffs.append((label, d, e))
+        rows.append((label, _pm(m1, e1), _pm(m2, e2), _pm(d, e)))
+    c.lines += ["", f"As N grows ({src.root}/finite_size, its own seeds; rule: {V.AS_N_GROWS}):", ""]
+    c.lines += _table(("number", "N = 1000", f"N = {n}", "difference"), rows)
+    c.verdict, c.reason = V.as_n_grows(c.verdict, c.reason, diffs)
+    apart = sum(1 for _, d, e in diffs if _beyond(abs(d), e))
+    c.key += f"; N = {n} beside 1000: {apart} of {len(diffs)} numbers differ by 2 SE"
+    c.sources.append(f"{src.root}/finite_size/N*/dataset.nc")
+    return c
+
+
+def _approach_numbers(ds, ps):
+    return [(f"dz, mu = {mu:g}, p = {ps[0]:.3g}", *_fs_mean(ds, "dz", mu, ps[0])) for mu in _fs_mus(ds)]
+
+
+def _pressure_numbers(ds, ps):
+    out = []
+    for mu in _fs_mus(ds):
+        lo, hi = _fs_mean(ds, "z", mu, ps[0]), _fs_mean(ds, "z", mu, ps[-1])
+        out.append((f"z({ps[-1]:.3g}) - z({ps[0]:.3g}), mu = {mu:g}", hi[0] - lo[0], float(np.hypot(lo[1], hi[1]))))
+    return out if len(ps) > 1 else []
+
+
+def _limits_numbers(ds, ps):
+    mus = _fs_mus(ds)
+    return [(f"n_m, mu = {mus[0]:g}, p = {ps[0]:.3g}", *_fs_mean(ds, "n_m", mus[0], ps[0])),
+            (f"z, mu = {mus[-1]:g}, p = {ps[0]:.3g}", *_fs_mean(ds, "z", mus[-1], ps[0]))]
+
+
+def _law_numbers(ds, ps):
+    from fricjam.finite_size import censored_fits
+
+    """The slope a of the censored per-packing fit at one N, SE from its 95 % interval's width. Not
+    b: the smoothing's onset bias in b is proportional to h (claim 8's synthetic spectra), and h shrinks with N."""
+    f = censored_fits({0: ds}, all_n=False)[-1][1]
+    return [("a (slope of w* against dz)", f["slope"], (f["slope_high"] - f["slope_low"]) / 3.92)]
+
+
 def claim_approach(src: Sources) -> Claim:
     """1. Gentle preparation: packings approach z = 3 + n_m as p -> 0."""
     c = Claim(1, "Packings approach the generalized isostaticity line as p -> 0",
@@ -275,7 +351,7 @@ def claim_approach(src: Sources) -> Claim:
              + ("" if reach is None else f"; dz0's interval reaches 0 at {sum(reach)} of {len(reach)} mu"))
     c.sources = [f"{src.root}/dataset.nc", "classes files of the default study"] + (
         [f"{src.root}/approach/approach.nc"] if src.approach is not None else [])
-    return c
+    return _as_n_grows(c, src, _approach_numbers)
 
 
 def n_m_modes(ds) -> dict:
@@ -334,7 +410,7 @@ def claim_pressure(src: Sources) -> Claim:
     c.key = (f"z rises by 2 SE at {sum(_beyond(d, e) for d, e in rise)} of {len(mus)} mu; two modes at "
              f"{len(two)} (mu, p): " + (", ".join(f"({mus[i]:g}, {ps[j]:.3g})" for i, j in two) or "none"))
     c.sources = [f"{src.root}/dataset.nc"]
-    return c
+    return _as_n_grows(c, src, _pressure_numbers)
 
 
 def claim_damping(src: Sources) -> Claim:
@@ -444,7 +520,7 @@ def claim_limits(src: Sources) -> Claim:
                     f"margin 1 +- {V.N_M_MARGIN} (fixed in fricjam.verdicts before the numbers)."]
     c.key = f"n_m(mu -> 0) = {_pm(n0, n0_se)}; z - 3 = {z[0] - 3:.3f} at mu = {mus[-1]:g}, alpha = {al[0]:.2f}"
     c.sources = [f"{src.root}/dataset.nc", "classes files of the default study"]
-    return c
+    return _as_n_grows(c, src, _limits_numbers)
 
 
 # ------------------------------------------------------------------------------ claims 5-7: the DOS
@@ -771,7 +847,7 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
     if bad:
         c.lines += ["", "Estimators that do not find a line through the origin: " + "; ".join(bad) + "."]
     c.sources = [f"{src.root}/dataset.nc", "slip modes files of every packing"]
-    return c
+    return _as_n_grows(c, src, _law_numbers)
 
 
 def _bias_sentence(bias, h) -> str:

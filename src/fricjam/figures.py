@@ -504,6 +504,48 @@ def fig5(datasets, outs, beyond=()):
     return dict(rows=rows, fit=f, beyond=extra)
 
 
+def fig1_sizes(datasets, outs, extra=None, n_boot: int = 400):
+    """fig1 as the box grows (the finite-size study): (a) z against n_m of every converged
+    packing at N = 1000, (b) the same at the largest N, (c) the per-(mu, p) means at every N
+    joined in order of N, with (z_inf, n_m_inf) where both finite-size laws give a limit
+    (fricjam.finite_size.size_laws); the line z = 3 + n_m on each panel. datasets: one study
+    dataset per N; extra: points packed without spectra (classes_samples), in (c) and the laws."""
+    from fricjam.finite_size import n_of, samples_at, size_laws
+
+    dss = {n_of(ds): ds for ds in datasets}
+    ns = sorted(dss)
+    shown = [n for n in (1000, ns[-1]) if n in dss] or ns[:1]
+    fig, axes = plt.subplots(1, len(shown) + 1, figsize=(4.0 * (len(shown) + 1), 3.6), sharey=True,
+                             gridspec_kw=dict(wspace=0.08))
+    for ax, n in zip(axes, shown):
+        _z_nm_scatter(ax, dss[n], s=10, legend_size=5)
+        ax.set_title(f"N = {n}", fontsize=8, loc="left")
+    cx = axes[-1]
+    laws = {(r["mu"], r["p"], r["q"]): r["law"] for r in size_laws(dss, extra, n_boot) if r["q"] in ("z", "n_m")}
+    cells = sorted({(float(m), float(p)) for ds in datasets for m in ds["mu"].values for p in ds["p"].values})
+    limits = []
+    for k, (mu, p) in enumerate(cells):
+        z, nm = samples_at(dss, mu, p, "z", extra), samples_at(dss, mu, p, "n_m", extra)
+        keep = [n for n in z if z[n].size and nm[n].size]
+        x, y = [float(z[n].mean()) for n in keep], [float(nm[n].mean()) for n in keep]
+        col = f"C{k % 10}"
+        cx.plot(x, y, "-", color=col, lw=0.8, marker=".", ms=3, label=f"$\\mu={mu:g}$, $p={p:.3g}$")
+        if keep:
+            cx.plot(x[-1], y[-1], MARKERS[k % len(MARKERS)], color=col, ms=5)
+        lz, ln = laws.get((mu, p, "z")), laws.get((mu, p, "n_m"))
+        if lz and ln and all(r["winner"] == "power" and np.isfinite(r["q_inf_low"]) for r in (lz, ln)):
+            cx.plot(lz["q_inf"], ln["q_inf"], "*", color=col, ms=9, mec="k", mew=0.4)
+            limits.append((mu, p, lz["q_inf"], ln["q_inf"]))
+    cx.plot([3, 4], [0, 1], "k-", lw=1.2)
+    cx.set_xlabel("contact number $z$")
+    top = max([ns[-1]] + [k[0] for k in (extra or {})])
+    cx.set_title(f"means per (mu, p), N = {ns[0]} ... {top} (last N marked); stars: N -> infinity "
+                 f"where both laws give a limit ({len(limits)})", fontsize=6, loc="left")
+    cx.legend(fontsize=4.5, ncol=2, loc="upper left")
+    _save(fig, outs)
+    return dict(shown=shown, limits=limits)
+
+
 def _beyond_marker(ax, x, r, col, xerr=None):
     """A point beyond the grid at abscissa x: a star with its interval, or an open star at its
     resolution limit when unresolved."""

@@ -27,7 +27,7 @@ PREPARATION_FIGURES = ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_
 """The preparation study's figures, results/preparation/figures/{name}.{pdf,png}."""
 INTENSIVE_FIGURES = ("fig_intensive",)
 """The intensive study's figure, results/intensive/figures/fig_intensive.{pdf,png}."""
-FIGURES = PAPER_FIGURES + ("fig5", "fig_approach", "fig_dos") + PREPARATION_FIGURES + INTENSIVE_FIGURES
+FIGURES = PAPER_FIGURES + ("fig5", "fig1_sizes", "fig_approach", "fig_dos") + PREPARATION_FIGURES + INTENSIVE_FIGURES
 """Every figure ``fricjam figure NAME`` draws (one function of fricjam.figures each)."""
 
 

@@ -114,6 +114,24 @@ RULES = {
 }
 
 
+AS_N_GROWS = ("as N grows (claims 1, 2, 4, 8; the finite-size study): the claim's numbers at the "
+              "largest N are set beside N = 1000 of the same study; where one differs by 2 SE, a "
+              "verdict that holds at N = 1000 becomes \"holds with a caveat\" (holds at N = 1000, open as "
+              "N grows); \"fails\" and \"not tested here\" stand; without the study, the verdict is the "
+              "N = 1000 one")
+
+
+def as_n_grows(verdict: str, reason: str, diffs: list) -> tuple[str, str]:
+    """The verdict at N = 1000 read as N grows (AS_N_GROWS). diffs: (label, q(largest N) -
+    q(1000), SE) per number the claim is decided by; [] where the finite-size study has not run."""
+    ok = [(k, d, e) for k, d, e in diffs if _finite(d, e)]
+    apart = [k for k, d, e in ok if beyond(abs(d), e)]
+    if not ok or not apart or verdict in (FAILS, UNTESTED):
+        return verdict, reason
+    return CAVEAT, (f"{verdict} at N = 1000, open as N grows: {', '.join(apart)} differ at the largest N by 2 SE; "
+                    + reason)
+
+
 def _finite(*xs) -> bool:
     return all(x is not None and math.isfinite(x) for x in xs)
 

@@ -112,6 +112,16 @@ def run_figure(a):
                   f"{b['own_band_high']:.4f}]: {b['own_where']}",
                   file=sys.stderr)
         return 0
+    if a.name == "fig1_sizes":
+        if not a.datasets:
+            raise ValueError("fig1_sizes needs --datasets (one study dataset per N)")
+        from fricjam.finite_size import classes_samples
+
+        r = figures.fig1_sizes([open_dataset_checked(d, "dataset") for d in a.datasets], outs,
+                               extra=classes_samples(a.extra_classes))
+        print(f"fig1_sizes: N = {', '.join(map(str, r['shown']))} shown; limits at {len(r['limits'])} (mu, p)",
+              file=sys.stderr)
+        return 0
     if a.name == "fig_approach":
         if not a.dataset:
             raise ValueError("fig_approach needs --dataset (the approach table)")
@@ -195,6 +205,8 @@ def add_commands(sub):
                    help="fig5: one-point datasets beyond the grid, drawn beside the fit, not in it")
     p.add_argument("--packing", help="fig4: the packing file")
     p.add_argument("--classes", help="fig4: the packing's classes file")
+    p.add_argument("--extra-classes", dest="extra_classes", nargs="*", default=[],
+                   help="fig1_sizes: classes files of the points packed without spectra (finite_size.classify_only)")
     p.add_argument("--modes", help="fig4: its modes file with eigenvectors (dos --vectors); fig_dos: any "
                                    "one packing's modes file")
     p.add_argument("--mu", type=float, default=None, help="mu of fig3c / fig3d")
