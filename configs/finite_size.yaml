@@ -19,6 +19,9 @@ finite_size:
   min_seeds: 8
   low_pressure: 1.41e-6
   low_pressure_max_n: 4000
+  # two more pressures up to N = 4000, classified without spectra, so that with 1.41e-6, 1e-5
+  # and 1e-4 each N has five pressures <= 1e-4 for dz = dz0 + A p^alpha: is dz0 N-independent?
+  approach_pressures: [3.0e-6, 2.4e-5]
   # N = 16000 only at mu = 1000, the cheapest resolved w* below dz = 0.1 (RESULTS 21.5, 22.6)
   beyond_grid:
     - {n_discs: 16000, mu: 1000, p: 1.41e-6, seeds: 2}

@@ -83,6 +83,10 @@ properties:
       min_seeds: {type: integer, minimum: 2, default: 2, description: "the fewest seeds at any N (the bootstrap needs two)"}
       low_pressure: {type: number, exclusiveMinimum: 0, description: "an extra pressure for the smaller N"}
       low_pressure_max_n: {type: integer, minimum: 8}
+      approach_pressures:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        description: "pressures packed and classified without spectra at every mu and N <= low_pressure_max_n, so that each N has enough pressures for dz = dz0 + A p^alpha"
       classify_only:
         type: array
         description: "(N, mu, p) points packed and classified without spectra (z, n_m, dz at a box too large for the slip spectrum); the page reads their classes files"

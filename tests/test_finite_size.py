@@ -1,6 +1,7 @@
 """fricjam.finite_size on synthetic per-N datasets: rows, resolved points, upper limits near the
 line, and the line read at one dz."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -134,3 +135,43 @@ def test_the_page_prints_precision_laws_and_the_smallest_pressure():
     text = "\n".join(report._fs_precision(dss, {}) + report._fs_laws(dss, {}, n_boot=40) + report._fs_smallest_p(dss))
     assert "SE(n_m) <= 0.01" in text and "points are within them" in text
     assert "q_inf = " in text and "| 0.3 | 1e-05 | n_m | 256, 1000, 4000, 16000 |" in text
+
+
+def _write_classes(root, n, mu, p, seed, dz, nm=0.2):
+    """A classes file with the attributes the approach fit and the size laws read."""
+    from fricjam.paths import point
+
+    path = point("classes", mu, p, seed, n=n, tree=str(root))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    one = ("particle", np.zeros(1, np.int8))
+    xr.Dataset(dict(rattler=one, mobilization=("contact", np.zeros(1)), fully_mobilized=("contact", np.zeros(1, np.int8)),
+                    backbone=("contact", np.zeros(1, np.int8))),
+               attrs=dict(fricjam_kind="classes", fricjam_version="0.1.0", mu=mu, p_target=p, seed=seed,
+                          packing_converged=1, dz=dz, z=3 + nm + dz, n_m=nm, n_particles=n)).to_netcdf(path)
+    return path
+
+
+def test_the_approach_per_n_finds_a_limit_above_the_line_and_one_at_it(tmp_path):
+    """dz = dz0 + 2 p^0.3 with dz0 = 0.1 at N = 256 and 0 at N = 1000 (plus seed noise), five
+    pressures <= 1e-4 from the grid and the approach pressures: dz0's interval excludes 0 at
+    N = 256 and holds 0 at N = 1000; the classify-only point N = 64000 is read by the laws."""
+    from fricjam.finite_size import approach_by_n, classes_only_files, classes_samples
+
+    rng = np.random.default_rng(6)
+    grid, extra_p = [1e-4, 1e-5, 1.41e-6], [3e-6, 2.4e-5]
+    fs = dict(low_pressure_max_n=4000, approach_pressures=extra_p,
+              classify_only=[dict(n_discs=64000, mu=0.3, p=1e-5, seeds=2)])
+    dss = {}
+    for n, dz0 in ((256, 0.1), (1000, 0.0)):
+        for p in grid + extra_p:
+            for s in range(12):
+                _write_classes(tmp_path, n, 0.3, p, s, dz0 + 2 * p ** 0.3 + 0.005 * rng.standard_normal())
+        cfg = dict(N=n, mu=[0.3], p=grid, seeds=12, config=dict(protocol={}, finite_size=fs))
+        dss[n] = xr.Dataset(attrs=dict(config=json.dumps(cfg)))
+    for s in range(2):
+        _write_classes(tmp_path, 64000, 0.3, 1e-5, s, 0.4, nm=0.05)
+    rows = {r["N"]: r for r in approach_by_n(dss, str(tmp_path), n_boot=400)}
+    assert len(rows[256]["p"]) == 5 and rows[256]["seeds"] == 12
+    assert rows[256]["dz0_low"][0] > 0.05 and rows[1000]["dz0_low"][0] <= 1e-6 < rows[1000]["dz0_high"][0] < 0.05
+    extra = classes_samples(classes_only_files(dss, str(tmp_path)))
+    assert list(extra) == [(64000, 0.3, 1e-5)] and extra[(64000, 0.3, 1e-5)]["n_m"].tolist() == [0.05, 0.05]

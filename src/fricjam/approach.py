@@ -28,6 +28,8 @@ import numpy as np
 from fricjam.ncio import var
 from fricjam.records import read_classes
 
+APPROACH_P_MAX = 1e-4  # the approach is fitted below the pressures where n_m changes (the paper's 2.4e-4)
+
 
 def power_fit(p, mean, se):
     """Weighted least squares of log(mean) = log A + alpha log p: (alpha, A)."""

@@ -34,6 +34,7 @@ import numpy as np
 
 from fricjam import measures as M
 from fricjam import verdicts as V
+from fricjam.approach import APPROACH_P_MAX
 from fricjam.paths import protocol_tree
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
 from fricjam.verdicts import RULES, VERDICTS
@@ -198,7 +199,6 @@ def _seeds_of(ds, q, i, j):
 
 
 # ------------------------------------------------------------------------------ claims 1-4: fig 1
-APPROACH_P_MAX = 1e-4  # the approach is fitted below the pressures where n_m changes (the paper's 2.4e-4)
 
 
 def _approach_fit(src):

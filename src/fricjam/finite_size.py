@@ -29,6 +29,8 @@ prints them.
   the points packed without spectra (finite_size.classify_only, N = 64000) enter through
   :func:`classes_samples`.
 * :func:`smallest_p_trend`: dz at each mu's smallest pressure against N, and its slope in log10 N.
+* :func:`approach_by_n`: per N, dz = dz0 + A p^alpha over p <= 1e-4 (the grid's pressures and the
+  approach pressures, classified without spectra; fricjam.approach): is dz0 N-independent?
 
 w* and its limits are dimensionless (w = omega / p^(1/6)); dz = z - 3 - n_m.
 """
@@ -212,11 +214,11 @@ def seed_values(ds, q: str, i: int, j: int) -> np.ndarray:
 def classes_samples(paths) -> dict:
     """{(N, mu, p): {q: per-seed values}} of classes files (finite_size.classify_only: points
     packed and classified without spectra); converged packings only, q in QUANTITIES."""
-    from fricjam.records import read_classes
+    from fricjam.ncio import read_attrs
 
     out = {}
     for f in paths:
-        a = read_classes(f).attrs
+        a = read_attrs(f, "classes")
         if not int(a.get("packing_converged", 0)):
             continue
         key = (int(a["n_particles"]), float(a["mu"]), float(a["p_target"]))
@@ -306,6 +308,43 @@ def limit_text(law: dict) -> str:
     return f"no limit within N <= {top} (neither law preferred by AIC >= 2)" if top else law["winner"]
 
 
+def approach_files(ds, results: str = "results") -> list[str]:
+    """The classes files at one N that the approach fit reads: the dataset's grid at p <=
+    APPROACH_P_MAX and the study's approach pressures (finite_size.approach_pressures, at N <=
+    low_pressure_max_n), its seeds, those that exist."""
+    from fricjam.approach import APPROACH_P_MAX
+    from fricjam.paths import point, protocol_tree
+
+    st = json.loads(ds.attrs["config"])
+    cfg, n = st.get("config", {}), int(st["N"])
+    fs = cfg.get("finite_size", {})
+    ps = [p for p in st.get("p", []) if p <= APPROACH_P_MAX * (1 + 1e-9)]
+    if n <= fs.get("low_pressure_max_n", 0):
+        ps += list(fs.get("approach_pressures", []))
+    tree = results + protocol_tree(cfg.get("protocol", {}))[len("results"):]
+    files = [point("classes", mu, p, s, n=n, tree=tree) for mu in st.get("mu", []) for p in sorted(set(ps))
+             for s in range(int(st.get("seeds", 0)))]
+    return [f for f in files if os.path.exists(f)]
+
+
+def approach_by_n(dss: dict, results: str = "results", n_boot: int = 2000) -> list[dict]:
+    """Per N: the pressures and, per mu, dz = dz0 + A p^alpha with dz0's 95 % bootstrap interval
+    (fricjam.approach.build_approach over approach_files); dz0 NaN where fewer than 4 pressures."""
+    from fricjam.approach import build_approach
+
+    out = []
+    for n, ds in dss.items():
+        files = approach_files(ds, results)
+        if not files:
+            continue
+        a = build_approach(files, n_boot=n_boot)
+        out.append(dict(N=n, p=[float(x) for x in a["p"].values], mu=[float(m) for m in a["mu"].values],
+                        seeds=int(a.sizes["seed"]),
+                        **{k: [float(x) for x in a[k].values] for k in ("dz0", "dz0_low", "dz0_high",
+                                                                        "offset_alpha", "alpha")}))
+    return out
+
+
 def smallest_p_trend(dss: dict) -> list[dict]:
     """Per mu: the smallest pressure present at two or more N, dz there per N (mean, SE,
     seeds) and d dz / d log10 N with its SE (weighted least squares): does dz at the smallest p
@@ -330,4 +369,5 @@ def smallest_p_trend(dss: dict) -> list[dict]:
 __all__ = ["datasets", "beyond_datasets", "point_rows", "resolved_points", "unresolved_near_line",
            "line_at", "against_band", "censored_fits", "fit_and_beyond", "read_beyond", "n_of",
            "point_text", "w_text", "seed_values", "classes_samples", "classes_only_files", "samples_at",
-           "precision_rows", "size_laws", "limit_text", "smallest_p_trend", "SE_BOUNDS"]
+           "precision_rows", "size_laws", "limit_text", "smallest_p_trend", "SE_BOUNDS", "approach_files",
+           "approach_by_n"]

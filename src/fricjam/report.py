@@ -461,10 +461,34 @@ def _fs_smallest_p(dss) -> list[str]:
     return _table(("mu", "smallest p", "dz per N (seeds)", "d dz / d log10 N", "with N, dz"), rows)
 
 
-def finite_size_page(dss: dict, beyond=(), extra=None) -> str:
+def _fs_approach(rows) -> list[str]:
+    """The approach as N grows: rows of fricjam.finite_size.approach_by_n."""
+    if not rows:
+        return ["No classes files for the approach fit under this results folder."]
+    mus = sorted({m for r in rows for m in r["mu"]})
+    out = []
+    for r in rows:
+        cells = []
+        for mu in mus:
+            if mu not in r["mu"]:
+                cells.append("-")
+                continue
+            k = r["mu"].index(mu)
+            d, lo, hi = r["dz0"][k], r["dz0_low"][k], r["dz0_high"][k]
+            cells.append(f"{d:.3f} [{lo:.3f}, {hi:.3f}]" if np.isfinite(lo) else
+                         f"{d:.3f} (no interval)" if np.isfinite(d) else "not fitted (< 4 pressures)")
+        out.append([r["N"], len(r["p"]), r["seeds"]] + cells)
+    return ["dz = dz0 + A p^alpha over p <= 1e-4 per N (fricjam.approach: weighted least squares on the means, "
+            "dz0 >= 0; 95 % bootstrap over seeds), from the grid's classes files and the approach pressures "
+            "(finite_size.approach_pressures, classified without spectra).", ""] + _table(
+        ["N", "pressures", "seeds"] + [f"dz0 at mu = {mu:g} [95 %]" for mu in mus], out)
+
+
+def finite_size_page(dss: dict, beyond=(), extra=None, approach=()) -> str:
     """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
     one-point datasets beyond the grid, extra = the points packed without spectra
-    (fricjam.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}})."""
+    (fricjam.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}}), approach = the
+    fits of dz = dz0 + A p^alpha per N (fricjam.finite_size.approach_by_n)."""
     from fricjam.finite_size import censored_fits, fit_and_beyond, point_text, w_text
 
     version = next(iter(dss.values())).attrs.get("fricjam_version", "?")
@@ -501,6 +525,7 @@ def finite_size_page(dss: dict, beyond=(), extra=None) -> str:
     lines += _fs_precision(dss, extra or {})
     lines += ["", "## The finite-size law of each quantity", ""] + _fs_laws(dss, extra or {})
     lines += ["", "## dz at the smallest pressure against N", ""] + _fs_smallest_p(dss)
+    lines += ["", "## The approach as N grows: dz0 per N", ""] + _fs_approach(list(approach))
     lines += ["", "## w* at half, once and twice the bandwidth h (the smoothing's bias)", ""] + _fs_bandwidths(dss)
     lines += ["", "## Straight lines through the pooled resolved points (least squares, a description)", ""]
     lines += _fs_lines(dss)
@@ -509,13 +534,14 @@ def finite_size_page(dss: dict, beyond=(), extra=None) -> str:
 
 
 def _finite_size_from(results: str) -> str:
-    from fricjam.finite_size import beyond_datasets, classes_only_files, classes_samples, datasets
+    from fricjam.finite_size import approach_by_n, beyond_datasets, classes_only_files, classes_samples, datasets
 
     dss = datasets(results)
     if not dss:
         raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
                                 "snakemake -j2 --configfile configs/finite_size.yaml first")
-    return finite_size_page(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)))
+    return finite_size_page(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)),
+                            approach_by_n(dss, results))
 
 
 def _claims_from(results: str, out: str | None = None) -> str:
