@@ -19,6 +19,7 @@ FINITE = """study: finite_size
 mu: [0.3]
 pressures: [1.0e-3]
 finite_size: {n_discs: [24, 32], pooled_discs: 48, low_pressure: 1.0e-4, low_pressure_max_n: 24,
+              approach_pressures: [3.0e-5], classify_only: [{n_discs: 48, mu: 0.3, p: 1.0e-3, seeds: 2}],
               beyond_grid: [{n_discs: 32, mu: 0.3, p: 1.0e-4}]}
 dos: {method: auto, zero_tol: 1.0e-9, bins: {w_min: 0.0, w_max: 3.0, n: 30}, omega_star_bandwidth: 0.1,
       bandwidth_ref_n: 24, bootstrap: 20}
@@ -68,6 +69,11 @@ def test_finite_size_study(workdir):
     assert len(readings) == 2
     assert "| " + " | ".join(f"{line} | {where}" for line, where in readings) + " |" in text
     assert "| 32 | 0.3 | 0.0001 |" in text and "## dz and w* per (mu, p) and N" in text
+    # fig1 as N grows, the precision table (the classify-only N = 48 in it), the approach per N
+    assert (fs / "figures" / "fig1_sizes.png").stat().st_size > 1000
+    assert (workdir / "results" / "classes" / "N24" / "mu0.3" / "p3e-05" / "seed1.nc").exists()
+    assert "| 48 | 0.3 | 0.001 | 2 |" in text and "## The approach as N grows: dz0 per N" in text
+    assert "protocol: the default's, the fixed damping" in text
     assert not (workdir / "results" / "dataset.nc").exists()  # the paper study is not touched
 
 
