@@ -293,7 +293,7 @@ def _law_numbers(ds, ps):
     """The slope a of the censored per-packing fit at one N, SE from its 95 % interval's width. Not
     b: the smoothing's onset bias in b is proportional to h (claim 8's synthetic spectra), and h shrinks with N."""
     f = censored_fits({0: ds}, all_n=False)[-1][1]
-    return [("a (slope of w* against dz)", f["slope"], (f["slope_high"] - f["slope_low"]) / 3.92)]
+    return [("a (slope of w* against dz, at each N's own bandwidth h)", f["slope"], (f["slope_high"] - f["slope_low"]) / 3.92)]
 
 
 def claim_approach(src: Sources) -> Claim:

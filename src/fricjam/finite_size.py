@@ -291,7 +291,7 @@ def size_laws(dss: dict, extra=None, n_boot: int = 400) -> list[dict]:
     for mu, p in _cells(dss, extra or {}):
         for q in LAW_QUANTITIES:
             s = {n: v for n, v in samples_at(dss, mu, p, q, extra).items() if v.size >= 2}
-            if len(s) >= 4:
+            if len(s) >= 4 and any(np.ptp(v) > 0 for v in s.values()):  # not one exact value (n_m = 0 at mu = 1000)
                 out.append(dict(mu=mu, p=p, q=q, law=size_law(s, n_boot)))
     return out
 
