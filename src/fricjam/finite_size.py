@@ -214,11 +214,11 @@ def seed_values(ds, q: str, i: int, j: int) -> np.ndarray:
 def classes_samples(paths) -> dict:
     """{(N, mu, p): {q: per-seed values}} of classes files (finite_size.classify_only: points
     packed and classified without spectra); converged packings only, q in QUANTITIES."""
-    from fricjam.ncio import read_attrs
+    from fricjam.records import classes_attrs
 
     out = {}
     for f in paths:
-        a = read_attrs(f, "classes")
+        a = classes_attrs(f)
         if not int(a.get("packing_converged", 0)):
             continue
         key = (int(a["n_particles"]), float(a["mu"]), float(a["p_target"]))

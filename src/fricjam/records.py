@@ -344,6 +344,12 @@ def classes_record(c: dict, sc: dict, ds: Packing, source: str, eps_m: float, ep
         **_scan_vars(sc)}, attrs=attrs)
 
 
+def classes_attrs(path: str) -> dict:
+    """The attributes of a classes file (z, n_m, dz, the packing's identity and convergence),
+    read without its variables."""
+    return read_attrs(path, "classes")
+
+
 def read_classes(path: str, scan: bool = False) -> Classes:
     """The :class:`Classes` of a classes file (its scan checked present when scan)."""
     ds = open_checked(path, "classes", CLASSES_VARS + (SCAN_VARS if scan else ()))
@@ -469,6 +475,6 @@ def parse_bins(text: str):
 __all__ = ["UnconvergedPacking", "unconverged_reason", "PACKING_VARS", "CLASSES_VARS", "SCAN", "SCAN_VARS", "DYNMAT_VARS", "MODES_VARS",
            "Packing", "Classes", "Dynmat", "Modes", "differences", "spectrum_differences", "require_history",
            "SPECTRUM_TOLERANT_ATTRS", "packing_record",
-           "read_packing", "packing_attrs", "identity", "classes_record", "read_classes",
+           "read_packing", "packing_attrs", "identity", "classes_record", "classes_attrs", "read_classes",
            "classes_for_packing", "dynmat_record", "read_dynmat", "modes_record", "read_modes",
            "parse_bins"]
