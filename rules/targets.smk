@@ -74,23 +74,25 @@ def fs_beyond_settings(n, mu, p):
 
 
 def fs_classify_only():
-    """The classes files of the points measured without spectra: finite_size.classify_only (z,
-    n_m and dz at a box too large for the slip spectrum, N = 64000) and the approach pressures
-    (finite_size.approach_pressures at every mu and N <= low_pressure_max_n, with fs_seeds(N)
-    seeds: enough pressures at each N for dz = dz0 + A p^alpha)."""
-    out = [point("classes", fnum(c["mu"]), fnum(c["p"]), s, n=int(c["n_discs"]))
-           for c in FS.get("classify_only", []) for s in range(int(c["seeds"]))]
-    for n in FS["n_discs"]:
-        if n <= FS.get("low_pressure_max_n", 0):
-            out += [point("classes", mu, fnum(p), s, n=n) for p in FS.get("approach_pressures", [])
-                    for mu in MUS for s in range(fs_seeds(n))]
-    return out
+    """The classes files of finite_size.classify_only: z, n_m and dz at a box too large for the
+    slip spectrum (N = 64000), measured without spectra."""
+    return [point("classes", fnum(c["mu"]), fnum(c["p"]), s, n=int(c["n_discs"]))
+            for c in FS.get("classify_only", []) for s in range(int(c["seeds"]))]
+
+
+def fs_approach_classes():
+    """The classes files of the approach pressures (finite_size.approach_pressures at every mu and
+    N <= low_pressure_max_n, fs_seeds(N) seeds), without spectra: enough pressures at each N for
+    dz = dz0 + A p^alpha."""
+    return [point("classes", mu, fnum(p), s, n=n) for n in FS["n_discs"] if n <= FS.get("low_pressure_max_n", 0)
+            for p in FS.get("approach_pressures", []) for mu in MUS for s in range(fs_seeds(n))]
 
 
 def finite_size_targets():
     figs = [f"{FS_DIR}/figures/{f}.{ext}" for f in ("fig5", "fig1_sizes") for ext in ("pdf", "png")]
     beyond = [fs_beyond_dataset(*k) for k in fs_beyond()]
-    return [f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs + fs_classify_only()
+    return ([f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs + fs_classify_only()
+            + fs_approach_classes())
 
 
 # --- approach (rules/approach.smk) -----

@@ -71,6 +71,8 @@ def test_finite_size_study(workdir):
     assert "| 32 | 0.3 | 0.0001 |" in text and "## dz and w* per (mu, p) and N" in text
     # fig1 as N grows, the precision table (the classify-only N = 48 in it), the approach per N
     assert (fs / "figures" / "fig1_sizes.png").stat().st_size > 1000
+    fig1_log = (workdir / "logs" / "finite_size" / "fig1_sizes.log").read_text()
+    assert "classify-only points: N = 48, mu = 0.3, p = 0.001\n" in fig1_log  # not the approach pressures
     assert (workdir / "results" / "classes" / "N24" / "mu0.3" / "p3e-05" / "seed1.nc").exists()
     assert "| 48 | 0.3 | 0.001 | 2 |" in text and "## The approach as N grows: dz0 per N" in text
     assert "protocol: the default's, the fixed damping" in text

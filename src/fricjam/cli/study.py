@@ -117,9 +117,10 @@ def run_figure(a):
             raise ValueError("fig1_sizes needs --datasets (one study dataset per N)")
         from fricjam.finite_size import classes_samples
 
-        r = figures.fig1_sizes([open_dataset_checked(d, "dataset") for d in a.datasets], outs,
-                               extra=classes_samples(a.extra_classes))
-        print(f"fig1_sizes: N = {', '.join(map(str, r['shown']))} shown; limits at {len(r['limits'])} (mu, p)",
+        extra = classes_samples(a.extra_classes)
+        r = figures.fig1_sizes([open_dataset_checked(d, "dataset") for d in a.datasets], outs, extra=extra)
+        print(f"fig1_sizes: N = {', '.join(map(str, r['shown']))} shown; limits at {len(r['limits'])} (mu, p); "
+              f"classify-only points: {', '.join(f'N = {n}, mu = {mu:g}, p = {p:g}' for n, mu, p in extra) or 'none'}",
               file=sys.stderr)
         return 0
     if a.name == "fig_approach":
