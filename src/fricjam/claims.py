@@ -94,8 +94,7 @@ class Sources:
             self.n = int(st["N"])
             self.seeds = range(int(st["seeds"]))
             proto = st.get("config", {}).get("protocol", {})
-            tree = protocol_tree(proto)
-            self.tree = root + tree[len("results"):]
+            self.tree = protocol_tree(proto, root)
 
     def path(self, stage, mu, p, seed, treatment=None):
         from fricjam.paths import point
@@ -234,10 +233,10 @@ def _fs_pair(src):
 
 def _fs_mean(ds, q, mu, p):
     """(mean, SE) over the converged seeds of a finite-size dataset at (mu, p); NaN if absent."""
-    from fricjam.finite_size import seed_values
+    from fricjam.finite_size import samples_at
 
-    i, j = np.flatnonzero(np.isclose(ds["mu"].values, mu)), np.flatnonzero(np.isclose(ds["p"].values, p))
-    return _mean_se(seed_values(ds, q, int(i[0]), int(j[0]))) if i.size and j.size else (np.nan, np.nan)
+    v = samples_at({0: ds}, mu, p, q).get(0)
+    return _mean_se(v) if v is not None else (np.nan, np.nan)
 
 
 def _fs_mus(ds):
@@ -287,13 +286,18 @@ def _limits_numbers(ds, ps):
             (f"z, mu = {mus[-1]:g}, p = {ps[0]:.3g}", *_fs_mean(ds, "z", mus[-1], ps[0]))]
 
 
-def _law_numbers(ds, ps):
-    from fricjam.finite_size import censored_fits
+def _law_numbers(fits: dict):
+    """numbers(ds, ps) for _as_n_grows from the finite-size study's censored fits {label: fit}
+    (fricjam.finite_size.censored_fits, computed once for the claim's page): the slope a at the
+    dataset's N, SE from its 95 % interval's width. Not b: the smoothing's onset bias in b is
+    proportional to h (claim 8's synthetic spectra), and h shrinks with N."""
+    from fricjam.finite_size import n_of
 
-    """The slope a of the censored per-packing fit at one N, SE from its 95 % interval's width. Not
-    b: the smoothing's onset bias in b is proportional to h (claim 8's synthetic spectra), and h shrinks with N."""
-    f = censored_fits({0: ds}, all_n=False)[-1][1]
-    return [("a (slope of w* against dz, at each N's own bandwidth h)", f["slope"], (f["slope_high"] - f["slope_low"]) / 3.92)]
+    def numbers(ds, ps):
+        f = fits[f"N = {n_of(ds)}"]
+        return [("a (slope of w* against dz, at each N's own bandwidth h)", f["slope"],
+                 (f["slope_high"] - f["slope_low"]) / 3.92)]
+    return numbers
 
 
 def claim_approach(src: Sources) -> Claim:
@@ -825,7 +829,8 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
     c.lines += ["", _bias_sentence(bias, h)]
     c.lines += [""] + _law_summary(fits, bias, h)
     c.lines += [""] + _law_populations(ds)
-    c.lines += [""] + _law_finite_size(src)
+    fs_fits = _fs_fits(src)
+    c.lines += [""] + _law_finite_size(fs_fits)
     primary = next(r for r in fits if r["estimator"] == "h" and r["censored"] and r["weighted"])
     others = [r for r in fits if r is not primary]
     from fricjam.linearity import across_populations
@@ -847,7 +852,7 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
     if bad:
         c.lines += ["", "Estimators that do not find a line through the origin: " + "; ".join(bad) + "."]
     c.sources = [f"{src.root}/dataset.nc", "slip modes files of every packing"]
-    return _as_n_grows(c, src, _law_numbers)
+    return _as_n_grows(c, src, _law_numbers(fs_fits))
 
 
 def _bias_sentence(bias, h) -> str:
@@ -896,16 +901,21 @@ def _law_populations(ds) -> list[str]:
     return out
 
 
-def _law_finite_size(src) -> list[str]:
-    if not src.finite_size:
-        return ["The finite-size study (`snakemake -j2 --configfile configs/finite_size.yaml`) has not run "
-                "here: the fits at N = 256 ... 16000 are not on this page."]
+def _fs_fits(src) -> dict:
+    """{label: fit} of the finite-size study's censored fits (all N, N >= 1000, each N), {} without it."""
     from fricjam.finite_size import censored_fits
 
+    return dict(censored_fits(src.finite_size)) if src.finite_size else {}
+
+
+def _law_finite_size(fits: dict) -> list[str]:
+    if not fits:
+        return ["The finite-size study (`snakemake -j2 --configfile configs/finite_size.yaml`) has not run "
+                "here: the fits at N = 256 ... 16000 are not on this page."]
     out = ["The finite-size study's censored fits (results/finite_size):", ""]
     out += _table(("packings", "a", "b", "c"),
                   [(k, _interval(f, "slope"), _interval(f, "intercept"), _interval(f, "quadratic"))
-                   for k, f in censored_fits(src.finite_size)])
+                   for k, f in fits.items()])
     return out
 
 

@@ -521,7 +521,7 @@ def fig1_sizes(datasets, outs, extra=None, n_boot: int = 400):
         _z_nm_scatter(ax, dss[n], s=10, legend_size=5)
         ax.set_title(f"N = {n}", fontsize=8, loc="left")
     cx = axes[-1]
-    laws = {(r["mu"], r["p"], r["q"]): r["law"] for r in size_laws(dss, extra, n_boot) if r["q"] in ("z", "n_m")}
+    laws = {(r["mu"], r["p"], r["q"]): r["law"] for r in size_laws(dss, extra, n_boot, quantities=("z", "n_m"))}
     cells = sorted({(float(m), float(p)) for ds in datasets for m in ds["mu"].values for p in ds["p"].values})
     limits = []
     for k, (mu, p) in enumerate(cells):

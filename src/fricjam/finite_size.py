@@ -43,6 +43,7 @@ import os
 import numpy as np
 
 from fricjam.ncio import open_dataset_checked
+from fricjam.text import seed_mean_se
 
 FS_DIR = "finite_size"
 
@@ -235,7 +236,7 @@ def classes_only_files(dss: dict, results: str = "results") -> list[str]:
     if not dss:
         return []
     cfg = json.loads(next(iter(dss.values())).attrs["config"]).get("config", {})
-    tree = results + protocol_tree(cfg.get("protocol", {}))[len("results"):]
+    tree = protocol_tree(cfg.get("protocol", {}), results)
     files = [point("classes", c["mu"], c["p"], s, n=int(c["n_discs"]), tree=tree)
              for c in cfg.get("finite_size", {}).get("classify_only", []) for s in range(int(c["seeds"]))]
     return [f for f in files if os.path.exists(f)]
@@ -271,9 +272,8 @@ def precision_rows(dss: dict, extra=None) -> list[dict]:
         for n, v in per_n["dz"].items():
             r = dict(N=n, mu=mu, p=p, seeds=int(v.size))
             for q in QUANTITIES:
-                x = per_n[q][n]
-                sd = float(x.std(ddof=1)) if x.size > 1 else np.nan
-                r[q] = (float(x.mean()) if x.size else np.nan, sd / np.sqrt(x.size) if x.size else np.nan, sd)
+                m, se = seed_mean_se(per_n[q][n])
+                r[q] = (m, se, se * np.sqrt(per_n[q][n].size))
             need = [int(np.ceil((r[q][2] / b) ** 2)) for q, b in SE_BOUNDS.items() if np.isfinite(r[q][2])]
             r["within"] = bool(need) and all(r[q][1] <= b for q, b in SE_BOUNDS.items())
             r["seeds_needed"] = max(need + [2]) if need else np.nan
@@ -281,15 +281,15 @@ def precision_rows(dss: dict, extra=None) -> list[dict]:
     return rows
 
 
-def size_laws(dss: dict, extra=None, n_boot: int = 400) -> list[dict]:
-    """Per (mu, p) with 4 or more sizes and per q in LAW_QUANTITIES: dict(mu, p, q, law), law the
+def size_laws(dss: dict, extra=None, n_boot: int = 400, quantities=LAW_QUANTITIES) -> list[dict]:
+    """Per (mu, p) with 4 or more sizes and per q in quantities: dict(mu, p, q, law), law the
     finite-size law of the per-seed values (fricjam.intensive.size_law: q_inf + c N^(-x)
     against a + b log10 N by AIC, q_inf's 95 % interval where the power law wins)."""
     from fricjam.intensive import size_law
 
     out = []
     for mu, p in _cells(dss, extra or {}):
-        for q in LAW_QUANTITIES:
+        for q in quantities:
             s = {n: v for n, v in samples_at(dss, mu, p, q, extra).items() if v.size >= 2}
             if len(s) >= 4 and any(np.ptp(v) > 0 for v in s.values()):  # not one exact value (n_m = 0 at mu = 1000)
                 out.append(dict(mu=mu, p=p, q=q, law=size_law(s, n_boot)))
@@ -321,7 +321,7 @@ def approach_files(ds, results: str = "results") -> list[str]:
     ps = [p for p in st.get("p", []) if p <= APPROACH_P_MAX * (1 + 1e-9)]
     if n <= fs.get("low_pressure_max_n", 0):
         ps += list(fs.get("approach_pressures", []))
-    tree = results + protocol_tree(cfg.get("protocol", {}))[len("results"):]
+    tree = protocol_tree(cfg.get("protocol", {}), results)
     files = [point("classes", mu, p, s, n=n, tree=tree) for mu in st.get("mu", []) for p in sorted(set(ps))
              for s in range(int(st.get("seeds", 0)))]
     return [f for f in files if os.path.exists(f)]
@@ -357,8 +357,7 @@ def smallest_p_trend(dss: dict) -> list[dict]:
         for p in ps:
             v = {n: x for n, x in samples_at(dss, mu, p, "dz").items() if x.size >= 2}
             if len(v) >= 2:
-                m = [float(x.mean()) for x in v.values()]
-                e = [float(x.std(ddof=1) / np.sqrt(x.size)) for x in v.values()]
+                m, e = zip(*(seed_mean_se(x) for x in v.values()))
                 slope = weighted_log_slope(list(v), m, e)
                 out.append(dict(mu=mu, p=p, per_n=[(n, a, b, x.size) for (n, x), a, b in zip(v.items(), m, e)],
                                 slope=slope))

@@ -75,13 +75,14 @@ def variant_point(root: str, stage: str, variant: str, mu, p, seed, n: int) -> s
     return f"{root}/{stage}/{variant}/N{int(n)}/mu{fnum(mu)}/p{fnum(p)}/seed{int(seed)}.nc"
 
 
-__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root",
-           "variant_point"]
-
-
-def protocol_tree(protocol: dict) -> str:
+def protocol_tree(protocol: dict, root: str = "results") -> str:
     """The per-packing tree of a study dataset's protocol (its config's, keys beyond the
-    defaults ignored): :func:`tree_root` with the preset it equals, if any."""
+    defaults ignored): :func:`tree_root` with the preset it equals, if any, placed under the
+    results folder root instead of ``results``."""
     full = {k: protocol.get(k, v) for k, v in PROTOCOL_DEFAULTS.items()}
     preset = next((k for k, v in PROTOCOL_PRESETS.items() if full == {**PROTOCOL_DEFAULTS, **v}), None)
-    return tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, preset)
+    return root + tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, preset)[len("results"):]
+
+
+__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root",
+           "protocol_tree", "variant_point"]

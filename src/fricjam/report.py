@@ -417,12 +417,12 @@ def _fs_lines(dss) -> list[str]:
 def _fs_precision(dss, extra) -> list[str]:
     from fricjam.finite_size import SE_BOUNDS, precision_rows
 
+    prows = precision_rows(dss, extra)
     rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", r["seeds"]) + tuple(_pm(*r[q][:2]) for q in ("z", "n_m", "dz"))
-            + ("yes" if r["within"] else "no", r["seeds_needed"]) for r in precision_rows(dss, extra)]
+            + ("yes" if r["within"] else "no", r["seeds_needed"]) for r in prows]
     bounds = ", ".join(f"SE({q}) <= {b:g}" for q, b in SE_BOUNDS.items())
-    miss = [r for r in rows if r[7] == "no"]
     return [f"Bounds: {bounds} at every (N, mu, p). Seeds for the bounds: at this point's spread, as "
-            f"1 / sqrt(seeds). {len(rows) - len(miss)} of {len(rows)} points are within them.", ""] + _table(
+            f"1 / sqrt(seeds). {sum(r['within'] for r in prows)} of {len(rows)} points are within them.", ""] + _table(
         ("N", "mu", "p", "seeds", "z", "n_m", "dz", "within the bounds", "seeds for the bounds"), rows)
 
 
@@ -490,14 +490,14 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=()) -> str:
     (fricjam.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}}), approach = the
     fits of dz = dz0 + A p^alpha per N (fricjam.finite_size.approach_by_n)."""
     from fricjam.finite_size import censored_fits, fit_and_beyond, point_text, w_text
-
     from fricjam.paths import protocol_tree
 
     first = next(iter(dss.values()))
     version = first.attrs.get("fricjam_version", "?")
-    tree = protocol_tree(json.loads(first.attrs["config"]).get("config", {}).get("protocol", {}))
+    cfg = json.loads(first.attrs["config"]).get("config", {})
+    tree = protocol_tree(cfg.get("protocol", {}))
     protocol = "the default's, the fixed damping" if tree == "results" else f"`{tree}`"
-    planned = json.loads(first.attrs["config"]).get("config", {}).get("finite_size", {}).get("n_discs", [])
+    planned = cfg.get("finite_size", {}).get("n_discs", [])
     missing = [n for n in planned if n not in dss]
     pending = (f" **Not yet run: N = {', '.join(map(str, missing))}** (planned by the study's config); "
                "every section below is the sizes above only;" if missing else "")
