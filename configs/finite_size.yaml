@@ -29,6 +29,13 @@ finite_size:
   # spectrum (slicing it would take hours); the page's finite-size laws read its classes files
   classify_only:
     - {n_discs: 64000, mu: 0.3, p: 1.0e-5, seeds: 2}
+  # step 6: what moves n_m during the creep (fricjam.creep). Each preparation rerun with its
+  # trace (the same packing), counting the contact events onto and off the Coulomb cap at the
+  # target pressure, at the protocol's check_every; mu = 1000 left out (n_m ~ 0 there).
+  creep:
+    - {mu: 0.3, p: 1.0e-5, n_discs: [256, 1000, 4000, 16000], seeds: 6}
+    - {mu: 0.3, p: 1.0e-4, n_discs: [256, 1000, 4000, 16000], seeds: 4}
+    - {mu: 0.001, p: 1.0e-5, n_discs: [256, 1000, 4000], seeds: 4}
 dos:
   method: auto
   zero_tol: 1.0e-9

@@ -96,3 +96,27 @@ rule fig1_sizes:
     shell:
         "python -m fricjam figure fig1_sizes --datasets {input.datasets} --extra-classes {input.classes} "
         "--out {output.pdf} {output.png} 2> {log}"
+
+
+# Step 6 of issue #40: what moves n_m during the creep. The preparation of one packing rerun
+# with its trace (the same packing as the pack stage's, which it does not touch), writing the
+# contact events at the target pressure as one JSON record.
+rule creep_events:
+    output:
+        f"{FS_DIR}/creep/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.json",
+    log:
+        "logs/finite_size/creep/N{N}/mu{mu}/p{p}/seed{seed}.log",
+    benchmark:
+        "benchmarks/snakemake/finite_size/creep/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+    params:
+        protocol=protocol_args(),
+        version=pack_version(config["protocol"]),
+    threads: 1
+    resources:
+        mem_mb=lambda wc: 300 + int(wc.N) // 50,
+        runtime=pack_runtime,
+    conda:
+        "../envs/fricjam.yaml"
+    shell:
+        "python -m fricjam creep --n {wildcards.N} --mu {wildcards.mu} --p {wildcards.p} "
+        "--seed {wildcards.seed} {params.protocol} --out {output} 2> {log}"

@@ -88,11 +88,17 @@ def fs_approach_classes():
             for p in FS.get("approach_pressures", []) for mu in MUS for s in range(fs_seeds(n))]
 
 
+def fs_creep():
+    """The creep records of finite_size.creep (fricjam.creep): one JSON per (N, mu, p, seed)."""
+    return [f"{FS_DIR}/creep/N{n}/mu{fnum(c['mu'])}/p{fnum(c['p'])}/seed{s}.json"
+            for c in FS.get("creep", []) for n in c["n_discs"] for s in range(int(c["seeds"]))]
+
+
 def finite_size_targets():
     figs = [f"{FS_DIR}/figures/{f}.{ext}" for f in ("fig5", "fig1_sizes") for ext in ("pdf", "png")]
     beyond = [fs_beyond_dataset(*k) for k in fs_beyond()]
     return ([f"{FS_DIR}/N{n}/dataset.nc" for n in FS["n_discs"]] + beyond + figs + fs_classify_only()
-            + fs_approach_classes())
+            + fs_approach_classes() + fs_creep())
 
 
 # --- approach (rules/approach.smk) -----

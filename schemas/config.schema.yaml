@@ -99,6 +99,18 @@ properties:
             mu: {type: number, minimum: 0}
             p: {type: number, exclusiveMinimum: 0}
             seeds: {type: integer, minimum: 2}
+      creep:
+        type: array
+        description: "(mu, p) points whose preparations are rerun with their trace, writing the contact events of the creep (fricjam.creep) per N and seed; the page's creep section reads them"
+        items:
+          type: object
+          additionalProperties: false
+          required: [n_discs, mu, p, seeds]
+          properties:
+            n_discs: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 8}}
+            mu: {type: number, minimum: 0}
+            p: {type: number, exclusiveMinimum: 0}
+            seeds: {type: integer, minimum: 2}
       beyond_grid:
         type: array
         description: "single (N, mu, p) points outside the grid: each a one-point dataset, drawn on fig5 beside (not in) the fit"

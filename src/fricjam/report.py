@@ -484,11 +484,43 @@ def _fs_approach(rows) -> list[str]:
         ["N", "pressures", "seeds"] + [f"dz0 at mu = {mu:g} [95 %]" for mu in mus], out)
 
 
-def finite_size_page(dss: dict, beyond=(), extra=None, approach=()) -> str:
+def creep_section(records) -> list[str]:
+    """What moves n_m during the creep: fricjam.creep's summary of the records, and its mechanism."""
+    from fricjam.creep import EVENTS, SPLIT, mechanism, summary
+
+    rows = summary(list(records))
+    if not rows:
+        return ["No creep records under this results folder (finite_size.creep; `fricjam creep`)."]
+    every = sorted({r["check_every"] for r in records})
+    ev = [(r["mu"], r["p"], r["N"], r["seeds"], f"{r['steps']:.0f}",
+           f"{_pm(*r['n_m_start'])} -> {_pm(*r['n_m_end'])}") + tuple(_pm(*r[e]) for e in EVENTS) + (_pm(*r["rate"]),)
+          for r in rows]
+    split = [(r["mu"], r["p"], r["N"], _pm(*r["dn_m"])) + tuple(_pm(*r[f"{e}_per_nonrattler"]) for e in SPLIT)
+             for r in rows]
+    fmt = lambda t: (f"{t[0]:g}", f"{t[1]:.3g}") + t[2:]  # noqa: E731
+    return ([f"Each packing's preparation rerun with its trace (`fricjam creep`, the same packing as the pack "
+             f"stage's), counting among the non-rattlers' contacts, between two convergence checks "
+             f"(every {', '.join(map(str, every))} steps), the contacts made, broken, onto the Coulomb cap, "
+             "off it while staying, off it by breaking (fricjam.creep). The creep: from the first check within "
+             "1 % of p_t to convergence. Counts are lower bounds at this sampling (events that undo each other "
+             "between two checks are not seen; benchmarks/RESULTS.md §39.1 finds them about doubled at 100 "
+             "steps), so sizes are compared at one sampling. Means ± SE over converged seeds.", ""]
+            + _table(("mu", "p", "N", "seeds", "creep steps (median)", "n_m start -> end", "made / contact",
+                      "broken / contact", "onto cap / contact", "off cap, kept / contact", "off cap, broken / contact",
+                      "onto cap / contact / 10^4 steps"), [fmt(t) for t in ev])
+            + ["", "The net change of n_m over the creep, per non-rattler N': onto the cap - off it (kept) - off it "
+               "(broken), up to contacts whose discs become or stop being rattlers.", ""]
+            + _table(("mu", "p", "N", "dn_m", "onto cap / N'", "off cap, kept / N'", "off cap, broken / N'"),
+                     [fmt(t) for t in split])
+            + ["", "The mechanism, as far as these numbers go (generated from the tables above):", ""] + mechanism(rows))
+
+
+def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) -> str:
     """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
     one-point datasets beyond the grid, extra = the points packed without spectra
     (fricjam.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}}), approach = the
-    fits of dz = dz0 + A p^alpha per N (fricjam.finite_size.approach_by_n)."""
+    fits of dz = dz0 + A p^alpha per N (fricjam.finite_size.approach_by_n), creep = the creep
+    records (fricjam.creep.read_records)."""
     from fricjam.finite_size import censored_fits, fit_and_beyond, point_text, w_text
     from fricjam.paths import protocol_tree
 
@@ -536,6 +568,7 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=()) -> str:
     lines += ["", "## The finite-size law of each quantity", ""] + _fs_laws(dss, extra or {})
     lines += ["", "## dz at the smallest pressure against N", ""] + _fs_smallest_p(dss)
     lines += ["", "## The approach as N grows: dz0 per N", ""] + _fs_approach(list(approach))
+    lines += ["", "## What moves n_m during the creep", ""] + creep_section(list(creep))
     lines += ["", "## w* at half, once and twice the bandwidth h (the smoothing's bias)", ""] + _fs_bandwidths(dss)
     lines += ["", "## Straight lines through the pooled resolved points (least squares, a description)", ""]
     lines += _fs_lines(dss)
@@ -550,8 +583,10 @@ def _finite_size_from(results: str) -> str:
     if not dss:
         raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
                                 "snakemake -j2 --configfile configs/finite_size.yaml first")
+    from fricjam.creep import files, read_records
+
     return finite_size_page(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)),
-                            approach_by_n(dss, results))
+                            approach_by_n(dss, results), read_records(files(results)))
 
 
 def _claims_from(results: str, out: str | None = None) -> str:
@@ -586,4 +621,5 @@ def page(study: str, path: str | None = None, out: str | None = None) -> str:
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 
-__all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page", "finite_size_page"]
+__all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page", "finite_size_page",
+           "creep_section"]

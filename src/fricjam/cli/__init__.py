@@ -2,8 +2,8 @@
 
 Contract
 --------
-``python -m fricjam pack|import|classify|dynmat|dos|dataset|figure ...``, one module per group:
-:mod:`fricjam.cli.pack` (pack), :mod:`fricjam.cli.importing` (import), :mod:`fricjam.cli.spectrum` (classify, dynmat, dos) and
+``python -m fricjam pack|creep|import|classify|dynmat|dos|dataset|figure ...``, one module per group:
+:mod:`fricjam.cli.pack` (pack, creep), :mod:`fricjam.cli.importing` (import), :mod:`fricjam.cli.spectrum` (classify, dynmat, dos) and
 :mod:`fricjam.cli.study` (dataset, figure, approach) and :mod:`fricjam.cli.speed_error`
 (speed-error). Heavy libraries (numba, SciPy, xarray,
 matplotlib) are imported only by the subcommand that needs them, so a light per-packing job

@@ -1,6 +1,9 @@
-"""Subcommand ``pack``: prepare one static packing at fixed mu and p (model §1-3).
+"""Subcommands ``pack``: prepare one static packing at fixed mu and p (model §1-3), and
+``creep``: the same preparation with its trace, writing the contact events of its creep
+(fricjam.creep) as one JSON record instead of the packing.
 
     python -m fricjam pack --n 256 --mu 0.3 --p 1e-4 --seed 1 --out pk.nc
+    python -m fricjam creep --n 256 --mu 0.3 --p 1e-5 --seed 1 --out creep.json
 
 Prints on stderr: that the kernels are being compiled, on a machine whose numba cache is
 still empty (once, about 20-30 s), and how long it took; on a terminal (or with
@@ -12,6 +15,7 @@ warning naming its residuals, and exits 3 (fricjam.cli) unless ``--allow-unconve
 from __future__ import annotations
 
 import math
+import os
 import sys
 
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS
@@ -101,8 +105,8 @@ def warm_kernels(contact, p, protocol, threads) -> None:
               file=sys.stderr)
 
 
-def add_commands(sub):
-    p = sub.add_parser("pack", help="prepare one static packing at fixed mu and p")
+def _packing_args(p) -> None:
+    """pack's and creep's arguments: the packing (N, mu, p, seed, nu) and the protocol."""
     p.add_argument("--n", type=int, required=True, help="number of discs (>= 4)")
     p.add_argument("--mu", type=float, required=True, help="friction coefficient (>= 0)")
     p.add_argument("--p", type=float, required=True, help="target pressure (> 0)")
@@ -115,6 +119,43 @@ def add_commands(sub):
     p.add_argument("--threads", type=int, default=1,
                    help="threads of the kernel (default 1); the packing is the same to the bit for "
                         "any number, recorded only as the attribute 'threads'")
+
+
+def run_creep(a):
+    """Prepare one packing with its trace and write its creep record (fricjam.creep) as JSON;
+    the packing itself is not kept (the pack stage's file is the study's)."""
+    import json
+    import time
+
+    from fricjam.creep import creep_record
+    from fricjam.ncio import check_writable
+    from fricjam.pack import prepare, use_threads, validate_request
+    from fricjam.params import ContactParams, ProtocolParams
+
+    validate_request(a.n, a.seed, a.p)
+    use_threads(a.threads)
+    contact = ContactParams(mu=a.mu, poisson=a.poisson)
+    protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
+    check_writable(a.out, suffix=".json")
+    warm_kernels(contact, a.p, protocol, a.threads)
+    trace, t0 = [], time.perf_counter()
+    pk = prepare(a.n, a.seed, contact, a.p, protocol, progress=sys.stderr, threads=a.threads,
+                 progress_seconds=math.inf, trace=trace)
+    rec = creep_record(pk, trace, seed=a.seed, mu=a.mu, p=a.p, check_every=protocol.check_every,
+                       wall_s=time.perf_counter() - t0)
+    tmp = f"{a.out}.tmp"
+    with open(tmp, "w") as f:
+        json.dump(rec, f)
+    os.replace(tmp, a.out)
+    if rec["creep"] is None or not rec["converged"]:
+        print(f"fricjam creep: warning: converged = {rec['converged']}, creep "
+              f"{'not reached' if rec['creep'] is None else 'recorded'}; the page leaves it out", file=sys.stderr)
+    return 0
+
+
+def add_commands(sub):
+    p = sub.add_parser("pack", help="prepare one static packing at fixed mu and p")
+    _packing_args(p)
     p.add_argument("--progress", choices=("auto", "on", "off"), default="auto",
                    help="a progress line every 5 s: auto (default) on a terminal only, so a "
                         "Snakemake log holds just the closing line")
@@ -123,3 +164,8 @@ def add_commands(sub):
                         "The packing is written either way, flagged converged = 0")
     p.add_argument("--out", required=True, help="output packing file (.nc)")
     p.set_defaults(run=run_pack)
+    c = sub.add_parser("creep", help="prepare one packing with its trace and write the contact events "
+                                     "of its creep (fricjam.creep) as JSON")
+    _packing_args(c)
+    c.add_argument("--out", required=True, help="output record (.json)")
+    c.set_defaults(run=run_creep)

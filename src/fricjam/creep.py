@@ -1,0 +1,188 @@
+"""What moves n_m during the creep: contact events at the target pressure (issue #40, step 6).
+
+Contract
+--------
+The creep is the stage of a preparation at the target pressure: from the first convergence
+check with |p / p_t - 1| <= CREEP_BAND to convergence (benchmarks/RESULTS.md §28, where n_m
+falls while z stays). A preparation's trace (:func:`fricjam.pack.prepare` with ``trace=[]``)
+holds one record per convergence check, each counting the contact events since the previous
+one among the non-rattlers' contacts (:func:`fricjam.pack.contact_events`): made, broken, onto
+the Coulomb cap |f_t| = mu f_n, off it while staying in contact, off it by breaking.
+
+* :func:`creep_stage`: a trace's creep, its first and last record and the event totals over it.
+* :func:`creep_record`: one packing's JSON record (what ``fricjam creep`` writes).
+* :func:`read_records`: records from files, each checked, a bad one refused by name.
+* :func:`summary`: per (mu, p, N), means ± SE over converged seeds of the events per contact,
+  the onto-cap rate per contact and 10^4 steps, and the net change of n_m split into its three
+  terms per non-rattler (onto the cap - off it, kept - off it, broken), plus, over all packings
+  of one (mu, p), the correlation of dn_m with the onto-cap events per non-rattler.
+
+Units: counts are dimensionless (per contact, or per non-rattler N'); steps are MD steps of
+c_dt tau_c. The counts are lower bounds at the resolution of check_every: events between two
+records that undo each other are not seen (they roughly double from check_every 500 to 100,
+benchmarks/RESULTS.md §39.1), so sizes are compared at one sampling.
+"""
+from __future__ import annotations
+
+import json
+import math
+import statistics
+
+import numpy as np
+
+from fricjam.pack import EVENTS
+from fricjam.text import seed_mean_se
+
+CREEP_BAND = 0.01  # the creep starts at the first check with |p / p_t - 1| <= this
+KEYS = ("step", "p_ratio", "z", "n_m", "n_sliding", "n_contacts", "n_nonrattlers") + EVENTS
+RECORD_KEYS = ("n", "seed", "mu", "p", "check_every", "converged", "steps", "wall_s", "creep")
+SPLIT = ("onto_cap", "off_cap", "off_cap_broken")  # dn_m N' = onto - off (kept) - off (broken) + rattler moves
+
+
+def creep_stage(trace: list[dict]) -> dict | None:
+    """The creep of one trace (records of Preparation.trace_row): steps, the mean number of
+    contacts over it, its first and last record (KEYS only) and the totals of EVENTS over the
+    records after the first. None when no record came within CREEP_BAND of the target."""
+    k = next((i for i, r in enumerate(trace) if abs(r["p_ratio"] - 1) <= CREEP_BAND), None)
+    if k is None:
+        return None
+    rows = trace[k + 1:]
+    totals = {e: int(sum(r[e] for r in rows)) for e in EVENTS}
+    contacts = statistics.mean(r["n_contacts"] for r in trace[k:])
+    pick = lambda r: {key: r[key] for key in KEYS}  # noqa: E731
+    return dict(steps=int(trace[-1]["step"] - trace[k]["step"]), contacts=float(contacts),
+                start=pick(trace[k]), end=pick(trace[-1]), **totals)
+
+
+def creep_record(pk, trace: list[dict], *, seed: int, mu: float, p: float, check_every: int,
+                 wall_s: float) -> dict:
+    """One packing's record: its (N, seed, mu, p), convergence, steps and wall time, and
+    :func:`creep_stage` of its trace."""
+    a = pk.attrs
+    return dict(n=pk.n, seed=int(seed), mu=float(mu), p=float(p),
+                check_every=int(check_every), converged=int(a["converged"]), steps=int(a["steps"]),
+                wall_s=float(wall_s), creep=creep_stage(trace))
+
+
+def check_record(r, where: str) -> dict:
+    """r if it is a creep record (RECORD_KEYS, a creep stage with EVENTS, or null); else
+    ValueError naming where."""
+    if not isinstance(r, dict) or any(k not in r for k in RECORD_KEYS):
+        raise ValueError(f"{where}: not a creep record (needs {', '.join(RECORD_KEYS)})")
+    c = r["creep"]
+    if c is not None and (not isinstance(c, dict) or any(k not in c for k in EVENTS + ("steps", "contacts", "start", "end"))):
+        raise ValueError(f"{where}: creep stage lacks its event totals")
+    return r
+
+
+def read_records(paths) -> list[dict]:
+    """The records in JSON files (one record per file, as ``fricjam creep`` writes, or JSON
+    lines, one per line); a file that is not one is refused by name (ValueError)."""
+    out = []
+    for path in paths:
+        with open(path) as f:
+            text = f.read()
+        try:
+            rows = [json.loads(text)] if text.lstrip().startswith("{") and "\n{" not in text.strip() \
+                else [json.loads(line) for line in text.splitlines() if line.strip()]
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not JSON ({e.msg}, line {e.lineno}); a truncated file? rerun its job") from e
+        if not rows:
+            raise ValueError(f"{path}: empty; rerun its job")
+        out += [check_record(r, f"{path}") for r in rows]
+    return out
+
+
+def _net(c: dict) -> float:
+    return c["end"]["n_m"] - c["start"]["n_m"]
+
+
+def _ms(values) -> tuple[float, float]:
+    return seed_mean_se(list(values))
+
+
+def summary(records: list[dict]) -> list[dict]:
+    """Rows per (mu, p, N) over the converged records with a creep, sorted: seeds, median creep
+    steps, n_m at its start and end, EVENTS per contact, onto_cap per contact per 10^4 steps,
+    dn_m and the three SPLIT terms per non-rattler (each (mean, SE)), and r_events: over all
+    sizes of that (mu, p), the correlation of dn_m with onto_cap per non-rattler (nan below 3)."""
+    ok = [r for r in records if r["converged"] and r["creep"] is not None]
+    rows = []
+    for mu, p in sorted({(r["mu"], r["p"]) for r in ok}):
+        at = [r for r in ok if (r["mu"], r["p"]) == (mu, p)]
+        cs_all = [r["creep"] for r in at]
+        nn_all = [max(c["end"]["n_nonrattlers"], 1) for c in cs_all]
+        onto = [c["onto_cap"] / k for c, k in zip(cs_all, nn_all)]
+        net = [_net(c) for c in cs_all]
+        r_ev = float(np.corrcoef(onto, net)[0, 1]) if len(at) >= 3 and np.std(onto) > 0 and np.std(net) > 0 else math.nan
+        for n in sorted({r["n"] for r in at}):
+            cs = [r["creep"] for r in at if r["n"] == n]
+            nn = [max(c["end"]["n_nonrattlers"], 1) for c in cs]
+            row = dict(mu=mu, p=p, N=n, seeds=len(cs), steps=float(statistics.median(c["steps"] for c in cs)),
+                       n_m_start=_ms(c["start"]["n_m"] for c in cs), n_m_end=_ms(c["end"]["n_m"] for c in cs),
+                       dn_m=_ms(_net(c) for c in cs), r_events=r_ev,
+                       rate=_ms(1e4 * c["onto_cap"] / c["contacts"] / max(c["steps"], 1) for c in cs))
+            row.update({e: _ms(c[e] / c["contacts"] for c in cs) for e in EVENTS})
+            row.update({f"{e}_per_nonrattler": _ms(c[e] / k for c, k in zip(cs, nn)) for e in SPLIT})
+            rows.append(row)
+    return rows
+
+
+def files(results: str = "results") -> list[str]:
+    """The creep records under a results folder (finite_size/creep/N*/mu*/p*/seed*.json)."""
+    import glob
+
+    return sorted(glob.glob(f"{results}/finite_size/creep/N*/mu*/p*/seed*.json"))
+
+
+def _differ(a: tuple, b: tuple, k: float = 2.0) -> bool:
+    """Two (mean, SE) differ by more than k combined SE."""
+    d, e = a[0] - b[0], math.hypot(a[1], b[1])
+    return bool(np.isfinite(d) and np.isfinite(e) and abs(d) > k * e)
+
+
+def strength(r: float) -> str:
+    """A word for a correlation coefficient: weak below 0.3, moderate below 0.6, else strong."""
+    return "no" if not np.isfinite(r) else "a weak" if abs(r) < 0.3 else "a moderate" if abs(r) < 0.6 else "a strong"
+
+
+def mechanism(rows: list[dict]) -> list[str]:
+    """The mechanism in a few sentences, per (mu, p) with two or more sizes, from summary rows:
+    the fluxes onto and off the cap against their net at the largest N; whether n_m at the
+    start of the creep and at its end depend on N (2 SE between the smallest and largest N);
+    the events per contact, the creep's length and the rate per step against N; the
+    correlation of dn_m with the events over the packings."""
+    out = []
+    for mu, p in sorted({(r["mu"], r["p"]) for r in rows}):
+        at = sorted((r for r in rows if (r["mu"], r["p"]) == (mu, p)), key=lambda r: r["N"])
+        if len(at) < 2:
+            continue
+        lo, hi = at[0], at[-1]
+        onto, kept, brk = (hi[f"{e}_per_nonrattler"][0] for e in SPLIT)
+        net = hi["dn_m"][0]
+        ratio = onto / abs(net) if net else math.inf
+        nlist = ", ".join(str(r["N"]) for r in at)
+        seq = lambda key, f=".2f": ", ".join(f"{r[key][0]:{f}}" for r in at)  # noqa: E731
+        start = "depends on N" if _differ(lo["n_m_start"], hi["n_m_start"]) else "does not depend on N within 2 SE"
+        end = "differs" if _differ(lo["n_m_end"], hi["n_m_end"]) else "does not differ"
+        more = ("about as many" if not _differ(lo["dn_m"], hi["dn_m"]) else
+                "more" if lo["dn_m"][0] > hi["dn_m"][0] else "fewer")
+        made = (" So the N-dependence of the final n_m is made during the creep." if end == "differs"
+                and not _differ(lo["n_m_start"], hi["n_m_start"]) else "")
+        steps = ", ".join(f"{r['steps']:.0f}" for r in at)
+        out.append(
+            f"- **mu = {mu:g}, p = {p:.3g}** (N = {nlist}). At N = {hi['N']}, per non-rattler, the creep brings "
+            f"{onto:.3f} contacts onto the Coulomb cap and takes {kept:.3f} off it while they stay in contact "
+            f"and {brk:.3f} off it by breaking: the net change of n_m, {net:+.3f}, is the small imbalance of "
+            f"fluxes {ratio:.0f} times larger. n_m at the start of the creep {start} "
+            f"({lo['n_m_start'][0]:.3f} at N = {lo['N']}, {hi['n_m_start'][0]:.3f} at N = {hi['N']}); at its end it "
+            f"{end} ({lo['n_m_end'][0]:.3f}, {hi['n_m_end'][0]:.3f}): the creep removes {more} of the mobilized "
+            f"contacts in the bigger box (dn_m {seq('dn_m', '+.3f')}).{made} Onto the cap per contact: {seq('onto_cap')}; "
+            f"the creep lasts {steps} steps (median); the rate per contact and 10^4 steps: {seq('rate')}. "
+            f"Over the {sum(r['seeds'] for r in at)} packings, dn_m has {strength(at[0]['r_events'])} correlation "
+            f"with the onto-cap events per non-rattler (r = {at[0]['r_events']:+.2f}).")
+    return out
+
+
+__all__ = ["CREEP_BAND", "EVENTS", "KEYS", "RECORD_KEYS", "SPLIT", "creep_stage", "creep_record",
+           "check_record", "read_records", "summary", "files", "strength", "mechanism"]
