@@ -106,9 +106,10 @@ def test_cli_creep_writes_a_record_and_refuses_a_netcdf_name(tmp_path, capsys):
     assert "parameter 'out'" in capsys.readouterr().err
 
 
-def _row(n, start, end, dn, se=0.005):
-    r = dict(mu=0.3, p=1e-5, N=n, seeds=6, steps=1e4, n_m_start=(start, se), n_m_end=(end, se), dn_m=(dn, se),
-             r_events=-0.1, rate=(0.3, 0.05))
+def _row(n, start, end, dn, se=0.005, steps=1e4, loss=None):
+    loss = (1e4 * dn / steps, 0.002) if loss is None else loss
+    r = dict(mu=0.3, p=1e-5, N=n, seeds=6, steps=steps, n_m_start=(start, se), n_m_end=(end, se), dn_m=(dn, se),
+             r_events=-0.1, rate=(0.3, 0.05), loss_rate=loss)
     r.update({e: (0.5, 0.1) for e in EVENTS})
     r.update(onto_cap_per_nonrattler=(1.0, 0.1), off_cap_per_nonrattler=(0.9, 0.1),
              off_cap_broken_per_nonrattler=(0.1 - dn, 0.02))
@@ -135,3 +136,14 @@ def test_the_page_section_tables_the_records_and_says_when_there_are_none():
     text = "\n".join(creep_section(recs))
     assert "| 0.3 | 1e-05 | 256 | 3 |" in text and "| 0.3 | 1e-05 | 4000 |" in text
     assert "**mu = 0.3, p = 1e-05** (N = 256, 4000)" in text
+
+
+def test_mechanism_reads_a_longer_creep_only_at_one_loss_rate():
+    """Written first: the bigger box loses faster per step (the rates differ by 2 SE): no 'lasts
+    longer' sentence. Then a longer creep at one rate: the sentence."""
+    from fricjam.creep import mechanism
+
+    faster = mechanism([_row(256, 0.29, 0.24, -0.05, steps=1e4), _row(4000, 0.29, 0.16, -0.13, steps=1e4)])[0]
+    assert "loss of n_m per 10^4 creep steps depends on N" in faster and "lasts longer" not in faster
+    longer = mechanism([_row(256, 0.29, 0.24, -0.05, steps=1e4), _row(4000, 0.29, 0.16, -0.13, steps=2.6e4)])[0]
+    assert "does not depend on N within 2 SE" in longer and "lasts longer in the bigger box" in longer

@@ -104,7 +104,8 @@ def _ms(values) -> tuple[float, float]:
 def summary(records: list[dict]) -> list[dict]:
     """Rows per (mu, p, N) over the converged records with a creep, sorted: seeds, median creep
     steps, n_m at its start and end, EVENTS per contact, onto_cap per contact per 10^4 steps,
-    dn_m and the three SPLIT terms per non-rattler (each (mean, SE)), and r_events: over all
+    dn_m and the three SPLIT terms per non-rattler, loss_rate = dn_m per 10^4 creep steps (each
+    (mean, SE)), and r_events: over all
     sizes of that (mu, p), the correlation of dn_m with onto_cap per non-rattler (nan below 3)."""
     ok = [r for r in records if r["converged"] and r["creep"] is not None]
     rows = []
@@ -121,7 +122,8 @@ def summary(records: list[dict]) -> list[dict]:
             row = dict(mu=mu, p=p, N=n, seeds=len(cs), steps=float(statistics.median(c["steps"] for c in cs)),
                        n_m_start=_ms(c["start"]["n_m"] for c in cs), n_m_end=_ms(c["end"]["n_m"] for c in cs),
                        dn_m=_ms(_net(c) for c in cs), r_events=r_ev,
-                       rate=_ms(1e4 * c["onto_cap"] / c["contacts"] / max(c["steps"], 1) for c in cs))
+                       rate=_ms(1e4 * c["onto_cap"] / c["contacts"] / max(c["steps"], 1) for c in cs),
+                       loss_rate=_ms(1e4 * _net(c) / max(c["steps"], 1) for c in cs))
             row.update({e: _ms(c[e] / c["contacts"] for c in cs) for e in EVENTS})
             row.update({f"{e}_per_nonrattler": _ms(c[e] / k for c, k in zip(cs, nn)) for e in SPLIT})
             rows.append(row)
@@ -150,7 +152,8 @@ def mechanism(rows: list[dict]) -> list[str]:
     """The mechanism in a few sentences, per (mu, p) with two or more sizes, from summary rows:
     the fluxes onto and off the cap against their net at the largest N; whether n_m at the
     start of the creep and at its end depend on N (2 SE between the smallest and largest N);
-    the events per contact, the creep's length and the rate per step against N; the
+    the events per contact, the creep's length and the rate per step against N; whether the
+    loss of n_m per step depends on N (the bigger box's larger loss is then its longer creep); the
     correlation of dn_m with the events over the packings."""
     out = []
     for mu, p in sorted({(r["mu"], r["p"]) for r in rows}):
@@ -170,6 +173,10 @@ def mechanism(rows: list[dict]) -> list[str]:
         made = (" So the N-dependence of the final n_m is made during the creep." if end == "differs"
                 and not _differ(lo["n_m_start"], hi["n_m_start"]) else "")
         steps = ", ".join(f"{r['steps']:.0f}" for r in at)
+        rate_n = ("does not depend on N within 2 SE" if not _differ(lo["loss_rate"], hi["loss_rate"])
+                  else "depends on N")
+        longer = (" That is what a creep that lasts longer in the bigger box, at one loss rate, would give "
+                  "(an N-independent rate is not excluded by these SEs)." if more == "more" and rate_n.startswith("does not") and hi["steps"] > lo["steps"] else "")
         out.append(
             f"- **mu = {mu:g}, p = {p:.3g}** (N = {nlist}). At N = {hi['N']}, per non-rattler, the creep brings "
             f"{onto:.3f} contacts onto the Coulomb cap and takes {kept:.3f} off it while they stay in contact "
@@ -179,6 +186,7 @@ def mechanism(rows: list[dict]) -> list[str]:
             f"{end} ({lo['n_m_end'][0]:.3f}, {hi['n_m_end'][0]:.3f}): the creep removes {more} of the mobilized "
             f"contacts in the bigger box (dn_m {seq('dn_m', '+.3f')}).{made} Onto the cap per contact: {seq('onto_cap')}; "
             f"the creep lasts {steps} steps (median); the rate per contact and 10^4 steps: {seq('rate')}. "
+            f"The loss of n_m per 10^4 creep steps {rate_n} ({seq('loss_rate', '+.3f')}).{longer} "
             f"Over the {sum(r['seeds'] for r in at)} packings, dn_m has {strength(at[0]['r_events'])} correlation "
             f"with the onto-cap events per non-rattler (r = {at[0]['r_events']:+.2f}).")
     return out

@@ -496,7 +496,7 @@ def creep_section(records) -> list[str]:
            f"{_pm(*r['n_m_start'])} -> {_pm(*r['n_m_end'])}") + tuple(_pm(*r[e]) for e in EVENTS) + (_pm(*r["rate"]),)
           for r in rows]
     split = [(r["mu"], r["p"], r["N"], _pm(*r["dn_m"])) + tuple(_pm(*r[f"{e}_per_nonrattler"]) for e in SPLIT)
-             for r in rows]
+             + (_pm(*r["loss_rate"], fmt=".4f"),) for r in rows]
     fmt = lambda t: (f"{t[0]:g}", f"{t[1]:.3g}") + t[2:]  # noqa: E731
     return ([f"Each packing's preparation rerun with its trace (`fricjam creep`, the same packing as the pack "
              f"stage's), counting among the non-rattlers' contacts, between two convergence checks "
@@ -510,7 +510,8 @@ def creep_section(records) -> list[str]:
                       "onto cap / contact / 10^4 steps"), [fmt(t) for t in ev])
             + ["", "The net change of n_m over the creep, per non-rattler N': onto the cap - off it (kept) - off it "
                "(broken), up to contacts whose discs become or stop being rattlers.", ""]
-            + _table(("mu", "p", "N", "dn_m", "onto cap / N'", "off cap, kept / N'", "off cap, broken / N'"),
+            + _table(("mu", "p", "N", "dn_m", "onto cap / N'", "off cap, kept / N'", "off cap, broken / N'",
+                      "dn_m per 10^4 creep steps"),
                      [fmt(t) for t in split])
             + ["", "The mechanism, as far as these numbers go (generated from the tables above):", ""] + mechanism(rows))
 
