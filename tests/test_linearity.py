@@ -128,3 +128,18 @@ def test_no_populations_below_six_seeds():
                n_nonrattlers=np.full((1, 1, 5), 900))
     bi = bimodal(per, n_boot=20)
     assert np.isnan(bi["dbic"]).all() and np.isnan(bi["population"]).all()
+
+
+def test_dataset_dz_std_is_the_sample_deviation_the_pages_ses_use():
+    """dz_std over converged seeds has ddof = 1, so dz_std / sqrt(n) is text.seed_mean_se's SE
+    (it was ddof = 0, 7 % low at 8 seeds); unconverged seeds left out; one seed: NaN."""
+    from fricjam.dataset import means
+    from fricjam.text import seed_mean_se
+
+    dz = np.array([[[0.10, 0.14, 0.12, 0.30], [0.2, 0.0, 0.0, 0.0]]])  # (mu, p, seed)
+    conv = np.array([[[1, 1, 1, 0], [1, 0, 0, 0]]])
+    out = means(dict(z=3 + dz, n_m=0 * dz, dz=dz, converged=conv))
+    m, se = seed_mean_se([0.10, 0.14, 0.12])
+    assert out["dz"][0, 0] == pytest.approx(m)
+    assert out["dz_std"][0, 0] / np.sqrt(3) == pytest.approx(se)
+    assert np.isnan(out["dz_std"][0, 1]) and out["n_converged"][0, 1] == 1

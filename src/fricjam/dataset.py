@@ -44,6 +44,7 @@ their number is the attribute ``n_unconverged``. Everything is dimensionless.
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -260,14 +261,16 @@ def bimodal(per: dict, n_boot: int = 200) -> dict:
 
 
 def means(per: dict) -> dict:
-    """Means (and dz's standard deviation) over converged seeds, NaN where none converged."""
+    """Means (and dz's sample standard deviation, ddof = 1, as every SE of the pages) over
+    converged seeds, NaN where none converged (and dz_std NaN where one did)."""
     ok = per["converged"] == 1
     masked = {k: np.where(ok, per[k], np.nan) for k in ("z", "n_m", "dz")}
     shape = ok.shape[:2]
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a point with 0 or 1 converged seeds
         out = {k: np.nanmean(masked[k], axis=2) if ok.any() else np.full(shape, np.nan)
                for k in ("z", "n_m", "dz")}
-        out["dz_std"] = np.nanstd(masked["dz"], axis=2) if ok.any() else np.full(shape, np.nan)
+        out["dz_std"] = np.nanstd(masked["dz"], axis=2, ddof=1) if ok.any() else np.full(shape, np.nan)
     out["n_converged"] = ok.sum(axis=2)
     return out
 
@@ -307,7 +310,7 @@ def _pooled_vars(pooled, mean, edges, w_grid):
         "z_mean": var(("mu", "p"), mean["z"], "1", "mean z over converged seeds"),
         "n_m_mean": var(("mu", "p"), mean["n_m"], "1", "mean n_m over converged seeds"),
         "dz_mean": var(("mu", "p"), mean["dz"], "1", "mean z - 3 - n_m over converged seeds"),
-        "dz_std": var(("mu", "p"), mean["dz_std"], "1", "standard deviation of dz over converged seeds"),
+        "dz_std": var(("mu", "p"), mean["dz_std"], "1", "sample standard deviation of dz over converged seeds (ddof = 1)"),
         "n_converged": var(("mu", "p"), mean["n_converged"], "1", "converged seeds"),
         "dos": var(tdims + ("w",), pooled["dos"], "1", "density of states in w, unit area, pooled over seeds"),
         "w_edges": var(("w_edge",), edges, "1", "bin edges of the DOS in w = omega / p^(1/6)"),

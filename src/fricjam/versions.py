@@ -26,7 +26,7 @@ PACK_VERSION = 1  # preparation: the contact law, integrator, barostat, converge
 CLASSIFY_VERSION = 2  # 2: contacts carrying f_n < eps_f <f_n> dropped (model §4), the eps_f scan
 DYNMAT_VERSION = 2  # 2: the dynamical matrix is built on the contacts that carry force
 DOS_VERSION = 1  # spectrum: counts on the grid, lowest modes (fricjam.eigen, fricjam.dos)
-DATASET_VERSION = 3  # 3: the two-mode test of n_m per (mu, p) and each seed's population
+DATASET_VERSION = 4  # 4: dz_std with ddof = 1, as every SE of the pages; 3: the two-mode test of n_m per (mu, p) and each seed's population
 APPROACH_VERSION = 1  # the approach table (fricjam.approach)
 SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
 LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
