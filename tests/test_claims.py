@@ -301,5 +301,34 @@ def test_claim_1_reads_the_finite_size_study_beside_n_1000(dz_big, verdict):
     c = C.Claim(1, "t", "q", "s", "test")
     c.verdict, c.reason, c.key, c.lines, c.sources = "holds", "r", "k", [], []
     C._as_n_grows(c, Src(), C._approach_numbers)
-    assert c.verdict == verdict and "| number | N = 1000 | N = 16000 | difference |" in c.lines
-    assert "dz, mu = 0.001, p = 1e-05" in "\n".join(c.lines) and "N = 16000 beside 1000" in c.key
+    assert c.verdict == verdict and "| number | larger N | N = 1000 | at the larger N | difference |" in c.lines
+    assert "| dz, mu = 0.001, p = 1e-05 | 16000 |" in "\n".join(c.lines) and "N = 16000 beside 1000" in c.key
+
+
+def test_as_n_grows_reads_the_smallest_pressure_at_the_largest_n_that_has_it():
+    """p = 1.41e-6 up to N = 4000 only, a point beyond the grid at N = 16000: the comparison at
+    1e-5 is N = 16000's; at 1.41e-6 it is N = 4000's and the beyond point's (its one mu only).
+    Written first, the input that must move the verdict only through the N = 4000 row."""
+    import json
+
+    def grid(n, dz, ps, rng):
+        ds = _fs_dataset(n, dz, rng=rng).isel(p=slice(0, len(ps))).assign_coords(p=ps)
+        return ds
+
+    rng = np.random.default_rng(3)
+    low = [1.41e-6, 1e-5]
+
+    class Src:
+        root = "results"
+        finite_size = {1000: grid(1000, 0.20, low, rng), 4000: grid(4000, 0.30, low, rng),
+                       16000: grid(16000, 0.20, [1e-5], rng)}
+        fs_beyond = [grid(16000, 0.20, [1.41e-6], rng).sel(mu=[1000.0]).assign_attrs(config=json.dumps(dict(N=16000)))]
+
+    c = C.Claim(1, "t", "q", "s", "test")
+    c.verdict, c.reason, c.key, c.lines, c.sources = "holds", "r", "k", [], []
+    C._as_n_grows(c, Src(), C._approach_numbers)
+    text = "\n".join(c.lines)
+    assert "| dz, mu = 0.3, p = 1e-05 | 16000 |" in text and "| dz, mu = 0.3, p = 1.41e-06 | 4000 |" in text
+    assert "| dz, mu = 1000, p = 1.41e-06 | 16000 |" in text and "| dz, mu = 0.3, p = 1.41e-06 | 16000 |" not in text
+    assert c.verdict == "holds with a caveat" and "(N = 4000)" in c.reason and "(N = 16000)" not in c.reason
+    assert "N = 4000 and 16000 beside 1000" in c.key and any("beyond" in s for s in c.sources)

@@ -76,13 +76,14 @@ class Sources:
     None), with the default study's per-packing spectra and mode shapes read on demand."""
 
     def __init__(self, root: str = "results", scans=SCANS):
-        from fricjam.finite_size import datasets
+        from fricjam.finite_size import beyond_datasets, datasets
 
         self.root = root
         self.default = _open(f"{root}/dataset.nc", "dataset")
         self.approach = _open(f"{root}/approach/approach.nc", "approach")
         self.preparation = _open(f"{root}/preparation/preparation.nc", "preparation")
         self.finite_size = datasets(root) if os.path.isdir(f"{root}/finite_size") else {}
+        self.fs_beyond = beyond_datasets(root) if self.finite_size else []
         # listed for completeness: no claim of the paper is about speed
         self.speed_error = f"{root}/speed_error/speed_error.csv" if os.path.exists(
             f"{root}/speed_error/speed_error.csv") else None
@@ -220,15 +221,32 @@ def _approach_table(src):
 
 
 # ------------------------------------------------------------------------------ as N grows
-def _fs_pair(src):
-    """(N = 1000 dataset, largest-N dataset, that N, their common pressures) of the finite-size
-    study, or None without both."""
+def _pressures(ds) -> list[float]:
+    return sorted(float(x) for x in np.round(ds["p"].values, 15))
+
+
+def _fs_pairs(src) -> list[tuple]:
+    """The finite-size comparisons beside N = 1000, as (larger-N dataset, its N, the pressures
+    both have): the largest N of the grid; the largest N that has N = 1000's smallest pressure,
+    where that is another N (p = 1.41e-6 runs up to N = 4000); and each point beyond the grid
+    (src.fs_beyond, one (mu, p) at a larger N still) at that smallest pressure. [] without N =
+    1000 and a larger N."""
     fs = src.finite_size
     if 1000 not in fs or max(fs, default=0) <= 1000:
-        return None
-    n = max(fs)
-    ps = sorted(set(np.round(fs[1000]["p"].values, 15)) & set(np.round(fs[n]["p"].values, 15)))
-    return (fs[1000], fs[n], n, ps) if ps else None
+        return []
+    base = set(_pressures(fs[1000]))
+    p0 = min(base)
+    common = lambda ds: sorted(base & set(_pressures(ds)))  # noqa: E731
+    n_max = max(fs)
+    out = [(fs[n_max], n_max, common(fs[n_max]))] if common(fs[n_max]) else []
+    n_low = max((n for n in fs if n > 1000 and p0 in _pressures(fs[n])), default=None)
+    if n_low is not None and n_low != n_max:
+        out.append((fs[n_low], n_low, common(fs[n_low])))
+    for ds in getattr(src, "fs_beyond", []):
+        n = int(json.loads(ds.attrs["config"])["N"])
+        if n > (n_low or 1000) and p0 in _pressures(ds):
+            out.append((ds, n, [p0]))
+    return out
 
 
 def _fs_mean(ds, q, mu, p):
@@ -244,27 +262,38 @@ def _fs_mus(ds):
 
 
 def _as_n_grows(c: Claim, src: Sources, numbers) -> Claim:
-    """The claim's numbers at the largest N of the finite-size study beside N = 1000 (numbers(ds,
-    ps) -> [(label, value, SE)] on one dataset and the common pressures ps), and its verdict read
-    as N grows (fricjam.verdicts.as_n_grows)."""
-    pair = _fs_pair(src)
-    if pair is None:
+    """The claim's numbers at the larger N of the finite-size study beside N = 1000 (numbers(ds,
+    ps) -> [(label, value, SE)] on one dataset and the pressures ps both have; _fs_pairs: the
+    largest N, and the largest at N = 1000's smallest pressure where that is another N), and its
+    verdict read as N grows (fricjam.verdicts.as_n_grows). A number a larger N does not have
+    (a point beyond the grid holds one (mu, p)) is left out."""
+    pairs = _fs_pairs(src)
+    if not pairs:
         c.lines += ["", "As N grows: not read here. The finite-size study (`snakemake -j2 --configfile "
                     "configs/finite_size.yaml`) has no N = 1000 and larger N under "
                     f"{src.root}/finite_size; the verdict is N = 1000's."]
         return c
-    small, big, n, ps = pair
-    rows, diffs = [], []
-    for (label, m1, e1), (_, m2, e2) in zip(numbers(small, ps), numbers(big, ps)):
-        d, e = m2 - m1, float(np.hypot(e1, e2))
-        diffs.append((label, d, e))
-        rows.append((label, _pm(m1, e1), _pm(m2, e2), _pm(d, e)))
+    small = src.finite_size[1000]
+    rows, diffs, seen = [], [], set()
+    for big, n, ps in pairs:
+        at_big = {label: (m, e) for label, m, e in numbers(big, ps)}
+        for label, m1, e1 in numbers(small, ps):
+            m2, e2 = at_big.get(label, (np.nan, np.nan))
+            if not np.isfinite(m2) or (label, n) in seen:  # claim 8's slope is per N, not per (mu, p)
+                continue
+            seen.add((label, n))
+            d, e = m2 - m1, float(np.hypot(e1, e2))
+            diffs.append((f"{label} (N = {n})", d, e))
+            rows.append((label, n, _pm(m1, e1), _pm(m2, e2), _pm(d, e)))
     c.lines += ["", f"As N grows ({src.root}/finite_size, its own seeds; rule: {V.AS_N_GROWS}):", ""]
-    c.lines += _table(("number", "N = 1000", f"N = {n}", "difference"), rows)
+    c.lines += _table(("number", "larger N", "N = 1000", "at the larger N", "difference"), rows)
     c.verdict, c.reason = V.as_n_grows(c.verdict, c.reason, diffs)
     apart = sum(1 for _, d, e in diffs if _beyond(abs(d), e))
-    c.key += f"; N = {n} beside 1000: {apart} of {len(diffs)} numbers differ by 2 SE"
+    ns = " and ".join(str(n) for n in sorted({n for _, n, _ in pairs}))
+    c.key += f"; N = {ns} beside 1000: {apart} of {len(diffs)} numbers differ by 2 SE"
     c.sources.append(f"{src.root}/finite_size/N*/dataset.nc")
+    if any(big is not src.finite_size.get(n) for big, n, _ in pairs):  # a point beyond the grid
+        c.sources.append(f"{src.root}/finite_size/beyond/N*/mu*/p*/dataset.nc")
     return c
 
 
