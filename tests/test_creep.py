@@ -144,6 +144,17 @@ def test_mechanism_reads_a_longer_creep_only_at_one_loss_rate():
     from fricjam.creep import mechanism
 
     faster = mechanism([_row(256, 0.29, 0.24, -0.05, steps=1e4), _row(4000, 0.29, 0.16, -0.13, steps=1e4)])[0]
-    assert "loss of n_m per 10^4 creep steps depends on N" in faster and "lasts longer" not in faster
+    assert "loss of n_m per 10^4 creep steps depends on N" in faster and "longer creep" not in faster
     longer = mechanism([_row(256, 0.29, 0.24, -0.05, steps=1e4), _row(4000, 0.29, 0.16, -0.13, steps=2.6e4)])[0]
-    assert "does not depend on N within 2 SE" in longer and "lasts longer in the bigger box" in longer
+    assert "does not depend on N within 2 SE" in longer and "its longer creep at one loss rate" in longer
+
+
+def test_mechanism_says_so_when_one_seed_leaves_no_se():
+    """A size with one seed (SE NaN) is not read as 'does not depend on N'."""
+    from fricjam.creep import mechanism
+
+    nan = float("nan")
+    one = _row(256, 0.29, 0.24, -0.05, se=nan, loss=(-0.05, nan))
+    text = mechanism([one, _row(4000, 0.29, 0.16, -0.13)])[0]
+    assert "within 2 SE" not in text and "cannot be compared across N (one seed)" in text
+    assert "made during the creep" not in text

@@ -137,10 +137,17 @@ def files(results: str = "results") -> list[str]:
     return sorted(glob.glob(f"{results}/finite_size/creep/N*/mu*/p*/seed*.json"))
 
 
-def _differ(a: tuple, b: tuple, k: float = 2.0) -> bool:
-    """Two (mean, SE) differ by more than k combined SE."""
+def _compare(a: tuple, b: tuple, k: float = 2.0) -> str:
+    """Two (mean, SE): "differ" by more than k combined SE, "agree" within, "unknown" where an SE
+    is not finite (one seed)."""
     d, e = a[0] - b[0], math.hypot(a[1], b[1])
-    return bool(np.isfinite(d) and np.isfinite(e) and abs(d) > k * e)
+    if not (np.isfinite(d) and np.isfinite(e)):
+        return "unknown"
+    return "differ" if abs(d) > k * e else "agree"
+
+
+_WORDS = {"differ": "depends on N", "agree": "does not depend on N within 2 SE",
+          "unknown": "cannot be compared across N (one seed)"}
 
 
 def strength(r: float) -> str:
@@ -151,46 +158,51 @@ def strength(r: float) -> str:
 def mechanism(rows: list[dict]) -> list[str]:
     """The mechanism in a few sentences, per (mu, p) with two or more sizes, from summary rows:
     the fluxes onto and off the cap against their net at the largest N; whether n_m at the
-    start of the creep and at its end depend on N (2 SE between the smallest and largest N);
-    the events per contact, the creep's length and the rate per step against N; whether the
-    loss of n_m per step depends on N (the bigger box's larger loss is then its longer creep); the
-    correlation of dn_m with the events over the packings."""
+    start of the creep and at its end depend on N (2 SE between the smallest and largest N;
+    "cannot be compared" where one has a single seed); the events per contact, the creep's
+    length and the rate per step against N; whether the loss of n_m per step depends on N (the
+    bigger box's larger loss is then its longer creep); the correlation of dn_m with the events
+    over the packings."""
     out = []
     for mu, p in sorted({(r["mu"], r["p"]) for r in rows}):
         at = sorted((r for r in rows if (r["mu"], r["p"]) == (mu, p)), key=lambda r: r["N"])
-        if len(at) < 2:
-            continue
-        lo, hi = at[0], at[-1]
-        onto, kept, brk = (hi[f"{e}_per_nonrattler"][0] for e in SPLIT)
-        net = hi["dn_m"][0]
-        ratio = onto / abs(net) if net else math.inf
-        nlist = ", ".join(str(r["N"]) for r in at)
-        seq = lambda key, f=".2f": ", ".join(f"{r[key][0]:{f}}" for r in at)  # noqa: E731
-        start = "depends on N" if _differ(lo["n_m_start"], hi["n_m_start"]) else "does not depend on N within 2 SE"
-        end = "differs" if _differ(lo["n_m_end"], hi["n_m_end"]) else "does not differ"
-        more = ("about as many" if not _differ(lo["dn_m"], hi["dn_m"]) else
-                "more" if lo["dn_m"][0] > hi["dn_m"][0] else "fewer")
-        made = (" So the N-dependence of the final n_m is made during the creep." if end == "differs"
-                and not _differ(lo["n_m_start"], hi["n_m_start"]) else "")
-        steps = ", ".join(f"{r['steps']:.0f}" for r in at)
-        rate_n = ("does not depend on N within 2 SE" if not _differ(lo["loss_rate"], hi["loss_rate"])
-                  else "depends on N")
-        longer = (" That is what a creep that lasts longer in the bigger box, at one loss rate, would give "
-                  "(an N-independent rate is not excluded by these SEs)." if more == "more" and rate_n.startswith("does not") and hi["steps"] > lo["steps"] else "")
-        out.append(
-            f"- **mu = {mu:g}, p = {p:.3g}** (N = {nlist}). At N = {hi['N']}, per non-rattler, the creep brings "
-            f"{onto:.3f} contacts onto the Coulomb cap and takes {kept:.3f} off it while they stay in contact "
-            f"and {brk:.3f} off it by breaking: the net change of n_m, {net:+.3f}, is the small imbalance of "
-            f"fluxes {ratio:.0f} times larger. n_m at the start of the creep {start} "
-            f"({lo['n_m_start'][0]:.3f} at N = {lo['N']}, {hi['n_m_start'][0]:.3f} at N = {hi['N']}); at its end it "
-            f"{end} ({lo['n_m_end'][0]:.3f}, {hi['n_m_end'][0]:.3f}): the creep removes {more} of the mobilized "
-            f"contacts in the bigger box (dn_m {seq('dn_m', '+.3f')}).{made} Onto the cap per contact: {seq('onto_cap')}; "
-            f"the creep lasts {steps} steps (median); the rate per contact and 10^4 steps: {seq('rate')}. "
-            f"The loss of n_m per 10^4 creep steps {rate_n} ({seq('loss_rate', '+.3f')}).{longer} "
-            f"Over the {sum(r['seeds'] for r in at)} packings, dn_m has {strength(at[0]['r_events'])} correlation "
-            f"with the onto-cap events per non-rattler (r = {at[0]['r_events']:+.2f}).")
+        if len(at) >= 2:
+            out.append(_mechanism_at(mu, p, at))
     return out
 
+
+def _mechanism_at(mu: float, p: float, at: list[dict]) -> str:
+    lo, hi = at[0], at[-1]
+    onto, kept, brk = (hi[f"{e}_per_nonrattler"][0] for e in SPLIT)
+    net = hi["dn_m"][0]
+    ratio = onto / abs(net) if net else math.inf
+    seq = lambda key, f=".2f": ", ".join(f"{r[key][0]:{f}}" for r in at)  # noqa: E731
+    start, end, loss = (_compare(lo[k], hi[k]) for k in ("n_m_start", "n_m_end", "dn_m"))
+    rate = _compare(lo["loss_rate"], hi["loss_rate"])
+    steps = ", ".join(f"{r['steps']:.0f}" for r in at)
+    more = {"agree": "about as many", "unknown": "an unknown share (one seed)"}.get(
+        loss, "more" if lo["dn_m"][0] > hi["dn_m"][0] else "fewer")
+    imbalance = (f"the small imbalance of fluxes {ratio:.0f} times larger" if ratio >= 5 else
+                 f"of the order of the fluxes ({ratio:.1f} times it)")
+    text = [f"- **mu = {mu:g}, p = {p:.3g}** (N = {', '.join(str(r['N']) for r in at)}). At N = {hi['N']}, per "
+            f"non-rattler, the creep brings {onto:.3f} contacts onto the Coulomb cap and takes {kept:.3f} off it "
+            f"while they stay in contact and {brk:.3f} off it by breaking: the net change of n_m, {net:+.3f}, is "
+            f"{imbalance}.",
+            f"n_m at the start of the creep {_WORDS[start]} ({lo['n_m_start'][0]:.3f} at N = {lo['N']}, "
+            f"{hi['n_m_start'][0]:.3f} at N = {hi['N']}), at its end it {_WORDS[end]} ({lo['n_m_end'][0]:.3f}, "
+            f"{hi['n_m_end'][0]:.3f}): the creep removes {more} of the mobilized contacts in the bigger box "
+            f"(dn_m {seq('dn_m', '+.3f')}).",
+            "So the N-dependence of the final n_m is made during the creep." if (start, end) == ("agree", "differ")
+            else "",
+            f"Onto the cap per contact: {seq('onto_cap')}; the creep lasts {steps} "
+            f"steps (median); the rate per contact and 10^4 steps: {seq('rate')}.",
+            f"The loss of n_m per 10^4 creep steps {_WORDS[rate]} ({seq('loss_rate', '+.3f')})"
+            + ("; the larger loss of the bigger box is what its longer creep at one loss rate would give "
+               "(a weaker N-dependence of the rate is not excluded at these SEs)." if rate == "agree" and more == "more"
+               and hi["steps"] > lo["steps"] else "."),
+            f"Over the {sum(r['seeds'] for r in at)} packings, dn_m has {strength(at[0]['r_events'])} correlation "
+            f"with the onto-cap events per non-rattler (r = {at[0]['r_events']:+.2f})."]
+    return " ".join(t for t in text if t)
 
 __all__ = ["CREEP_BAND", "EVENTS", "KEYS", "RECORD_KEYS", "SPLIT", "creep_stage", "creep_record",
            "check_record", "read_records", "summary", "files", "strength", "mechanism"]
