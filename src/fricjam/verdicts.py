@@ -115,7 +115,9 @@ RULES = {
 
 
 AS_N_GROWS = ("as N grows (claims 1, 2, 4, 8; the finite-size study): the claim's numbers at the "
-              "largest N are set beside N = 1000 of the same study; where one differs by 2 SE, a "
+              "largest N that has their pressure (the grid's largest, and the largest at N = 1000's "
+              "smallest pressure, with a point beyond the grid there) are set beside N = 1000 of the "
+              "same study; where one differs by 2 SE, a "
               "verdict that holds at N = 1000 becomes \"holds with a caveat\" (holds at N = 1000, open as "
               "N grows); \"fails\" and \"not tested here\" stand; without the study, the verdict is the "
               "N = 1000 one")
@@ -128,7 +130,7 @@ def as_n_grows(verdict: str, reason: str, diffs: list) -> tuple[str, str]:
     apart = [k for k, d, e in ok if beyond(abs(d), e)]
     if not ok or not apart or verdict in (FAILS, UNTESTED):
         return verdict, reason
-    return CAVEAT, (f"{verdict} at N = 1000, open as N grows: {', '.join(apart)} differ at the largest N by 2 SE; "
+    return CAVEAT, (f"{verdict} at N = 1000, open as N grows: {', '.join(apart)} differ at a larger N by 2 SE; "
                     + reason)
 
 
