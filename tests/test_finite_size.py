@@ -175,3 +175,21 @@ def test_the_approach_per_n_finds_a_limit_above_the_line_and_one_at_it(tmp_path)
     assert rows[256]["dz0_low"][0] > 0.05 and rows[1000]["dz0_low"][0] <= 1e-6 < rows[1000]["dz0_high"][0] < 0.05
     extra = classes_samples(classes_only_files(dss, str(tmp_path)))
     assert list(extra) == [(64000, 0.3, 1e-5)] and extra[(64000, 0.3, 1e-5)]["n_m"].tolist() == [0.05, 0.05]
+
+
+def test_page_header_names_the_planned_points_it_has_not_got():
+    """A point beyond the grid without its dataset and a classify-only point short of its seeds
+    are named in the header; with everything in, nothing is."""
+    from fricjam.report import _fs_points_pending
+
+    cfg = dict(finite_size=dict(beyond_grid=[dict(n_discs=16000, mu=1000, p=1.41e-6, seeds=2)],
+                                classify_only=[dict(n_discs=64000, mu=0.3, p=1e-5, seeds=2)]))
+    one = {(64000, 0.3, 1e-5): dict(z=np.array([3.446]))}
+    text = _fs_points_pending(cfg, [], one)
+    assert "N = 16000, mu = 1000, p = 1.41e-06 beyond the grid" in text and "1 of 2 seeds" in text
+    import json
+
+    import xarray as xr
+    b = xr.Dataset(coords=dict(mu=[1000.0], p=[1.41e-6]), attrs=dict(config=json.dumps(dict(N=16000))))
+    two = {(64000, 0.3, 1e-5): dict(z=np.array([3.446, 3.446]))}
+    assert _fs_points_pending(cfg, [b], two) == ""

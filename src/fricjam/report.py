@@ -516,6 +516,22 @@ def creep_section(records) -> list[str]:
             + ["", "The mechanism, as far as these numbers go (generated from the tables above):", ""] + mechanism(rows))
 
 
+def _fs_points_pending(cfg: dict, beyond, extra: dict) -> str:
+    """The header's note on the single points the config plans and the page has not (all) got:
+    a point beyond the grid without its dataset, a classify-only point short of its seeds."""
+    fs = cfg.get("finite_size", {})
+    have = {(int(json.loads(ds.attrs["config"])["N"]), float(ds["mu"].values[0]), float(ds["p"].values[0]))
+            for ds in beyond}
+    out = [f"N = {b['n_discs']}, mu = {b['mu']:g}, p = {b['p']:.3g} beyond the grid" for b in fs.get("beyond_grid", [])
+           if not any(k[0] == int(b["n_discs"]) and np.isclose(k[1], b["mu"]) and np.isclose(k[2], b["p"]) for k in have)]
+    for c in fs.get("classify_only", []):
+        got = next((d["z"].size for (n, m, pp), d in extra.items() if n == int(c["n_discs"]) and np.isclose(m, c["mu"])
+                    and np.isclose(pp, c["p"])), 0)
+        if got < int(c["seeds"]):
+            out.append(f"N = {c['n_discs']}, mu = {c['mu']:g}, p = {c['p']:.3g}: {got} of {c['seeds']} seeds")
+    return f" **Not yet on this page: {'; '.join(out)}** (planned by the study's config);" if out else ""
+
+
 def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) -> str:
     """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
     one-point datasets beyond the grid, extra = the points packed without spectra
@@ -533,7 +549,7 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) ->
     planned = cfg.get("finite_size", {}).get("n_discs", [])
     missing = [n for n in planned if n not in dss]
     pending = (f" **Not yet run: N = {', '.join(map(str, missing))}** (planned by the study's config); "
-               "every section below is the sizes above only;" if missing else "")
+               "every section below is the sizes above only;" if missing else "") + _fs_points_pending(cfg, beyond, extra or {})
     fb = fit_and_beyond(dss.values(), beyond)
     fits = [("all N (fig5)", fb["fit"])] + censored_fits(dss, all_n=False)
     lines = ["# Results: the finite_size study", "",
