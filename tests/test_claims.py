@@ -332,3 +332,7 @@ def test_as_n_grows_reads_the_smallest_pressure_at_the_largest_n_that_has_it():
     assert "| dz, mu = 1000, p = 1.41e-06 | 16000 |" in text and "| dz, mu = 0.3, p = 1.41e-06 | 16000 |" not in text
     assert c.verdict == "holds with a caveat" and "(N = 4000)" in c.reason and "(N = 16000)" not in c.reason
     assert "N = 4000 and 16000 beside 1000" in c.key and any("beyond" in s for s in c.sources)
+    c2 = C.Claim(2, "t", "q", "s", "test")
+    c2.verdict, c2.reason, c2.key, c2.lines, c2.sources = "holds", "r", "k", [], []
+    C._as_n_grows(c2, Src(), C._pressure_numbers)  # reads no beyond-grid row: not its source
+    assert not any("beyond" in s for s in c2.sources)

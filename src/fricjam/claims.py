@@ -274,7 +274,7 @@ def _as_n_grows(c: Claim, src: Sources, numbers) -> Claim:
                     f"{src.root}/finite_size; the verdict is N = 1000's."]
         return c
     small = src.finite_size[1000]
-    rows, diffs, seen = [], [], set()
+    rows, diffs, seen, beyond_read = [], [], set(), False
     for big, n, ps in pairs:
         at_big = {label: (m, e) for label, m, e in numbers(big, ps)}
         for label, m1, e1 in numbers(small, ps):
@@ -282,6 +282,7 @@ def _as_n_grows(c: Claim, src: Sources, numbers) -> Claim:
             if not np.isfinite(m2) or (label, n) in seen:  # claim 8's slope is per N, not per (mu, p)
                 continue
             seen.add((label, n))
+            beyond_read |= big is not src.finite_size.get(n)  # a row from a point beyond the grid
             d, e = m2 - m1, float(np.hypot(e1, e2))
             diffs.append((f"{label} (N = {n})", d, e))
             rows.append((label, n, _pm(m1, e1), _pm(m2, e2), _pm(d, e)))
@@ -292,7 +293,7 @@ def _as_n_grows(c: Claim, src: Sources, numbers) -> Claim:
     ns = " and ".join(str(n) for n in sorted({n for _, n, _ in pairs}))
     c.key += f"; N = {ns} beside 1000: {apart} of {len(diffs)} numbers differ by 2 SE"
     c.sources.append(f"{src.root}/finite_size/N*/dataset.nc")
-    if any(big is not src.finite_size.get(n) for big, n, _ in pairs):  # a point beyond the grid
+    if beyond_read:
         c.sources.append(f"{src.root}/finite_size/beyond/N*/mu*/p*/dataset.nc")
     return c
 
