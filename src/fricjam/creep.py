@@ -24,6 +24,7 @@ benchmarks/RESULTS.md §39.1), so sizes are compared at one sampling.
 """
 from __future__ import annotations
 
+import glob
 import json
 import math
 import statistics
@@ -102,38 +103,39 @@ def _ms(values) -> tuple[float, float]:
 
 
 def summary(records: list[dict]) -> list[dict]:
-    """Rows per (mu, p, N) over the converged records with a creep, sorted: seeds, median creep
-    steps, n_m at its start and end, EVENTS per contact, onto_cap per contact per 10^4 steps,
-    dn_m and the three SPLIT terms per non-rattler, loss_rate = dn_m per 10^4 creep steps (each
-    (mean, SE)), and r_events: over all
-    sizes of that (mu, p), the correlation of dn_m with onto_cap per non-rattler (nan below 3)."""
+    """Rows per (mu, p, N) over the converged records with a creep, sorted (:func:`_row`), each
+    with r_events: over all sizes of that (mu, p), the correlation of dn_m with onto_cap per
+    non-rattler (nan below 3 packings)."""
     ok = [r for r in records if r["converged"] and r["creep"] is not None]
     rows = []
     for mu, p in sorted({(r["mu"], r["p"]) for r in ok}):
         at = [r for r in ok if (r["mu"], r["p"]) == (mu, p)]
-        cs_all = [r["creep"] for r in at]
-        nn_all = [max(c["end"]["n_nonrattlers"], 1) for c in cs_all]
-        onto = [c["onto_cap"] / k for c, k in zip(cs_all, nn_all)]
-        net = [_net(c) for c in cs_all]
-        r_ev = float(np.corrcoef(onto, net)[0, 1]) if len(at) >= 3 and np.std(onto) > 0 and np.std(net) > 0 else math.nan
-        for n in sorted({r["n"] for r in at}):
-            cs = [r["creep"] for r in at if r["n"] == n]
-            nn = [max(c["end"]["n_nonrattlers"], 1) for c in cs]
-            row = dict(mu=mu, p=p, N=n, seeds=len(cs), steps=float(statistics.median(c["steps"] for c in cs)),
-                       n_m_start=_ms(c["start"]["n_m"] for c in cs), n_m_end=_ms(c["end"]["n_m"] for c in cs),
-                       dn_m=_ms(_net(c) for c in cs), r_events=r_ev,
-                       rate=_ms(1e4 * c["onto_cap"] / c["contacts"] / max(c["steps"], 1) for c in cs),
-                       loss_rate=_ms(1e4 * _net(c) / max(c["steps"], 1) for c in cs))
-            row.update({e: _ms(c[e] / c["contacts"] for c in cs) for e in EVENTS})
-            row.update({f"{e}_per_nonrattler": _ms(c[e] / k for c, k in zip(cs, nn)) for e in SPLIT})
-            rows.append(row)
+        cs = [r["creep"] for r in at]
+        onto = [c["onto_cap"] / max(c["end"]["n_nonrattlers"], 1) for c in cs]
+        net = [_net(c) for c in cs]
+        r_ev = (float(np.corrcoef(onto, net)[0, 1]) if len(at) >= 3 and np.std(onto) > 0 and np.std(net) > 0
+                else math.nan)
+        rows += [_row(mu, p, n, [r["creep"] for r in at if r["n"] == n], r_ev) for n in sorted({r["n"] for r in at})]
     return rows
+
+
+def _row(mu: float, p: float, n: int, cs: list[dict], r_events: float) -> dict:
+    """One (mu, p, N) over its creeps cs: seeds, median creep steps, n_m at its start and end,
+    EVENTS per contact, rate = onto_cap per contact per 10^4 steps, dn_m and the three SPLIT
+    terms per non-rattler, loss_rate = dn_m per 10^4 creep steps (each (mean, SE))."""
+    nn = [max(c["end"]["n_nonrattlers"], 1) for c in cs]
+    row = dict(mu=mu, p=p, N=n, seeds=len(cs), steps=float(statistics.median(c["steps"] for c in cs)),
+               n_m_start=_ms(c["start"]["n_m"] for c in cs), n_m_end=_ms(c["end"]["n_m"] for c in cs),
+               dn_m=_ms(_net(c) for c in cs), r_events=r_events,
+               rate=_ms(1e4 * c["onto_cap"] / c["contacts"] / max(c["steps"], 1) for c in cs),
+               loss_rate=_ms(1e4 * _net(c) / max(c["steps"], 1) for c in cs))
+    row.update({e: _ms(c[e] / c["contacts"] for c in cs) for e in EVENTS})
+    row.update({f"{e}_per_nonrattler": _ms(c[e] / k for c, k in zip(cs, nn)) for e in SPLIT})
+    return row
 
 
 def files(results: str = "results") -> list[str]:
     """The creep records under a results folder (finite_size/creep/N*/mu*/p*/seed*.json)."""
-    import glob
-
     return sorted(glob.glob(f"{results}/finite_size/creep/N*/mu*/p*/seed*.json"))
 
 
