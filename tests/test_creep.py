@@ -158,3 +158,17 @@ def test_mechanism_says_so_when_one_seed_leaves_no_se():
     text = mechanism([one, _row(4000, 0.29, 0.16, -0.13)])[0]
     assert "within 2 SE" not in text and "cannot be compared across N (one seed)" in text
     assert "made during the creep" not in text
+
+
+def test_mechanism_reads_one_loss_rate_only_if_no_size_departs_from_the_largest():
+    """Written first: the smallest N agrees with the largest only through its large SE, the
+    middle one departs by 2 SE: the rate depends on N. Then all agree: one rate."""
+    from fricjam.creep import mechanism
+
+    rows = [_row(256, 0.29, 0.28, -0.01, steps=1e3, loss=(-0.05, 0.2)),
+            _row(4000, 0.29, 0.20, -0.09, steps=1.3e4, loss=(-0.066, 0.014)),
+            _row(16000, 0.29, 0.14, -0.15, steps=1.5e4, loss=(-0.103, 0.006))]
+    text = mechanism(rows)[0]
+    assert "loss of n_m per 10^4 creep steps depends on N" in text and "longer creep" not in text
+    rows[1] = _row(4000, 0.29, 0.20, -0.09, steps=1.3e4, loss=(-0.10, 0.01))
+    assert "its longer creep at one loss rate" in mechanism(rows)[0]

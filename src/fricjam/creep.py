@@ -148,6 +148,13 @@ def _compare(a: tuple, b: tuple, k: float = 2.0) -> str:
     return "differ" if abs(d) > k * e else "agree"
 
 
+def _compare_all(others: list[tuple], last: tuple) -> str:
+    """Every (mean, SE) of others against last: "differ" if any differs by 2 SE, "unknown" if
+    none can be compared, else "agree"."""
+    got = [_compare(o, last) for o in others]
+    return "differ" if "differ" in got else "agree" if "agree" in got else "unknown"
+
+
 _WORDS = {"differ": "depends on N", "agree": "does not depend on N within 2 SE",
           "unknown": "cannot be compared across N (one seed)"}
 
@@ -162,8 +169,9 @@ def mechanism(rows: list[dict]) -> list[str]:
     the fluxes onto and off the cap against their net at the largest N; whether n_m at the
     start of the creep and at its end depend on N (2 SE between the smallest and largest N;
     "cannot be compared" where one has a single seed); the events per contact, the creep's
-    length and the rate per step against N; whether the loss of n_m per step depends on N (the
-    bigger box's larger loss is then its longer creep); the correlation of dn_m with the events
+    length and the rate per step against N; whether the loss of n_m per step depends on N (any
+    size against the largest by 2 SE; where none does, the bigger box's larger loss reads as its
+    longer creep); the correlation of dn_m with the events
     over the packings."""
     out = []
     for mu, p in sorted({(r["mu"], r["p"]) for r in rows}):
@@ -180,7 +188,7 @@ def _mechanism_at(mu: float, p: float, at: list[dict]) -> str:
     ratio = onto / abs(net) if net else math.inf
     seq = lambda key, f=".2f": ", ".join(f"{r[key][0]:{f}}" for r in at)  # noqa: E731
     start, end, loss = (_compare(lo[k], hi[k]) for k in ("n_m_start", "n_m_end", "dn_m"))
-    rate = _compare(lo["loss_rate"], hi["loss_rate"])
+    rate = _compare_all([r["loss_rate"] for r in at[:-1]], hi["loss_rate"])
     steps = ", ".join(f"{r['steps']:.0f}" for r in at)
     more = {"agree": "about as many", "unknown": "an unknown share (one seed)"}.get(
         loss, "more" if lo["dn_m"][0] > hi["dn_m"][0] else "fewer")
