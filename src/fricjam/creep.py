@@ -32,7 +32,7 @@ import statistics
 import numpy as np
 
 from fricjam.pack import EVENTS
-from fricjam.text import seed_mean_se
+from fricjam.text import beyond, seed_mean_se
 
 CREEP_BAND = 0.01  # the creep starts at the first check with |p / p_t - 1| <= this
 KEYS = ("step", "p_ratio", "z", "n_m", "n_sliding", "n_contacts", "n_nonrattlers") + EVENTS
@@ -139,13 +139,13 @@ def files(results: str = "results") -> list[str]:
     return sorted(glob.glob(f"{results}/finite_size/creep/N*/mu*/p*/seed*.json"))
 
 
-def _compare(a: tuple, b: tuple, k: float = 2.0) -> str:
-    """Two (mean, SE): "differ" by more than k combined SE, "agree" within, "unknown" where an SE
-    is not finite (one seed)."""
+def _compare(a: tuple, b: tuple) -> str:
+    """Two (mean, SE): "differ" beyond their combined SE (text.beyond, 2 SE), "agree" within,
+    "unknown" where an SE is not finite (one seed)."""
     d, e = a[0] - b[0], math.hypot(a[1], b[1])
     if not (np.isfinite(d) and np.isfinite(e)):
         return "unknown"
-    return "differ" if abs(d) > k * e else "agree"
+    return "differ" if beyond(abs(d), e) else "agree"
 
 
 def _compare_all(others: list[tuple], last: tuple) -> str:

@@ -519,14 +519,15 @@ def creep_section(records) -> list[str]:
 def _fs_points_pending(cfg: dict, beyond, extra: dict) -> str:
     """The header's note on the single points the config plans and the page has not (all) got:
     a point beyond the grid without its dataset, a classify-only point short of its seeds."""
+    from fricjam.finite_size import samples_at
+
     fs = cfg.get("finite_size", {})
     have = {(int(json.loads(ds.attrs["config"])["N"]), float(ds["mu"].values[0]), float(ds["p"].values[0]))
             for ds in beyond}
     out = [f"N = {b['n_discs']}, mu = {b['mu']:g}, p = {b['p']:.3g} beyond the grid" for b in fs.get("beyond_grid", [])
            if not any(k[0] == int(b["n_discs"]) and np.isclose(k[1], b["mu"]) and np.isclose(k[2], b["p"]) for k in have)]
     for c in fs.get("classify_only", []):
-        got = next((d["z"].size for (n, m, pp), d in extra.items() if n == int(c["n_discs"]) and np.isclose(m, c["mu"])
-                    and np.isclose(pp, c["p"])), 0)
+        got = samples_at({}, c["mu"], c["p"], "z", extra).get(int(c["n_discs"]), np.zeros(0)).size
         if got < int(c["seeds"]):
             out.append(f"N = {c['n_discs']}, mu = {c['mu']:g}, p = {c['p']:.3g}: {got} of {c['seeds']} seeds")
     return f" **Not yet on this page: {'; '.join(out)}** (planned by the study's config);" if out else ""

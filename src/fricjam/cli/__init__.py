@@ -39,6 +39,15 @@ for _k in BLAS_ENV:  # before NumPy is imported by any subcommand: a user's sett
     os.environ.setdefault(_k, "1")
 
 
+def write_text(path: str, text: str) -> None:
+    """Write text to path atomically (a sibling .tmp renamed into place): a killed run leaves
+    the previous file, never a partial one."""
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fricjam", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)

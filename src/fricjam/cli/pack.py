@@ -15,7 +15,6 @@ warning naming its residuals, and exits 3 (fricjam.cli) unless ``--allow-unconve
 from __future__ import annotations
 
 import math
-import os
 import sys
 
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS
@@ -65,19 +64,30 @@ PROTOCOL_TYPES = {"damping_p_ref": pressure_or_target,  # keys whose default doe
 PROGRESS_SECONDS = 5.0  # a progress line this often, where progress is shown
 
 
-def run_pack(a):
-    from fricjam.cli import UNCONVERGED
-    from fricjam.ncio import check_writable, write_atomic
-    from fricjam.pack import prepare, use_threads, validate_request
-    from fricjam.records import packing_record, unconverged_reason
+def checked_setup(a, suffix: str):
+    """pack's and creep's start, before any work: the request and the output path checked
+    (suffix: the output's file type), the kernel threads set, the kernels compiled; returns
+    (ContactParams, ProtocolParams) of the arguments."""
+    from fricjam.ncio import check_writable
+    from fricjam.pack import use_threads, validate_request
     from fricjam.params import ContactParams, ProtocolParams
 
     validate_request(a.n, a.seed, a.p)
     use_threads(a.threads)
     contact = ContactParams(mu=a.mu, poisson=a.poisson)
     protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
-    check_writable(a.out)
+    check_writable(a.out, suffix=suffix)
     warm_kernels(contact, a.p, protocol, a.threads)
+    return contact, protocol
+
+
+def run_pack(a):
+    from fricjam.cli import UNCONVERGED
+    from fricjam.ncio import write_atomic
+    from fricjam.pack import prepare
+    from fricjam.records import packing_record, unconverged_reason
+
+    contact, protocol = checked_setup(a, ".nc")
     show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
     pk = prepare(a.n, a.seed, contact, a.p, protocol, progress=sys.stderr, threads=a.threads,
                  progress_seconds=PROGRESS_SECONDS if show else math.inf)
@@ -127,26 +137,17 @@ def run_creep(a):
     import json
     import time
 
+    from fricjam.cli import write_text
     from fricjam.creep import creep_record
-    from fricjam.ncio import check_writable
-    from fricjam.pack import prepare, use_threads, validate_request
-    from fricjam.params import ContactParams, ProtocolParams
+    from fricjam.pack import prepare
 
-    validate_request(a.n, a.seed, a.p)
-    use_threads(a.threads)
-    contact = ContactParams(mu=a.mu, poisson=a.poisson)
-    protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
-    check_writable(a.out, suffix=".json")
-    warm_kernels(contact, a.p, protocol, a.threads)
+    contact, protocol = checked_setup(a, ".json")
     trace, t0 = [], time.perf_counter()
     pk = prepare(a.n, a.seed, contact, a.p, protocol, progress=sys.stderr, threads=a.threads,
                  progress_seconds=math.inf, trace=trace)
     rec = creep_record(pk, trace, seed=a.seed, mu=a.mu, p=a.p, check_every=protocol.check_every,
                        wall_s=time.perf_counter() - t0)
-    tmp = f"{a.out}.tmp"
-    with open(tmp, "w") as f:
-        json.dump(rec, f)
-    os.replace(tmp, a.out)
+    write_text(a.out, json.dumps(rec))
     if rec["creep"] is None or not rec["converged"]:
         print(f"fricjam creep: warning: converged = {rec['converged']}, creep "
               f"{'not reached' if rec['creep'] is None else 'recorded'}; the page leaves it out", file=sys.stderr)

@@ -9,6 +9,7 @@ import sys
 
 import numpy as np
 
+from fricjam.cli import write_text
 from fricjam.ncio import check_writable, open_dataset_checked, write_atomic
 from fricjam.records import read_classes, read_modes, read_packing
 from fricjam.params import SOFT_SCALE
@@ -78,19 +79,12 @@ def run_report(a):
     if a.readme:
         from fricjam.claims import ledger_of_page, with_ledger
 
-        _write_text(a.readme, with_ledger(open(a.readme).read(), ledger_of_page(text)))
+        write_text(a.readme, with_ledger(open(a.readme).read(), ledger_of_page(text)))
     if a.out == "-":
         print(text, end="")
         return 0
-    _write_text(a.out, text)
+    write_text(a.out, text)
     return 0
-
-
-def _write_text(path: str, text: str) -> None:
-    tmp = f"{path}.tmp"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def run_figure(a):
