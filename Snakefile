@@ -16,7 +16,8 @@ configfile: "config.yaml"
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 from fricjam.config import coerce_numbers, figure_choices, resolve_preset  # noqa: E402
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS  # noqa: E402
-from fricjam.paths import tree_root  # noqa: E402
+from fricjam.law import DEFAULT_LAW  # noqa: E402
+from fricjam.paths import law_root, tree_root  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "schemas" / "config.schema.yaml"
 config.update(coerce_numbers(config, yaml.safe_load(SCHEMA.read_text())))
@@ -24,10 +25,15 @@ PRESET = (config.get("protocol") or {}).get("preset")
 config.update(resolve_preset(config, PROTOCOL_PRESETS))
 # The per-packing tree of this run's protocol: results/ for the default, its own folder for
 # another (fricjam.paths.tree_root), so two protocols at one N never share a packing file.
-TREE = tree_root(config["protocol"], PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, PRESET)
-# The per-packing rules' logs and benchmarks follow the tree (logs/pack/... for the default,
+# The contact law (config contact.law; absent: the default, Hertz-Mindlin): another law's
+# files, the dataset and figures too, live under results/law-{law}/ (fricjam.paths.law_root).
+LAW = (config.get("contact") or {}).get("law", DEFAULT_LAW)
+OUT = law_root(LAW)
+TREE = tree_root(config["protocol"], PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, PRESET, LAW)
+# The per-packing rules' logs and timings follow the tree (logs/pack/... for the default,
 # logs/protocol-{preset}/pack/... for another), so one point's log under two protocols is two files.
 RUN = "" if TREE == "results" else TREE.removeprefix("results/") + "/"
+OUTRUN = "" if OUT == "results" else OUT.removeprefix("results/") + "/"  # the law's logs
 
 
 validate(config, str(SCHEMA))

@@ -9,7 +9,7 @@ rule approach_table:
     log:
         "logs/approach/table.log",
     benchmark:
-        "benchmarks/snakemake/approach/table.tsv"
+        "logs/timings/approach/table.tsv"
     params:
         version=STAGES["approach"],
     threads: 1
@@ -32,7 +32,7 @@ rule fig_approach:
     log:
         "logs/approach/figure.log",
     benchmark:
-        "benchmarks/snakemake/approach/figure.tsv"
+        "logs/timings/approach/figure.tsv"
     params:
         code=figure_hash("fig_approach"),
     threads: 1

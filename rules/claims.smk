@@ -11,7 +11,7 @@ rule claims:
     log:
         "logs/claims.log",
     benchmark:
-        "benchmarks/snakemake/claims.tsv"
+        "logs/timings/claims.tsv"
     params:
         version=STAGES["claims"],
     threads: 1

@@ -7,7 +7,7 @@ rule classify:
     log:
         f"logs/{RUN}classify/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        f"benchmarks/snakemake/{RUN}classify/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
+        f"logs/timings/{RUN}classify/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
         eps_f=config["classify"].get("eps_f", 0.0),

@@ -24,6 +24,10 @@ def check_config(cfg):
     """Checks the JSON schema cannot express, each naming the key; returns the figure choices."""
     if cfg["dos"]["bins"]["w_max"] <= cfg["dos"]["bins"]["w_min"]:
         raise ValueError("config dos.bins.w_max must be > dos.bins.w_min")
+    study = cfg.get("study", "paper")
+    if LAW != DEFAULT_LAW and study != "paper":
+        raise ValueError(f"config contact.law = {LAW!r} runs the paper study only (its files under "
+                         f"{OUT}/); the {study} study's pages and folders are Hertz-Mindlin's")
     return figure_choices(cfg)
 
 
@@ -88,15 +92,19 @@ def all_classes():
     return [point("classes", mu, p, s) for mu in MUS for p in PS for s in SEEDS]
 
 
-FIGS = PAPER_FIGURES
+# Under a law other than the default, the figures whose numbers the laws page compares (fig4, a
+# mode drawn in the Hertz frequency unit, is the default law's only).
+FIGS = PAPER_FIGURES if LAW == DEFAULT_LAW else tuple(f for f in PAPER_FIGURES if f != "fig4")
 
 
 def all_figures():
-    return [f"results/figures/{f}.{ext}" for f in FIGS for ext in ("pdf", "png")]
+    return [f"{OUT}/figures/{f}.{ext}" for f in FIGS for ext in ("pdf", "png")]
 
 
 def protocol_args(overrides=None):
     out = [f"--poisson {config['contact']['poisson']}"]
+    if LAW != DEFAULT_LAW:  # the default law is not passed: its command lines as before the key
+        out.append(f"--law {LAW}")
     proto = {**config["protocol"], **(overrides or {})}
     dashpots = has_dashpots(proto)
     for k, v in proto.items():

@@ -4,11 +4,11 @@ rule dataset:
         classes=all_classes(),
         modes=all_modes(),
     output:
-        "results/dataset.nc",
+        f"{OUT}/dataset.nc",
     log:
-        "logs/dataset.log",
+        f"logs/{OUTRUN}dataset.log",
     benchmark:
-        "benchmarks/snakemake/dataset.tsv"
+        f"logs/timings/{OUTRUN}dataset.tsv"
     params:
         settings=dataset_settings(),
         version=STAGES["dataset"],

@@ -8,7 +8,7 @@ rule dos:
     log:
         f"logs/{RUN}dos/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        f"benchmarks/snakemake/{RUN}dos/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
+        f"logs/timings/{RUN}dos/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         spectrum=spectrum_args,
         version=STAGES["dos"],
@@ -32,7 +32,7 @@ rule vectors:
     log:
         f"logs/{RUN}vectors/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        f"benchmarks/snakemake/{RUN}vectors/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
+        f"logs/timings/{RUN}vectors/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         k=FIGC["fig4"]["vectors"],
         spectrum=spectrum_args,

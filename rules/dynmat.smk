@@ -9,7 +9,7 @@ rule dynmat:
     log:
         f"logs/{RUN}dynmat/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        f"benchmarks/snakemake/{RUN}dynmat/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
+        f"logs/timings/{RUN}dynmat/{{treatment}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         eps_m=config["classify"]["eps_m"],
         soft=FIGC["soft_scale"],

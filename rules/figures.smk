@@ -15,16 +15,16 @@ FIG4 = FIGC["fig4"]
 
 rule figure_from_dataset:
     input:
-        "results/dataset.nc",
+        f"{OUT}/dataset.nc",
     output:
-        pdf=report("results/figures/{fig}.pdf", caption="../report/figure_from_dataset.rst", category="Figures"),
-        png="results/figures/{fig}.png",
+        pdf=report(f"{OUT}/figures/{{fig}}.pdf", caption="../report/figure_from_dataset.rst", category="Figures"),
+        png=f"{OUT}/figures/{{fig}}.png",
     wildcard_constraints:
         fig="fig1|fig2a|fig3a|fig3b|fig3c|fig3d",
     log:
-        "logs/figures/{fig}.log",
+        f"logs/{OUTRUN}figures/{{fig}}.log",
     benchmark:
-        "benchmarks/snakemake/figures/{fig}.tsv"
+        f"logs/timings/{OUTRUN}figures/{{fig}}.tsv"
     params:
         extra=lambda wc: FIG_ARGS[wc.fig],
         code=lambda wc: figure_hash(wc.fig),
@@ -41,12 +41,12 @@ rule figure_from_dataset:
 
 rule figure_sketch:
     output:
-        pdf=report("results/figures/fig2b.pdf", caption="../report/fig2b.rst", category="Figures"),
-        png="results/figures/fig2b.png",
+        pdf=report(f"{OUT}/figures/fig2b.pdf", caption="../report/fig2b.rst", category="Figures"),
+        png=f"{OUT}/figures/fig2b.png",
     log:
-        "logs/figures/fig2b.log",
+        f"logs/{OUTRUN}figures/fig2b.log",
     benchmark:
-        "benchmarks/snakemake/figures/fig2b.tsv"
+        f"logs/timings/{OUTRUN}figures/fig2b.tsv"
     params:
         code=figure_hash("fig2b"),
     threads: 1
@@ -65,12 +65,12 @@ rule figure_mode:
         classes=point("classes", fnum(FIG4["mu"]), P_MIN, FIG4["seed"]),
         modes=point("vectors", fnum(FIG4["mu"]), P_MIN, FIG4["seed"], "slip"),
     output:
-        pdf=report("results/figures/fig4.pdf", caption="../report/fig4.rst", category="Figures"),
-        png="results/figures/fig4.png",
+        pdf=report(f"{OUT}/figures/fig4.pdf", caption="../report/fig4.rst", category="Figures"),
+        png=f"{OUT}/figures/fig4.png",
     log:
-        "logs/figures/fig4.log",
+        f"logs/{OUTRUN}figures/fig4.log",
     benchmark:
-        "benchmarks/snakemake/figures/fig4.tsv"
+        f"logs/timings/{OUTRUN}figures/fig4.tsv"
     params:
         code=figure_hash("fig4"),
         choice=quote(FIGC["notes"]["fig4_mu"]),

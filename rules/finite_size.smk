@@ -11,7 +11,7 @@ rule dataset_at_n:
     log:
         "logs/finite_size/N{N}/dataset.log",
     benchmark:
-        "benchmarks/snakemake/finite_size/N{N}/dataset.tsv"
+        "logs/timings/finite_size/N{N}/dataset.tsv"
     params:
         settings=lambda wc: fs_settings(int(wc.N)),
         version=STAGES["dataset"],
@@ -35,7 +35,7 @@ rule dataset_beyond_grid:
     log:
         "logs/finite_size/beyond/N{N}/mu{mu}/p{p}/dataset.log",
     benchmark:
-        "benchmarks/snakemake/finite_size/beyond/N{N}/mu{mu}/p{p}/dataset.tsv"
+        "logs/timings/finite_size/beyond/N{N}/mu{mu}/p{p}/dataset.tsv"
     params:
         settings=lambda wc: fs_beyond_settings(int(wc.N), wc.mu, wc.p),
         version=STAGES["dataset"],
@@ -60,7 +60,7 @@ rule fig5:
     log:
         "logs/finite_size/fig5.log",
     benchmark:
-        "benchmarks/snakemake/finite_size/fig5.tsv"
+        "logs/timings/finite_size/fig5.tsv"
     params:
         code=figure_hash("fig5", "finite_size.py", "linearity.py"),  # its fit and the points' reading
     threads: 1
@@ -84,7 +84,7 @@ rule fig1_sizes:
     log:
         "logs/finite_size/fig1_sizes.log",
     benchmark:
-        "benchmarks/snakemake/finite_size/fig1_sizes.tsv"
+        "logs/timings/finite_size/fig1_sizes.tsv"
     params:
         code=figure_hash("fig1_sizes", "finite_size.py", "intensive.py"),  # the laws behind its stars
     threads: 1
@@ -107,7 +107,7 @@ rule creep_events:
     log:
         "logs/finite_size/creep/N{N}/mu{mu}/p{p}/seed{seed}.log",
     benchmark:
-        "benchmarks/snakemake/finite_size/creep/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        "logs/timings/finite_size/creep/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         protocol=protocol_args(),
         version=pack_version(config["protocol"]),

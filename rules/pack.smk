@@ -5,10 +5,10 @@ rule pack:
     log:
         f"logs/{RUN}pack/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        f"benchmarks/snakemake/{RUN}pack/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
+        f"logs/timings/{RUN}pack/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         protocol=protocol_args(),
-        version=pack_version(config["protocol"]),
+        version=pack_version(config["protocol"], LAW),
     threads: pack_threads
     priority: pack_priority
     resources:

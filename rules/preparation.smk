@@ -13,7 +13,7 @@ rule prep_pack:
     log:
         f"logs/{PREP_STUDY}/pack/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.log",
     benchmark:
-        f"benchmarks/snakemake/{PREP_STUDY}/pack/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
+        f"logs/timings/{PREP_STUDY}/pack/{{variant}}/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         protocol=lambda wc: protocol_args(PROTOCOLS[wc.variant]),
         eps_m=config["classify"]["eps_m"],
@@ -46,7 +46,7 @@ rule preparation_table:
     log:
         f"logs/{PREP_STUDY}/table.log",
     benchmark:
-        f"benchmarks/snakemake/{PREP_STUDY}/table.tsv"
+        f"logs/timings/{PREP_STUDY}/table.tsv"
     params:
         settings=json.dumps(PREP_SETTINGS),
         root=lambda wc, output: os.path.dirname(output[0]),  # results/preparation
@@ -72,7 +72,7 @@ rule prep_figure:
     log:
         f"logs/{PREP_STUDY}/{{fig}}.log",
     benchmark:
-        f"benchmarks/snakemake/{PREP_STUDY}/{{fig}}.tsv"
+        f"logs/timings/{PREP_STUDY}/{{fig}}.tsv"
     wildcard_constraints:
         fig="|".join(PREP_FIGS),
     params:

@@ -8,7 +8,7 @@ rule se_pack:
     log:
         "logs/speed_error/pack/{variant}/N{N}/mu{mu}/p{p}/seed{seed}.log",
     benchmark:
-        "benchmarks/snakemake/speed_error/pack/{variant}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
+        "logs/timings/speed_error/pack/{variant}/N{N}/mu{mu}/p{p}/seed{seed}.tsv"
     params:
         protocol=lambda wc: protocol_args(SE["variants"][wc.variant]),
         eps_m=config["classify"]["eps_m"],
@@ -40,7 +40,7 @@ rule se_packer:
     log:
         "logs/speed_error/packer.log",
     benchmark:
-        "benchmarks/snakemake/speed_error/packer.tsv"
+        "logs/timings/speed_error/packer.tsv"
     params:
         settings=json.dumps(SE.get("variants", {})),
         reference=SE.get("reference", "strict"),
@@ -65,7 +65,7 @@ rule se_spectrum:
     log:
         "logs/speed_error/spectrum/{method}-{setting}/N{N}.log",
     benchmark:
-        "benchmarks/snakemake/speed_error/spectrum/{method}-{setting}/N{N}.tsv"
+        "logs/timings/speed_error/spectrum/{method}-{setting}/N{N}.tsv"
     params:
         spectrum=lambda wc: f"--bins {config['dos']['bins']['w_min']},{config['dos']['bins']['w_max']},"
         f"{config['dos']['bins']['n']} --bandwidth {config['dos']['omega_star_bandwidth']}",
@@ -89,7 +89,7 @@ rule se_bootstrap:
     log:
         "logs/speed_error/bootstrap.log",
     benchmark:
-        "benchmarks/snakemake/speed_error/bootstrap.tsv"
+        "logs/timings/speed_error/bootstrap.tsv"
     params:
         spectrum=f"--bins {config['dos']['bins']['w_min']},{config['dos']['bins']['w_max']},"
         f"{config['dos']['bins']['n']} --bandwidth {config['dos']['omega_star_bandwidth']}",
@@ -110,7 +110,7 @@ rule se_lammps:
     log:
         "logs/speed_error/lammps.log",
     benchmark:
-        "benchmarks/snakemake/speed_error/lammps.tsv"
+        "logs/timings/speed_error/lammps.tsv"
     params:
         n=" ".join(str(n) for n in SE.get("lammps_n_discs", [1000, 4000, 16000])),
         version=STAGES["lammps"],
@@ -138,7 +138,7 @@ rule se_report:
     log:
         "logs/speed_error/report.log",
     benchmark:
-        "benchmarks/snakemake/speed_error/report.tsv"
+        "logs/timings/speed_error/report.tsv"
     params:
         lammps=lambda wc, input: f"--lammps {input.lammps[0]}" if input.lammps else "",
         bins=f"{config['dos']['bins']['w_min']},{config['dos']['bins']['w_max']},{config['dos']['bins']['n']}",

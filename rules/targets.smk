@@ -13,7 +13,7 @@ def study_targets():
         return se_targets()
     if STUDY in ("preparation", "intensive"):
         return preparation_targets()
-    return ["results/dataset.nc"] + all_figures()
+    return [f"{OUT}/dataset.nc"] + all_figures()
 
 
 # --- finite_size (rules/finite_size.smk) -----

@@ -3,7 +3,8 @@ numba against NumPy."""
 import numpy as np
 import pytest
 
-from fricjam.contacts import Law, hertz_energy, pair_forces, pair_forces_numpy
+from fricjam.contacts import Law, pair_forces, pair_forces_numpy
+from fricjam.law.hertz_mindlin import energy as hertz_energy
 from fricjam.contactset import build_contact_set, mobilization
 
 KAPPA = 2.0 / 3.0

@@ -92,7 +92,7 @@ def _perturbed(files, tmp_path, monkeypatch, what):
     if what == "w grid":  # the fine grid follows the bandwidth
         bandwidth *= 1.1
     elif what == "rescaling":  # w = omega / p^(1/5) instead of p^(1/6)
-        monkeypatch.setattr(fricjam.eigen, "omega2_at", lambda w, p: (np.asarray(w) * p**0.2) ** 2)
+        monkeypatch.setattr(fricjam.eigen, "omega2_at", lambda w, p, law=None: (np.asarray(w) * p**0.2) ** 2)
     elif what == "stiffness":  # every eigenvalue 1e-6 larger (k_n0 off by a millionth)
         real = fricjam.eigen.spectrum
         monkeypatch.setattr(fricjam.eigen, "spectrum", lambda D, *a: real(D * (1 + 1e-6), *a))

@@ -2,7 +2,7 @@
 integrator's accuracy (undamped, frictionless), second-order convergence in dt."""
 import numpy as np
 
-from fricjam.contacts import hertz_energy
+from fricjam.law.hertz_mindlin import energy as hertz_energy
 from fricjam.contacts import Law, pair_forces
 from fricjam.integrate import Consts, Particles, run_chunk
 from fricjam.neighbors import build_pairs

@@ -35,6 +35,7 @@ import numpy as np
 from fricjam import measures as M
 from fricjam import verdicts as V
 from fricjam.approach import APPROACH_P_MAX
+from fricjam.law import frequency_unit
 from fricjam.paths import protocol_tree
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
 from fricjam.verdicts import RULES, VERDICTS
@@ -1300,7 +1301,8 @@ def claim_scaling(src: Sources) -> Claim:
             sa, sb = src.spectra("slip", mus[a[0]], ps[a[1]]), src.spectra("slip", mus[b[0]], ps[b[1]])
             if sa is None or sb is None or len(sa["seeds"]) < 2 or len(sb["seeds"]) < 2:
                 continue
-            q = scaling_pair(sa, sb, (ps[b[1]] / ps[a[1]]) ** (1 / 6))
+            # u(p_b) / u(p_a) of the study's law (Hertz): u is a power of p, so it is u(p_b / p_a)
+            q = scaling_pair(sa, sb, frequency_unit(ps[b[1]] / ps[a[1]]))
             pairs.append((q["d"], q["d_se"], q["w"], q["w_se"]))
             rows.append((f"({mus[a[0]]:g}, {ps[a[1]]:.3g})", f"({mus[b[0]]:g}, {ps[b[1]]:.3g})",
                          f"{dz[a]:.3f}, {dz[b]:.3f}", _pm(q["omega"], q["omega_se"]), _pm(q["w"], q["w_se"]),

@@ -1,12 +1,16 @@
-"""The Hertz–Mindlin–Coulomb contact law (model §2) and the one contact structure.
+"""The pair loop of the contact law (model §2): forces and torques of every contact.
 
 Contract
 --------
 The law is a fixed chain of small pure ``numba.njit`` kernels over scalars, evaluated per
 pair in :func:`pair_forces`:
 
-    geometry -> normal (Hertz) -> damping (dashpots) -> Coulomb limit -> tangential
-    (incremental Mindlin) -> force and torque.
+    geometry -> normal (the law's, fricjam.law) -> damping (dashpots) -> Coulomb limit ->
+    tangential (the incremental spring with the law's k_t) -> force and torque.
+
+The normal force and the two stiffnesses come from the law module named by ``Law.code``
+(:mod:`fricjam.law`: Hertz–Mindlin, the default, or linear springs), compiled by
+:mod:`fricjam.law.compiled`; this module writes no exponent of a law.
 
 Conventions (model §2): for a pair (i, j), r_ij = r_j - r_i (minimum image), n = r_ij/|r_ij|,
 t = (-n_y, n_x), delta = R_i + R_j - |r_ij|. Forces on j are +f_n n + f_t t, on i the
@@ -30,6 +34,8 @@ import fricjam.kernel_cache  # noqa: F401  (before any kernel: numba's cache fol
 import numpy as np
 
 from fricjam.contactset import separations
+from fricjam.law import get as get_law
+from fricjam.law.compiled import normal, tangential
 
 # ---------------------------------------------------------------------------------------
 # scalar kernels (each one equation of model §2)
@@ -54,13 +60,6 @@ def geometry(dx, dy, Ri, Rj):
     r = np.sqrt(dx * dx + dy * dy)
     inv_r = 1.0 / r
     return r, dx * inv_r, dy * inv_r, Ri + Rj - r
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def hertz_normal(delta, R_eff, kn0):
-    """Hertz force f_n = kn0 sqrt(R_eff) delta^(3/2) and stiffness k_n = df_n/ddelta (model §2)."""
-    s = kn0 * np.sqrt(R_eff * delta)
-    return s * delta, 1.5 * s
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -100,10 +99,11 @@ def coulomb_limit(f_t, mu, f_n):
 # ---------------------------------------------------------------------------------------
 
 
-Law = namedtuple("Law", "kn0 kappa mu gamma_n gamma_t")
-Law.__doc__ = """The contact law's constants (model §2): kn0 (Hertz prefactor),
-kappa = k_t/k_n, mu, and the dashpots gamma_n, gamma_t (force per velocity, already scaled);
-a plain tuple that compiled code unpacks once."""
+Law = namedtuple("Law", "kn0 kappa mu gamma_n gamma_t code", defaults=(0,))
+Law.__doc__ = """The contact law's constants (model §2): kn0 (the law's prefactor: Hertz's,
+or the linear spring constant), kappa = k_t/k_n, mu, the dashpots gamma_n, gamma_t (force per
+velocity, already scaled), and code, the law's ``CODE`` (0: hertz_mindlin, the default;
+fricjam.law); a plain tuple that compiled code unpacks once."""
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -126,15 +126,15 @@ def pair_contact(dx, dy, Ri, Rj, dvx, dvy, wi, wj, f_t, R_eff, law, edot, dt):
     i). (Scalars: arrays passed to a helper inside a loop cost numba a reference count per
     call.)
     """
-    kn0, kappa, mu, gamma_n, gamma_t = law
+    kn0, kappa, mu, gamma_n, gamma_t, code = law
     r, nx, ny, delta = geometry(dx, dy, Ri, Rj)
     tx = -ny
     ty = nx
     if R_eff < 0.0:
         R_eff = Ri * Rj / (Ri + Rj)
-    f_n, k_n = hertz_normal(delta, R_eff, kn0)
+    f_n, k_n = normal(code, delta, R_eff, kn0)
     v_t = dvx * tx + dvy * ty - (Ri * wi + Rj * wj)
-    f_el, _ = coulomb_limit(mindlin_increment(f_t, kappa * k_n, v_t, dt), mu, f_n)
+    f_el, _ = coulomb_limit(mindlin_increment(f_t, tangential(code, k_n, kappa), v_t, dt), mu, f_n)
     fn_tot = f_n
     if gamma_n != 0.0:  # f_n + (-0 v_n) is f_n to the bit (f_n > 0): skip the dashpot
         fn_tot = f_n + dashpot(gamma_n, dvx * nx + dvy * ny + edot * r)
@@ -276,11 +276,13 @@ def pair_reff(R, pi, pj):
 
 
 def pair_forces_numpy(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, gamma_n, gamma_t,
-                      dt):
-    """Plain NumPy evaluation of :func:`pair_forces` (reference for tests).
+                      dt, law=None):
+    """Plain NumPy evaluation of :func:`pair_forces` (reference for tests), with the law
+    module's NumPy twins (law: a name of fricjam.law.LAWS, None the default).
 
     Returns (fx, fy, tau, ft_new, virial, n_contacts); inputs are not modified.
     """
+    model = get_law(law)
     dx, dy, r = separations(x, y, pi, pj, L)
     s = R[pi] + R[pj]
     on = r < s
@@ -288,12 +290,11 @@ def pair_forces_numpy(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, g
     nx, ny = dx / r, dy / r
     tx, ty = -ny, nx
     R_eff = R[pi] * R[pj] / s
-    f_n = kn0 * np.sqrt(R_eff) * delta**1.5
-    k_n = 1.5 * kn0 * np.sqrt(R_eff * delta)
+    f_n, k_n = model.normal_numpy(delta, R_eff, kn0)
     dvx, dvy = vx[pj] - vx[pi], vy[pj] - vy[pi]
     v_n = dvx * nx + dvy * ny + edot * r
     v_t = dvx * tx + dvy * ty - (R[pi] * w[pi] + R[pj] * w[pj])
-    f_el = np.clip(ft - kappa * k_n * v_t * dt, -mu * f_n, mu * f_n)
+    f_el = np.clip(ft - model.tangential(k_n, kappa) * v_t * dt, -mu * f_n, mu * f_n)
     f_el = np.where(on, f_el, 0.0)
     fn_tot = np.where(on, f_n - gamma_n * v_n, 0.0)
     ft_tot = np.where(on, f_el - gamma_t * v_t, 0.0)
@@ -303,8 +304,3 @@ def pair_forces_numpy(x, y, vx, vy, w, R, L, edot, pi, pj, ft, kn0, kappa, mu, g
     fy = np.bincount(pj, gy, N) - np.bincount(pi, gy, N)
     tau = -np.bincount(pi, R[pi] * ft_tot, N) - np.bincount(pj, R[pj] * ft_tot, N)
     return fx, fy, tau, f_el, float(np.sum(f_n * r)), int(on.sum())
-
-
-def hertz_energy(delta, R_eff, kn0=1.0):
-    """Hertz elastic energy (2/5) kn0 sqrt(R_eff) delta^(5/2) per contact (delta > 0)."""
-    return 0.4 * kn0 * np.sqrt(R_eff) * np.clip(delta, 0.0, None) ** 2.5

@@ -10,14 +10,17 @@ length C: i, j, n, r, delta, f_n, f_t, k_n, k_t, mobilization, mobilized. Classi
 kernel. NumPy only (no numba), so the light per-packing jobs start fast.
 
 Conventions as in :mod:`fricjam.contacts`: r_ij = r_j - r_i (minimum image), n = r_ij / |r_ij|,
-delta = R_i + R_j - |r_ij|, k_n = 1.5 kn0 sqrt(R_eff delta), k_t = kappa k_n. Units: lengths in
-mean diameters, forces in k_n0 (mean diameter)^2, stiffnesses in k_n0 mean diameter.
+delta = R_i + R_j - |r_ij|, k_n and k_t = kappa k_n from the file's contact law
+(:mod:`fricjam.law`: Hertz, k_n = dF_n/ddelta, by default). Units: lengths in mean diameters,
+forces in k_n0 (mean diameter)^2, stiffnesses in k_n0 mean diameter.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+from fricjam.law import get as get_law, of_attrs
 
 
 def wrap(d, L):
@@ -75,29 +78,33 @@ def mobilization(f_t, f_n, mu):
     return np.where(f_n > 0, m, 0.0)
 
 
-def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=2.0 / 3.0, eps_m=1e-6,
-                      f_n=None):
+def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=None, eps_m=1e-6,
+                      f_n=None, law=None):
     """The :class:`ContactSet` of contacts (ci, cj) with stored elastic f_t (and f_n).
 
     Geometry and k_n are recomputed from the stored positions. Pass the stored f_n (the value
     the packer's Coulomb cap used at these positions) so that the mobilization of a contact
     at the cap is exactly 1; recomputing f_n would differ by rounding, by up to 1e-9 relative
     for a barely touching contact, and move m off 1 (model §3's consistency trap).
+    kappa None: the default Poisson ratio's (fricjam.params.KAPPA_DEFAULT); law: a name of
+    fricjam.law.LAWS (None: the default, Hertz–Mindlin).
     """
+    from fricjam.params import KAPPA_DEFAULT
+
+    model = get_law(law)
+    kappa = KAPPA_DEFAULT if kappa is None else kappa
     ci = np.asarray(ci, np.int64)
     cj = np.asarray(cj, np.int64)
     dx, dy, r = separations(x, y, ci, cj, L)
     s = R[ci] + R[cj]
     delta = s - r
     R_eff = R[ci] * R[cj] / s
-    if f_n is None:
-        f_n = kn0 * np.sqrt(R_eff) * np.clip(delta, 0, None) ** 1.5
-    f_n = np.asarray(f_n, float)
-    k_n = 1.5 * kn0 * np.sqrt(R_eff * np.clip(delta, 0, None))
+    f_law, k_n = model.normal_numpy(delta, R_eff, kn0)
+    f_n = np.asarray(f_law if f_n is None else f_n, float)
     m = mobilization(f_t, f_n, mu)
     n = np.column_stack([dx / r, dy / r]) if r.size else np.zeros((0, 2))
     return ContactSet(i=ci, j=cj, n=n, r=r, delta=delta, f_n=f_n, f_t=np.asarray(f_t, float),
-                      k_n=k_n, k_t=kappa * k_n, mobilization=m, mobilized=m >= 1.0 - eps_m)
+                      k_n=k_n, k_t=model.tangential(k_n, kappa), mobilization=m, mobilized=m >= 1.0 - eps_m)
 
 
 def from_packing(pk, eps_m: float = 1e-6) -> ContactSet:
@@ -106,4 +113,11 @@ def from_packing(pk, eps_m: float = 1e-6) -> ContactSet:
     a = pk.attrs
     return build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
                              pk.f_t, float(a["mu"]), kn0=float(a.get("kn0", 1.0)),
-                             kappa=float(a.get("kappa", 2 / 3)), eps_m=eps_m, f_n=pk.f_n)
+                             kappa=file_kappa(a), eps_m=eps_m, f_n=pk.f_n, law=of_attrs(a))
+
+
+def file_kappa(attrs) -> float:
+    """k_t / k_n of a file: its ``kappa`` attribute, or the default Poisson ratio's."""
+    from fricjam.params import KAPPA_DEFAULT
+
+    return float(attrs.get("kappa", KAPPA_DEFAULT))

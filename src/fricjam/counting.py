@@ -52,7 +52,7 @@ def doctored_rows(cs, radius, rattler, kappa: float, n_prime: int, dz: float, ta
 def packing_rows(packing_path: str, classes_path: str, targets=TARGETS, seed: int = 0,
                  eps_m: float = 1e-6) -> list[tuple]:
     """:func:`doctored_rows` of one packing file and its classes file (converged only: [] else)."""
-    from fricjam.contactset import from_packing
+    from fricjam.contactset import file_kappa, from_packing
     from fricjam.records import classes_for_packing, read_packing
 
     pk = read_packing(packing_path)
@@ -61,7 +61,7 @@ def packing_rows(packing_path: str, classes_path: str, targets=TARGETS, seed: in
     cs, c = classes_for_packing(classes_path, packing_path, pk, from_packing(pk, eps_m), eps_m)
     if not c["n_nonrattlers"]:
         return []
-    return doctored_rows(cs, pk.radius, c["rattler"], float(pk.attrs.get("kappa", 2 / 3)),
+    return doctored_rows(cs, pk.radius, c["rattler"], file_kappa(pk.attrs),
                          int(c["n_nonrattlers"]), float(c["dz"]), targets, seed)
 
 

@@ -55,6 +55,7 @@ from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, eps_label
 from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, lowest_w, omega_star_with_errors,
                          packing_w_star)
 from fricjam.dynmat import TREATMENTS
+from fricjam.law import of_attrs
 from fricjam.linearity import linearity_report
 from fricjam.ncio import var
 from fricjam.records import read_classes as read_classes_file, read_modes as read_modes_file
@@ -152,7 +153,7 @@ def read_modes(paths, grid: Grid, w_grid, bandwidth: float) -> dict:
         out["methods"].add(str(a.get("method", "dense")))
         if int(a.get("packing_converged", 0)):
             out["counts"].setdefault((t, k[0], k[1]), {})[k[2]] = mo.count_below
-            out["lowest"][(t,) + k] = lowest_w(mo.lowest_omega2, float(a["p_target"]))
+            out["lowest"][(t,) + k] = lowest_w(mo.lowest_omega2, float(a["p_target"]), of_attrs(a))
     return out
 
 

@@ -31,22 +31,24 @@ from __future__ import annotations
 
 import numpy as np
 
+from fricjam.law import frequency_unit
 from fricjam.params import DOS_DEFAULTS
 
 W_REF = 1.0  # normalisation frequency of D_s (paper: the plateau height at w = 1)
 THRESHOLD = 0.2  # the paper's level D_s(w*) / D_s(1) = 0.2
 
 
-def rescaled_frequencies(omega2, tol: float, p: float):
-    """w = sqrt(lambda) / p^(1/6) of the modes with lambda > tol (model §6)."""
+def rescaled_frequencies(omega2, tol: float, p: float, law: str | None = None):
+    """w = sqrt(lambda) / u(p) of the modes with lambda > tol (model §6), u the law's frequency
+    unit (fricjam.law: p^(1/6) for Hertz, the default; 1 for linear springs)."""
     lam = np.asarray(omega2)
-    return np.sqrt(lam[lam > tol]) / p ** (1.0 / 6.0)
+    return np.sqrt(lam[lam > tol]) / frequency_unit(p, law)
 
 
-def omega2_at(w, p: float):
-    """lambda = omega^2 = (w p^(1/6))^2 at rescaled frequencies w: the inverse of
+def omega2_at(w, p: float, law: str | None = None):
+    """lambda = omega^2 = (w u(p))^2 at rescaled frequencies w: the inverse of
     :func:`rescaled_frequencies`, where counts on a w grid are taken."""
-    return (np.asarray(w, float) * p ** (1.0 / 6.0)) ** 2
+    return (np.asarray(w, float) * frequency_unit(p, law)) ** 2
 
 
 def smoothed_dos(w, grid, h: float):
@@ -177,10 +179,10 @@ def omega_star_counts(w_grid, counts, h: float, level: float = THRESHOLD) -> flo
     return crossing(g, smoothed_dos_counts(w_grid, counts, h, g), level)
 
 
-def lowest_w(lowest_omega2, p: float) -> float:
-    """w = omega / p^(1/6) of a spectrum's lowest non-trivial mode (NaN if none stored)."""
+def lowest_w(lowest_omega2, p: float, law: str | None = None) -> float:
+    """w = omega / u(p) of a spectrum's lowest non-trivial mode (NaN if none stored)."""
     low = np.asarray(lowest_omega2, float)
-    return float(rescaled_frequencies(low[:1], 0.0, p)[0]) if low.size and low[0] > 0 else float("nan")
+    return float(rescaled_frequencies(low[:1], 0.0, p, law)[0]) if low.size and low[0] > 0 else float("nan")
 
 
 def omega_star_counting_error(w_grid, counts, h: float, n_boot: int = 100, seed: int = 0) -> float:

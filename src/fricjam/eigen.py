@@ -242,7 +242,8 @@ METHODS = ("dense", "slice", "auto")
 
 
 def analyse(D, p: float, w_grid, method: str = "auto", zero_tol: float = 1e-9,
-            n_lowest: int = 10, n_vectors: int = 0, driver: str | None = None) -> dict:
+            n_lowest: int = 10, n_vectors: int = 0, driver: str | None = None,
+            law: str | None = None) -> dict:
     """Everything a modes file holds, by either method, so both feed the study the same way.
 
     D: sparse dynamical matrix (n_dof, n_dof); p: pressure (w = omega / p^(1/6)); w_grid: the
@@ -251,14 +252,15 @@ def analyse(D, p: float, w_grid, method: str = "auto", zero_tol: float = 1e-9,
     lowest_omega2 (the n_lowest smallest non-trivial eigenvalues), omega2 (all eigenvalues,
     dense only), vector_omega2 / vectors (n_vectors lowest eigenpairs, by shift-invert) and
     the slicing diagnostics (n_shifted, max_shift, lambda_max). driver: the LAPACK driver of
-    the dense method (:func:`spectrum`).
+    the dense method (:func:`spectrum`). law: the contact law whose frequency unit w is in
+    (fricjam.law; None: Hertz, p^(1/6)).
     """
     if method not in METHODS:
         raise ValueError(f"parameter 'method' = {method!r} must be one of {METHODS}")
     n = D.shape[0]
     if method == "auto":
         method = "slice" if n > AUTO_SLICE_DOF else "dense"
-    sig = omega2_at(w_grid, p)
+    sig = omega2_at(w_grid, p, law)
     out = dict(method=method)
     if method == "dense":
         s = spectrum(D, zero_tol, driver)

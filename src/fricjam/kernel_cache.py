@@ -2,7 +2,7 @@
 
 numba's on-disk cache (``cache=True``) checks only the timestamp of the file that defines a
 cached function, so a kernel that inlines a function of another module
-(``integrate.run_chunk`` inlines ``contacts.hertz_normal``) would keep a stale compiled
+(``integrate.run_chunk`` inlines ``fricjam.law.compiled.normal``) would keep a stale compiled
 contact law after that module is edited. Importing this module, before any kernel is
 decorated, points numba's cache at ``__pycache__/numba-<digest of KERNEL_MODULES>``, so an
 edit of any kernel module compiles afresh. A user's ``NUMBA_CACHE_DIR`` is respected.
@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numba
 
-KERNEL_MODULES = ("contacts", "integrate", "neighbors", "pack")
+KERNEL_MODULES = ("contacts", "integrate", "neighbors", "pack", "law/compiled", "law/hertz_mindlin",
+                  "law/linear_spring")
 
 
 def cache_dir() -> str:

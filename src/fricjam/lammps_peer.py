@@ -15,11 +15,10 @@ Contract
   after the drift, half-step velocities recovered from the final ones), the forces, torques
   and the virial pressure p = sum f_n r / (2 L^2) (LAMMPS's pair virial, trace / 2 over the
   box area; LAMMPS sums f_ij . r_ij over pairs, which for central forces is f_n r).
-* :func:`pair_styles` gives the two styles, set up to be fricjam's law (model §2):
-  ``gran/hertz/history`` with k_n = 1, k_t = 1, no damping (F_n = sqrt(R_eff) delta^(3/2),
-  F_t increment k_t sqrt(R_eff delta) v_t dt = kappa k_n(delta) v_t dt at nu = 0.5), and
-  ``granular`` with ``hertz/material E nu`` (E = 1.5 (1 - nu^2) so that 4/3 E_eff = 1) and
-  ``mindlin/force`` (k_t = 8 G_eff sqrt(R_eff delta) = kappa k_n(delta)).
+* :func:`pair_styles` gives the LAMMPS styles that are a fricjam contact law (model §2), from
+  the law's module (``lammps_lines``, :mod:`fricjam.law`): for Hertz–Mindlin
+  ``gran/hertz/history`` and ``granular`` (hertz/material, mindlin/force); for linear springs
+  ``gran/hooke/history``.
 
 Units: fricjam's (mean diameter 1, k_n0 = 1, areal density 1); LAMMPS ``units lj``.
 """
@@ -42,16 +41,11 @@ def open_lammps():
     return lammps.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
 
 
-def pair_styles(mu: float, poisson: float = 0.5) -> dict:
-    """The pair_style and pair_coeff lines of the two LAMMPS styles, fricjam's law in each."""
-    E = 1.5 * (1.0 - poisson**2)
-    return {
-        "gran/hertz/history": [f"pair_style gran/hertz/history 1.0 1.0 0.0 0.0 {mu!r} 0",
-                               "pair_coeff * *"],
-        "granular": ["pair_style granular",
-                     f"pair_coeff * * hertz/material {E!r} 0.0 {poisson!r} tangential mindlin/force "
-                     f"NULL 0.0 {mu!r} damping viscoelastic"],
-    }
+def pair_styles(mu: float, poisson: float = 0.5, law: str | None = None) -> dict:
+    """The pair_style and pair_coeff lines of the LAMMPS styles of a law (None: Hertz–Mindlin)."""
+    from fricjam.law import get
+
+    return get(law).lammps_lines(mu, poisson)
 
 
 def write_data(path: str, x, y, R, L: float, vx, vy, w) -> None:
@@ -110,19 +104,25 @@ def lammps_step(data_path: str, style_lines, dt: float, skin: float = 0.3) -> di
                 p_virial=0.5 * (pxx + pyy))
 
 
-def fricjam_forces(state: dict, mu: float, dt: float, kappa: float = 2.0 / 3.0, skin: float = 0.3):
-    """fricjam's kernel at a LAMMPS force evaluation's state, from zero tangential history:
-    (fx, fy, tau, p_virial, contacts)."""
+def fricjam_forces(state: dict, mu: float, dt: float, kappa: float | None = None, skin: float = 0.3,
+                   law: str | None = None):
+    """fricjam's kernel at a LAMMPS force evaluation's state, from zero tangential history,
+    under a law (None: Hertz–Mindlin; kappa None: the default's): (fx, fy, tau, p_virial,
+    contacts)."""
     from fricjam.contacts import Law, pair_forces
+    from fricjam.law import get
     from fricjam.neighbors import build_pairs
+    from fricjam.params import KAPPA_DEFAULT
 
+    kappa = KAPPA_DEFAULT if kappa is None else kappa
     x, y, R, L = state["x"], state["y"], state["R"], float(state["L"])
     pi, pj = build_pairs(x, y, R, L, skin)
     n = len(x)
     fx, fy, tau = np.zeros(n), np.zeros(n), np.zeros(n)
     ft = np.zeros(pi.size)
     vir, nc = pair_forces((x, y, state["vx"], state["vy"], state["w"], R), L, 0.0, (pi, pj), ft,
-                          Law(1.0, kappa, mu, 0.0, 0.0), dt, (fx, fy, tau), np.zeros(pi.size))
+                          Law(1.0, kappa, mu, 0.0, 0.0, get(law).CODE), dt, (fx, fy, tau),
+                          np.zeros(pi.size))
     return dict(fx=fx, fy=fy, tau=tau, p_virial=vir / (2 * L * L), contacts=nc, ft=ft,
                 pairs=(pi, pj))
 

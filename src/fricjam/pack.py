@@ -52,10 +52,11 @@ import numpy as np
 from fricjam.classify import find_rattlers
 from fricjam.contacts import Law, minimum_image, pair_forces
 from fricjam.contactset import separations
+from fricjam.law import law_attrs
 from fricjam.integrate import Consts, Particles, run_chunk, run_chunk_fire
 from fricjam.neighbors import build_pairs
 from fricjam.params import (R_MAX, R_MIN, SCALED_DAMPING, ContactParams, ProtocolParams, contact_time,
-                            delta_scale)
+                            dashpot_unit, delta_scale)
 from fricjam.records import Packing
 
 FIRE_DT_MAX = 0.75  # FIRE's largest adaptive time step [tau_c]
@@ -193,10 +194,11 @@ class Setup:
         the dashpots in units of sqrt(m_min k_n(delta)) at the damping's pressure
         p_d = damping_p_ref (the target p when unset: the same operations, so the same bits),
         model §3."""
-        tau_c, delta_p = contact_time(p, contact.kn0), delta_scale(p, contact.kn0)
+        law, kn0 = contact.law, contact.kn0
+        tau_c, delta_p = contact_time(p, kn0, law), delta_scale(p, kn0, law)
         p_d = protocol.damping_pressure(p)
-        tau_d, delta_d = contact_time(p_d, contact.kn0), delta_scale(p_d, contact.kn0)
-        damp = math.sqrt(math.pi * R_MIN**2 * 1.5 * contact.kn0 * math.sqrt(0.25 * delta_d))
+        tau_d = contact_time(p_d, kn0, law)
+        damp = dashpot_unit(p_d, kn0, law)
         gamma_n, gamma_t = protocol.gamma_n * damp, protocol.gamma_t * damp
         fire = protocol.integrator == "fire"
         dt = protocol.c_dt * tau_c
@@ -205,11 +207,13 @@ class Setup:
             dt = min(dt, dashpot_dt(gamma_n, gamma_t))
         gamma_g = 0.0 if fire else protocol.gamma_g / tau_d
         in_force = (0.0, 0.0) if pairwise else (gamma_n, gamma_t)
-        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, *in_force)))
+        law = Law(*map(float, (contact.kn0, contact.kappa, contact.mu, *in_force)),
+                  contact.model.CODE)
         substep = (gamma_n, gamma_t) if pairwise else (0.0, 0.0)
         consts = Consts(law, *map(float, (
             gamma_g, dt, p, protocol.barostat_rate / tau_c,
-            (2.0 / 3.0) * delta_p / (protocol.pressure_time(n) * tau_c), protocol.skin, *substep)))
+            contact.model.overlap_per_log_pressure(p, kn0) / (protocol.pressure_time(n) * tau_c),
+            protocol.skin, *substep)))
         return cls(n, seed, contact, p, protocol, threads, tau_c, delta_p, dt, gamma_g, gamma_n,
                    gamma_t, consts)
 
@@ -278,7 +282,7 @@ class Preparation:
         ft = self.ft.copy()
         fn_pair = np.empty(ft.shape[0])
         c = self.setup.contact
-        static = Law(c.kn0, c.kappa, c.mu, 0.0, 0.0)
+        static = Law(c.kn0, c.kappa, c.mu, 0.0, 0.0, c.model.CODE)
         virial, _ = pair_forces((self.x, self.y, z, z, z, self.R), self.L, 0.0, (self.pi, self.pj),
                                 ft, static, 0.0, (fx, fy, tau), fn_pair)
         _, _, r = separations(self.x, self.y, self.pi, self.pj, self.L)
@@ -390,7 +394,7 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
                  neighbor_rebuilds=st.rebuilds,
                  p_max_over_target=st.p_max / p,
                  dt=st.setup.dt, tau_c=st.setup.tau_c, delta_p=st.setup.delta_p, kn0=contact.kn0,
-                 poisson=contact.poisson, kappa=contact.kappa,
+                 poisson=contact.poisson, kappa=contact.kappa, **law_attrs(contact.law),
                  pressure_convention=PRESSURE_CONVENTION, **protocol.as_attrs(),
                  c_dt_used=run.c_dt, dt_halvings=len(restarts), steps_discarded=discarded,
                  restart_reasons="; ".join(restarts) if restarts else "none",

@@ -26,8 +26,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from fricjam.law import DEFAULT_LAW, LAWS, get as get_law
+
 R_MIN, R_MAX = 0.4, 0.6  # radii drawn uniformly from [R_MIN, R_MAX] (model §1)
-R_EFF_TYPICAL = 0.25  # R_eff of two mean discs, used for the overlap scale delta_p
 
 
 @dataclass(frozen=True)
@@ -35,15 +36,19 @@ class ContactParams:
     """Constants of the contact law (model §2).
 
     mu : Coulomb friction coefficient (>= 0).
-    kn0 : Hertz prefactor, f_n = kn0 sqrt(R_eff) delta^(3/2) (1 in our units).
-    poisson : Poisson ratio nu; sets the Mindlin ratio kappa = k_t / k_n = 2(1-nu)/(2-nu).
+    kn0 : the law's prefactor (Hertz: f_n = kn0 sqrt(R_eff) delta^(3/2); linear springs:
+        f_n = kn0 delta), 1 in our units.
+    poisson : Poisson ratio nu; sets the stiffness ratio kappa = k_t / k_n = 2(1-nu)/(2-nu).
+    law : the contact law, a name of :data:`fricjam.law.LAWS` (config ``contact.law``).
     """
 
     mu: float
     kn0: float = 1.0
     poisson: float = 0.5
+    law: str = DEFAULT_LAW
 
     def __post_init__(self):
+        _check(self.law in LAWS, "contact.law", self.law, f"must be one of {sorted(LAWS)}")
         _check(self.mu >= 0 and math.isfinite(self.mu), "mu", self.mu, "must be finite and >= 0")
         _check(self.kn0 > 0, "kn0", self.kn0, "must be > 0")
         _check(0 <= self.poisson < 0.5 + 1e-12, "poisson", self.poisson, "must be in [0, 0.5]")
@@ -52,6 +57,11 @@ class ContactParams:
     def kappa(self) -> float:
         """Mindlin stiffness ratio k_t / k_n = 2 (1 - nu) / (2 - nu)."""
         return 2.0 * (1.0 - self.poisson) / (2.0 - self.poisson)
+
+    @property
+    def model(self):
+        """The law's module (fricjam.law): its kernels, scales and frequency unit."""
+        return get_law(self.law)
 
 
 INTEGRATORS = ("damped", "fire")
@@ -226,20 +236,21 @@ class ProtocolParams:
                 and (f.name != "dashpot_update" or self.dashpots)}
 
 
-def delta_scale(p: float, kn0: float = 1.0) -> float:
-    """Typical overlap delta_p at pressure p, from f_n = kn0 sqrt(R_eff) delta^(3/2) with f_n ~ p.
-
-    In 2D with z ~ 4 contacts of length ~ 1 and area ~ 0.95 per disc, the virial gives
-    f_n ~ p per contact; with R_eff = 0.25 this is delta_p = (p / (kn0 * 0.5))^(2/3).
-    """
-    return (p / (kn0 * math.sqrt(R_EFF_TYPICAL))) ** (2.0 / 3.0)
+def delta_scale(p: float, kn0: float = 1.0, law: str | None = None) -> float:
+    """Typical overlap delta_p at pressure p under a law (the default: Hertz), from f_n ~ p
+    per contact (fricjam.law's ``overlap_scale``)."""
+    return get_law(law).overlap_scale(p, kn0)
 
 
-def contact_time(p: float, kn0: float = 1.0) -> float:
-    """tau_c = sqrt(m_min / k_n(delta_p)), k_n = 1.5 kn0 sqrt(R_eff delta_p) (model §3)."""
+def contact_time(p: float, kn0: float = 1.0, law: str | None = None) -> float:
+    """tau_c = sqrt(m_min / k_n(delta_p)), the law's stiffness at pressure p (model §3)."""
     m_min = math.pi * R_MIN**2
-    k_n = 1.5 * kn0 * math.sqrt(R_EFF_TYPICAL * delta_scale(p, kn0))
-    return math.sqrt(m_min / k_n)
+    return math.sqrt(m_min / get_law(law).stiffness_scale(p, kn0))
+
+
+def dashpot_unit(p: float, kn0: float = 1.0, law: str | None = None) -> float:
+    """sqrt(m_min k_n(delta_p)), the unit of the contact dashpots at pressure p (model §3)."""
+    return get_law(law).dashpot_unit(p, kn0, math.pi * R_MIN**2)
 
 
 def _check(ok: bool, name: str, value, why: str) -> None:
@@ -247,7 +258,10 @@ def _check(ok: bool, name: str, value, why: str) -> None:
         raise ValueError(f"parameter {name!r} = {value!r} {why}")
 
 
+KAPPA_DEFAULT = ContactParams(mu=0.0).kappa
+"""k_t / k_n at the default Poisson ratio 0.5 (2/3): the kappa of a file that does not state one."""
+
 __all__ = ["ContactParams", "ProtocolParams", "PROTOCOL_DEFAULTS", "PROTOCOL_KINDS", "DASHPOT_UPDATES", "has_dashpots",
            "PROTOCOL_LEGACY", "PROTOCOL_PRESETS", "SCALED_DAMPING",
            "CLASSIFY_DEFAULTS", "DOS_DEFAULTS", "SOFT_SCALE", "INTEGRATORS", "delta_scale",
-           "contact_time", "R_MIN", "R_MAX"]
+           "contact_time", "dashpot_unit", "KAPPA_DEFAULT", "R_MIN", "R_MAX"]

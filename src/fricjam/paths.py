@@ -11,13 +11,16 @@ Contract
   path of a study's own variant of it, ``{root}/{stage}/{variant}/N{n}/mu{mu}/p{p}/seed{seed}.nc``.
 * :func:`tree_root` is the shared tree of a protocol: ``results`` for the default protocol,
   ``results/protocol-{preset}`` for a named preset, ``results/protocol-{hash}`` for any other,
-  so that studies run under two protocols at one N never overwrite each other's packings.
+  so that studies run under two protocols at one N never overwrite each other's packings;
+  all of it under :func:`law_root`, ``results/law-{law}`` for a contact law other than the
+  default (``results`` for Hertz–Mindlin, so its files keep their paths).
 
 The Snakefile (rules/common.smk) and the library's study tables use these functions, so the
 paths a rule writes and the paths a table reads cannot disagree. Pure Python.
 """
 from __future__ import annotations
 
+from fricjam.law import DEFAULT_LAW, get as get_law
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, has_dashpots
 
 
@@ -55,20 +58,29 @@ def _hashed(full: dict) -> dict:
             and not (k == "dashpot_update" and (not dashpots or full[k] == "explicit"))}
 
 
-def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None = None) -> str:
-    """The per-packing tree of a protocol (every key of defaults, resolved): ``results`` when
-    it is the default protocol; ``results/protocol-{preset}`` when it is exactly the named
-    preset; else ``results/protocol-{12 hex digits of its values}``."""
+def law_root(law: str | None = None) -> str:
+    """Where a contact law's files live: ``results`` for the default law (Hertz–Mindlin),
+    ``results/law-{law}`` for another, so two laws never share a file."""
+    name = get_law(law).NAME
+    return "results" if name == DEFAULT_LAW else f"results/law-{name}"
+
+
+def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None = None,
+              law: str | None = None) -> str:
+    """The per-packing tree of a protocol (every key of defaults, resolved) under a law's
+    root R (:func:`law_root`): R when it is the default protocol; ``R/protocol-{preset}``
+    when it is exactly the named preset; else ``R/protocol-{12 hex digits of its values}``."""
+    root = law_root(law)
     full = {k: protocol.get(k, v) for k, v in defaults.items()}
     if full == defaults:
-        return "results"
+        return root
     if preset is not None and full == {**defaults, **presets.get(preset, {})}:
-        return f"results/protocol-{preset}"
+        return f"{root}/protocol-{preset}"
     import hashlib
     import json
 
     text = json.dumps(_hashed(full), sort_keys=True, default=str)
-    return f"results/protocol-{hashlib.sha256(text.encode()).hexdigest()[:12]}"
+    return f"{root}/protocol-{hashlib.sha256(text.encode()).hexdigest()[:12]}"
 
 
 def variant_point(root: str, stage: str, variant: str, mu, p, seed, n: int) -> str:
@@ -84,5 +96,5 @@ def protocol_tree(protocol: dict, root: str = "results") -> str:
     return root + tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, preset)[len("results"):]
 
 
-__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root",
+__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root", "law_root",
            "protocol_tree", "variant_point"]

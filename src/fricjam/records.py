@@ -40,6 +40,7 @@ import numpy as np
 
 from fricjam.classify import EPS_F_LIST, RATTLER_RULES
 from fricjam.ncio import NcData, open_checked, read_attrs, var
+from fricjam.law import law_attrs, of_attrs
 
 PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")
 """The variables of a packing file (written by :func:`packing_record`)."""
@@ -186,7 +187,7 @@ def spectrum_differences(a: Modes, b: Modes, skip_attrs=()) -> list[str]:
     def near(s):  # eigenvalues within tol of s (the larger count of the two spectra)
         return max(int(np.sum(np.abs(lam - s) <= tol)) for lam in spectra)
 
-    sig = omega2_at(a.w_grid, float(a.attrs["p_target"]))
+    sig = omega2_at(a.w_grid, float(a.attrs["p_target"]), of_attrs(a.attrs))
     thr = float(a.attrs.get("zero_tol_abs", 0.0))
     slack = np.array([near(s) + near(thr) for s in sig], np.int64)
     dc = np.abs(a.count_below.astype(np.int64) - b.count_below.astype(np.int64))
@@ -292,6 +293,7 @@ def identity(ds) -> dict:
             "stop_reason")
     out = {k: ds.attrs[k] for k in keys if k in ds.attrs}
     out["packing_converged"] = int(ds.attrs.get("converged", 0))
+    out.update(law_attrs(of_attrs(ds.attrs)))  # contact_law, for a law other than the default
     return out
 
 

@@ -24,7 +24,7 @@ import hashlib
 import numpy as np
 
 from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, classify, eps_label
-from fricjam.contactset import from_packing
+from fricjam.contactset import file_kappa, from_packing
 from fricjam.dos import count_grid, lowest_w, packing_w_star
 from fricjam.linearity import linearity_report
 from fricjam.records import read_classes, read_modes, read_packing
@@ -54,7 +54,7 @@ def _spectrum(pk, cs, c, w_grid, zero_tol):
 
     kept = cs.subset(c["carries_force"])
     D = dynamical_matrix(kept, pk.radius, c["rattler"], "slip",
-                         float(pk.attrs.get("kappa", 2 / 3)))[0]
+                         file_kappa(pk.attrs))[0]
     r = analyse(D, float(pk.attrs["p_target"]), w_grid, "auto", zero_tol)
     return r["count_below"], lowest_w(r["lowest_omega2"], float(pk.attrs["p_target"])), r["n_zero"]
 

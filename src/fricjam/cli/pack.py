@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import sys
 
+from fricjam.law import DEFAULT_LAW, LAWS
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_KINDS
 
 PROTOCOL_HELP = {
@@ -74,7 +75,7 @@ def checked_setup(a, suffix: str):
 
     validate_request(a.n, a.seed, a.p)
     use_threads(a.threads)
-    contact = ContactParams(mu=a.mu, poisson=a.poisson)
+    contact = ContactParams(mu=a.mu, poisson=a.poisson, law=a.law)
     protocol = ProtocolParams(**{k: getattr(a, k) for k in PROTOCOL_DEFAULTS})
     check_writable(a.out, suffix=suffix)
     warm_kernels(contact, a.p, protocol, a.threads)
@@ -122,6 +123,8 @@ def _packing_args(p) -> None:
     p.add_argument("--p", type=float, required=True, help="target pressure (> 0)")
     p.add_argument("--seed", type=int, required=True, help="seed (>= 0)")
     p.add_argument("--poisson", type=float, default=0.5, help="Poisson ratio nu (kappa = 2(1-nu)/(2-nu))")
+    p.add_argument("--law", choices=sorted(LAWS), default=DEFAULT_LAW,
+                   help=f"contact law, config contact.law (default {DEFAULT_LAW}; fricjam.law)")
     for key, default in PROTOCOL_DEFAULTS.items():
         p.add_argument("--" + key.replace("_", "-"), dest=key, default=default,
                        type=PROTOCOL_TYPES.get(key, PROTOCOL_KINDS[key]),

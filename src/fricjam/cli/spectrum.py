@@ -13,8 +13,9 @@ import sys
 import time
 
 from fricjam.classify import RATTLER_RULES, classify, scan
-from fricjam.contactset import from_packing
+from fricjam.contactset import file_kappa, from_packing
 from fricjam.dynmat import TREATMENTS
+from fricjam.law import of_attrs
 from fricjam.ncio import check_writable, write_atomic
 from fricjam.params import CLASSIFY_DEFAULTS as CD, DOS_DEFAULTS as DD, SOFT_SCALE
 from fricjam.records import (classes_for_packing, classes_record, dynmat_record, modes_record, parse_bins,
@@ -89,7 +90,7 @@ def run_dynmat(a):
         cs = cs.subset(c["carries_force"])
         c.update(eps_f=eps_f, rattler_rule=rule)
     D, mass, dof_particle, n_free = dynamical_matrix(cs, pk.radius, c["rattler"], a.treatment,
-                                             float(pk.attrs.get("kappa", 2 / 3)), a.soft_scale)
+                                             file_kappa(pk.attrs), a.soft_scale)
     t_asm = time.perf_counter() - t0
     out = dynmat_record(D, mass, dof_particle, pk, c, n_free, a.packing, a.treatment, a.soft_scale,
                         a.eps_m, t_asm)
@@ -136,7 +137,7 @@ def w_star_line(out, h: float, n: int, given: bool) -> str:
 
     at = out.attrs
     w_grid, counts = out.variables["w_grid"].values, out.variables["count_below"].values
-    lowest = lowest_w(out.variables["lowest_omega2"].values, float(at["p_target"]))
+    lowest = lowest_w(out.variables["lowest_omega2"].values, float(at["p_target"]), of_attrs(at))
     w, res, err, flag = packing_w_star(w_grid, counts, lowest, h, seed=int(at.get("seed", 0)))
     how = ("--bandwidth" if given else
            f"the default for N = {n}: {H_REF:g} sqrt({N_REF} / N), the study's h at N = {N_REF} "
@@ -158,7 +159,8 @@ def modes_of(dm, source: str, w_grid, bandwidth: float, method: str = "auto",
     from fricjam.eigen import analyse
 
     t0 = time.perf_counter()
-    r = analyse(dm.D, float(dm.attrs["p_target"]), w_grid, method, zero_tol, lowest, vectors, driver)
+    r = analyse(dm.D, float(dm.attrs["p_target"]), w_grid, method, zero_tol, lowest, vectors, driver,
+                of_attrs(dm.attrs))
     return modes_record(r, w_grid, dm, source, zero_tol, bandwidth, time.perf_counter() - t0, vectors)
 
 

@@ -188,9 +188,10 @@ def read_pairs_dump(path: str, ids, x, y, L):
     return i[order], j[order], a[order, 3], f_t[order]
 
 
-def hertz_contacts(x, y, R, L, kn0: float = 1.0):
-    """(i, j, f_n) of every overlapping pair, f_n = kn0 sqrt(R_eff) delta^(3/2) (model §2)."""
+def hertz_contacts(x, y, R, L, kn0: float = 1.0, law: str | None = None):
+    """(i, j, f_n) of every overlapping pair, f_n of the law (None: Hertz, model §2)."""
     from fricjam.contactset import separations
+    from fricjam.law import get
     from fricjam.neighbors import build_pairs
 
     i, j = build_pairs(x, y, R, L, 0.0)
@@ -201,7 +202,7 @@ def hertz_contacts(x, y, R, L, kn0: float = 1.0):
     i, j, delta = i[on], j[on], delta[on]
     order = np.lexsort((j, i))
     R_eff = R[i] * R[j] / (R[i] + R[j])
-    return i[order], j[order], (kn0 * np.sqrt(R_eff) * delta**1.5)[order]
+    return i[order], j[order], get(law).normal_numpy(delta, R_eff, kn0)[0][order]
 
 
 def read(path: str, mu: float, pairs: str | None = None, dump: bool = False, seed: int = 0,
