@@ -55,7 +55,7 @@ from fricjam.classify import EPS_F_LIST, EPS_M_LIST, RATTLER_RULES, eps_label
 from fricjam.dos import (count_grid, histogram_from_counts, linear_fit, lowest_w, omega_star_with_errors,
                          packing_w_star)
 from fricjam.dynmat import TREATMENTS
-from fricjam.law import of_attrs
+from fricjam.law import get as get_law, law_attrs, of_attrs
 from fricjam.linearity import linearity_report
 from fricjam.ncio import var
 from fricjam.records import read_classes as read_classes_file, read_modes as read_modes_file
@@ -138,7 +138,8 @@ def read_modes(paths, grid: Grid, w_grid, bandwidth: float) -> dict:
     and the mode counts over (treatment,) + grid.shape."""
     tshape = (len(TREATMENTS),) + grid.shape
     out = dict(n_zero=np.full(tshape, np.nan), n_negative=np.full(tshape, np.nan),
-               n_free_rotations=np.full(tshape, np.nan), counts={}, lowest={}, methods=set())
+               n_free_rotations=np.full(tshape, np.nan), counts={}, lowest={}, methods=set(),
+               law=None)
     for path in paths:
         mo = read_modes_file(path)
         a = mo.attrs
@@ -148,6 +149,11 @@ def read_modes(paths, grid: Grid, w_grid, bandwidth: float) -> dict:
                              f"{bandwidth} of the config); rerun its dos step")
         t = TREATMENTS.index(a["treatment"])
         k = grid.index(a, path)
+        law = of_attrs(a)
+        if out["law"] not in (None, law):
+            raise ValueError(f"{path}: contact law {law}, but the study's other spectra are "
+                             f"{out['law']}'s; one dataset holds one law")
+        out["law"] = law
         out["n_zero"][(t,) + k], out["n_negative"][(t,) + k] = a["n_zero"], a["n_negative"]
         out["n_free_rotations"][(t,) + k] = a.get("n_free_rotations", np.nan)
         out["methods"].add(str(a.get("method", "dense")))
@@ -305,7 +311,7 @@ def _per_packing_vars(per, modes):
     }
 
 
-def _pooled_vars(pooled, mean, edges, w_grid):
+def _pooled_vars(pooled, mean, edges, w_grid, label):
     tdims = ("treatment", "mu", "p")
     return {
         "z_mean": var(("mu", "p"), mean["z"], "1", "mean z over converged seeds"),
@@ -314,7 +320,7 @@ def _pooled_vars(pooled, mean, edges, w_grid):
         "dz_std": var(("mu", "p"), mean["dz_std"], "1", "sample standard deviation of dz over converged seeds (ddof = 1)"),
         "n_converged": var(("mu", "p"), mean["n_converged"], "1", "converged seeds"),
         "dos": var(tdims + ("w",), pooled["dos"], "1", "density of states in w, unit area, pooled over seeds"),
-        "w_edges": var(("w_edge",), edges, "1", "bin edges of the DOS in w = omega / p^(1/6)"),
+        "w_edges": var(("w_edge",), edges, "1", f"bin edges of the DOS in w = {label}"),
         "omega_star": var(tdims, pooled["omega_star"], "1",
                           "crossover w* where D_s(w) / D_s(1) first reaches 0.2; NaN where not "
                           "resolved (then omega_star_resolution is an upper limit)"),
@@ -406,7 +412,9 @@ def assemble(grid, per, modes, pooled, packing, fit, edges, w_grid, bandwidth, c
     mean = means(per)
     slip = TREATMENTS.index("slip")
     pooled_fit = linear_fit(mean["dz"].ravel(), pooled["omega_star"][slip].ravel())
-    data = {**_per_packing_vars(per, modes), **_pooled_vars(pooled, mean, edges, w_grid),
+    law = get_law(modes.get("law"))
+    label = law.FREQUENCY_LABEL
+    data = {**_per_packing_vars(per, modes), **_pooled_vars(pooled, mean, edges, w_grid, label),
             **_packing_w_vars(packing), **_fit_vars(fit, pooled_fit),
             **_bimodal_vars(bi)}
     centres = 0.5 * (edges[1:] + edges[:-1])
@@ -417,7 +425,7 @@ def assemble(grid, per, modes, pooled, packing, fit, edges, w_grid, bandwidth, c
                   eps_f=("eps_f", list(EPS_F_LIST), dict(units="1", long_name="force threshold: f_n < eps_f <f_n> is no contact")),
                   rattler_rule=("rattler_rule", list(RATTLER_RULES), dict(long_name="rattler rule")),
                   treatment=("treatment", list(TREATMENTS), dict(long_name="k_t treatment of D")),
-                  w=("w", centres, dict(units="1", long_name="rescaled frequency omega / p^(1/6)")),
+                  w=("w", centres, dict(units="1", long_name=f"rescaled frequency {label}")),
                   fit_dz=("fit_dz", fit["band_dz"], dict(units="1", long_name="dz at which the fit's band is given")))
     eps_f, rule = per["contact_rule"]
     attrs = dict(title="fricjam study dataset", fricjam_version=__version__,
@@ -430,7 +438,7 @@ def assemble(grid, per, modes, pooled, packing, fit, edges, w_grid, bandwidth, c
                             "packing, upper limits censored, effective variance sigma_w^2 + "
                             "a^2 sigma_dz^2 + sigma_int^2, 95 % bootstrap over packings",
                  spectrum_methods=",".join(sorted(modes["methods"])),
-                 config=json.dumps(config or {}, sort_keys=True))
+                 config=json.dumps(config or {}, sort_keys=True), **law_attrs(law.NAME))
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
