@@ -777,3 +777,44 @@ def fig_intensive(ds, outs):
     fig.suptitle(f"{int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out", fontsize=7, y=-0.02)
     _save(fig, outs)
     return out
+
+
+def fig_laws(cmp, outs):
+    """The laws page's figure (fricjam.laws.LawComparison): (a) z against n_m of every (mu, p)
+    point of every study with the line z = 3 + n_m; (b), (c) w* against dz with each study's
+    fitted line a dz + b, one panel per law (their w are in different units: omega / p^(1/6)
+    for Hertz, omega for linear springs). Upper limits (w* not resolved) are open markers."""
+    from fricjam.law import get as get_law
+
+    laws = list(dict.fromkeys(st.law for st in cmp.studies))
+    fig, axes = plt.subplots(1, 1 + len(laws), figsize=(4.2 * (1 + len(laws)), 3.8))
+    marks = "osD^v"
+    nmax = max(q["n_m"] for st in cmp.studies for q in st.points if np.isfinite(q["n_m"]))
+    x = np.linspace(0, max(nmax, 0.1) * 1.05, 2)
+    axes[0].plot(x, 3 + x, "k-", lw=1, label="z = 3 + n_m")
+    for k, st in enumerate(cmp.studies):
+        q = [p for p in st.points if np.isfinite(p["z"])]
+        c = f"C{k}"
+        axes[0].plot([p["n_m"] for p in q], [p["z"] for p in q], marks[k % 5], color=c, ms=4,
+                     label=f"{st.label} (N = {st.n})")
+        ax = axes[1 + laws.index(st.law)]
+        res = [p for p in q if p["resolved"]]
+        up = [p for p in q if not p["resolved"] and np.isfinite(p["w_hi"])]
+        ax.errorbar([p["dz"] for p in res], [p["w"] for p in res],
+                    yerr=[[p["w"] - p["w_lo"] for p in res], [p["w_hi"] - p["w"] for p in res]],
+                    fmt=marks[k % 5], color=c, ms=4, lw=0.8, label=f"{st.label} (N = {st.n})")
+        ax.plot([p["dz"] for p in up], [p["w_hi"] for p in up], marks[k % 5], mfc="none", color=c, ms=4)
+        a, b = st.fit["slope"][0], st.fit["intercept"][0]
+        dzs = np.array([0.0, max(p["dz"] for p in q) * 1.05])
+        ax.plot(dzs, a * dzs + b, "-", color=c, lw=1)
+    axes[0].set(xlabel="$n_m$", ylabel="$z$", title="(a) the z-n_m diagram")
+    axes[0].legend(fontsize=6)
+    for i, law in enumerate(laws):
+        m = get_law(law)
+        axes[1 + i].set(xlabel=r"$\Delta z = z - 3 - n_m$", ylabel=f"$w^*$ ({m.FREQUENCY_LABEL})",
+                        title=f"({'bc'[i]}) {law}: w* against dz")
+        axes[1 + i].legend(fontsize=6)
+    fig.tight_layout()
+    for o in outs:
+        fig.savefig(o, dpi=150)
+    plt.close(fig)

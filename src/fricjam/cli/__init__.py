@@ -4,8 +4,8 @@ Contract
 --------
 ``python -m fricjam pack|creep|import|classify|dynmat|dos|dataset|figure ...``, one module per group:
 :mod:`fricjam.cli.pack` (pack, creep), :mod:`fricjam.cli.importing` (import), :mod:`fricjam.cli.spectrum` (classify, dynmat, dos) and
-:mod:`fricjam.cli.study` (dataset, figure, approach) and :mod:`fricjam.cli.speed_error`
-(speed-error). Heavy libraries (numba, SciPy, xarray,
+:mod:`fricjam.cli.study` (dataset, figure, approach), :mod:`fricjam.cli.speed_error`
+(speed-error) and :mod:`fricjam.cli.laws` (laws). Heavy libraries (numba, SciPy, xarray,
 matplotlib) are imported only by the subcommand that needs them, so a light per-packing job
 starts in a fraction of a second. Every subcommand validates
 its arguments (naming the bad one) before any work, reads fricjam files with a clear error
@@ -51,13 +51,14 @@ def write_text(path: str, text: str) -> None:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fricjam", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
-    from fricjam.cli import importing, pack, spectrum, speed_error, study
+    from fricjam.cli import importing, laws, pack, spectrum, speed_error, study
 
     pack.add_commands(sub)
     importing.add_commands(sub)
     spectrum.add_commands(sub)
     study.add_commands(sub)
     speed_error.add_commands(sub)
+    laws.add_commands(sub)
     return parser
 
 
