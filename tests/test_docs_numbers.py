@@ -88,3 +88,42 @@ def test_a_stale_number_is_caught(tmp_path):
     f = tmp_path / "doc.md"
     f.write_text("# t\n\n## Findings\n\n- The ledger ([results/claims.md](results/claims.md)) says 1.2345678.\n")
     assert len(unsourced(f)) == 1
+
+
+CITED = re.compile(r"RESULTS(?:\.md)?,?\s*(?:§|sections?\s+)((?:\s*[\d.]*\d(?:,\s*§|\s+and\s+§?|-§)?)+)")
+
+
+def citations(text: str) -> list[str]:
+    """The section numbers a text cites as RESULTS §N.M (lists "§26, §31", "sections 10 and 12")."""
+    return [s.rstrip(".") for m in CITED.findall(text) for s in re.findall(r"\d+(?:\.\d+)?", m)]
+
+
+def headings() -> set[str]:
+    text = (ROOT / "benchmarks" / "RESULTS.md").read_text()
+    return set(re.findall(r"^#{2,3} (\d+(?:\.\d+)?)\.? ", text, re.M))
+
+
+def test_the_citation_check_catches_a_missing_section():
+    """The input that must fail first: a citation of a section that does not exist."""
+    assert citations("see benchmarks/RESULTS.md §26.4 and RESULTS §99.9") == ["26.4", "99.9"]
+    assert citations("RESULTS §23.2, 0.0259 us; RESULTS §26, §31") == ["23.2", "26", "31"]
+    assert citations("RESULTS.md sections 10 and 12") == ["10", "12"]
+    assert "99.9" not in headings() and "26.4" in headings()
+
+
+def test_every_results_citation_names_a_section():
+    files = [ROOT / "README.md", *(ROOT / "docs").rglob("*.md"), *(ROOT / "src").rglob("*.py"),
+             *(ROOT / "rules").glob("*.smk"), *(ROOT / "configs").glob("*.yaml"),
+             *(ROOT / "benchmarks").glob("*.py"), ROOT / "config.yaml"]
+    have = headings()
+    bad = [f"{f.relative_to(ROOT)}: §{n}" for f in files for n in citations(f.read_text()) if n not in have]
+    assert not bad, bad
+
+
+def test_the_contents_lists_every_section():
+    text = (ROOT / "benchmarks" / "RESULTS.md").read_text()
+    contents = text.split("## Contents by topic", 1)[1].split("\n## ", 1)[0]
+    listed = {n for row in contents.splitlines() if row.startswith("| ") for n in
+              re.findall(r"\b(\d+)(?:\.\d+)?\b", row.rsplit("|", 2)[-2])}
+    top = set(re.findall(r"^## (\d+)\. ", text, re.M))
+    assert top - listed == set(), f"sections not in the contents: {sorted(top - listed, key=int)}"

@@ -142,9 +142,9 @@ def test_preparation_study(workdir):
     # default protocol's); the default dataset is not built
     tree = workdir / "results" / "protocol-scaled_damping"
     assert (tree / "packings" / "N24" / "mu0.3" / "p0.001" / "seed0.nc").exists()
-    # and their logs and benchmarks follow the tree: a default-protocol run of the same point
+    # and their logs and timings follow the tree: a default-protocol run of the same point
     # writes logs/pack/..., never over these
-    for root in ("logs", "benchmarks/snakemake"):
+    for root in ("logs", "logs/timings"):
         assert list((workdir / root / "protocol-scaled_damping" / "pack" / "N24").rglob("seed0.*"))
         assert not (workdir / root / "pack").exists()
     assert not (workdir / "results" / "packings").exists()
