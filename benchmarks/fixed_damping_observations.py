@@ -1,19 +1,19 @@
 """The paper's three observations of fig 1 for the protocols of a protocol scan (issue #27).
 
 Reads the JSON-lines records of benchmarks/protocol_scan.py (one per packing), builds the
-preparation study's table from them (fricjam.preparation.preparation_table: means, SE, the
+preparation study's table from them (fricjam.scans.scan_table, fricjam.preparation.preparation_table: means, SE, the
 two-mode test of n_m) and prints the preparation page's observation section
 (fricjam.report.observations_section): the approach to the line, the change of n_m with p
 with its bimodal points, and d n_m / d log10 gamma_g between protocols that differ only in
 the drag. Records classified with another contact rule than --eps-f are refused.
 
-    python benchmarks/fixed_damping_observations.py benchmarks/results/fixed_damping_scan_N256.jsonl \\
-        benchmarks/results/fixed_damping_scan_N1000.jsonl
+    python benchmarks/fixed_damping_observations.py data/scans/fixed_damping_scan_N256.jsonl \\
+        data/scans/fixed_damping_scan_N1000.jsonl
 """
 import argparse
 from pathlib import Path
 
-from fricjam.preparation import scan_table
+from fricjam.scans import scan_table
 from fricjam.report import observations_section
 
 

@@ -19,7 +19,7 @@ from fricjam.classify import classify
 from fricjam.contactset import build_contact_set
 from fricjam.pack import prepare
 from fricjam.params import ContactParams, ProtocolParams
-from fricjam.preparation import parse_variant
+from fricjam.scans import parse_variant
 
 
 def run_one(n, mu, p, seed, overrides, variant=None, eps_f=0.0):

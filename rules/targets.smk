@@ -166,7 +166,7 @@ def se_targets():
 
 # --- preparation (rules/preparation.smk) -----
 from fricjam.paths import INTENSIVE_FIGURES, PREPARATION_FIGURES
-from fricjam.preparation import protocol_design, protocol_values, study_files
+from fricjam.preparation_design import protocol_design, protocol_values, study_files
 
 # The intensive study (configs/intensive.yaml) is a preparation study over box sizes: the same
 # rules, its own folder, table name and figure.
@@ -176,7 +176,7 @@ PREP_DIR = f"results/{PREP_STUDY}"
 PREP_TABLE = f"{PREP_DIR}/{PREP_STUDY}.nc"
 # The axes' keys are checked here, before any job is planned (ValueError naming the key).
 PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("extra", {})) if PREP else {}
-# The study's settings: the one list of its points (fricjam.preparation.study_points), for the
+# The study's settings: the one list of its points (fricjam.preparation_design.study_points), for the
 # Snakefile's inputs and the table alike.
 PREP_SETTINGS = dict(base=config["protocol"], tree=TREE, protocols=PROTOCOLS, n_discs=N, mu=config["mu"],
                      pressures=config["pressures"], seeds=config["seeds"],

@@ -88,3 +88,50 @@ def test_granular_differs_only_by_the_torque_lever_arm(step):
     assert diff(st["tau"], tau, ts) < 1e-12
     assert diff(st["tau"], ours["tau"], ts) > 1e3 * diff(st["tau"], tau, ts), \
         "the lever arm must be the whole difference"
+
+
+@pytest.fixture(scope="module", params=[(0.3, 1e-2), (0.001, 3e-3), (1000.0, 1e-2)])
+def linear_step(request, tmp_path_factory):
+    """A linear-spring packing (fricjam.law.linear_spring), velocities that cap some contacts
+    in one step (a tangential increment k_t v dt of about mu f_n, k_t = kappa kn0) and
+    LAMMPS's step of it with gran/hooke/history. The pressures give the Hertz fixture's
+    overlaps (delta = p here, 3e-3 to 1.6e-2 there): the comparison's floor is the rounding of
+    the positions against the overlap, eps L / delta, 4e-12 at p = delta = 1e-4 (measured)."""
+    from fricjam.pack import prepare
+    from fricjam.params import ContactParams, ProtocolParams
+
+    mu, p = request.param
+    contact = ContactParams(mu=mu, law="linear_spring")
+    pk = prepare(64, 1, contact, p, ProtocolParams(), progress=None)
+    assert pk.attrs["converged"] == 1 and pk.attrs["contact_law"] == "linear_spring"
+    dt = pk.attrs["dt"]
+    v = min(mu, 1.0) * np.median(pk.f_n) / (contact.kappa * dt)
+    vel = np.random.default_rng(3).normal(0, v, (3, pk.x.size))
+    path = str(tmp_path_factory.mktemp("lammps_linear") / "packing.data")
+    lp.write_data(path, pk.x, pk.y, pk.radius, pk.box_length, *vel)
+    (style, lines), = lp.pair_styles(mu, law="linear_spring").items()
+    assert style == "gran/hooke/history"
+    return mu, dt, lp.lammps_step(path, lines, dt)
+
+
+def test_gran_hooke_history_is_our_linear_spring(linear_step):
+    """Kn = 1, Kt = kappa, no damping: forces, torques and virial of a linear-spring packing
+    equal fricjam's to 1e-12 of the contact forces, with contacts on the Coulomb cap; and the
+    Hertz law on the same state does not (the comparison can fail)."""
+    mu, dt, st = linear_step
+    ours = lp.fricjam_forces(st, mu, dt, law="linear_spring")
+    pi, pj = ours["pairs"]
+    R = st["R"]
+    _, _, r = separations(st["x"], st["y"], pi, pj, st["L"])
+    on = r < R[pi] + R[pj]
+    f_n = np.clip(R[pi] + R[pj] - r, 0, None)  # kn0 delta
+    fs = np.hypot(f_n, ours["ft"]).max()
+    ts = (np.maximum(R[pi], R[pj]) * np.abs(ours["ft"])).max()
+    assert diff(np.r_[st["fx"], st["fy"]], np.r_[ours["fx"], ours["fy"]], fs) < 1e-12
+    assert diff(st["tau"], ours["tau"], ts) < 1e-12
+    assert st["p_virial"] == pytest.approx(ours["p_virial"], rel=1e-12)
+    if mu < 1000:
+        assert (on & (np.abs(ours["ft"]) >= (1 - 1e-12) * mu * f_n)).sum() >= 3
+    assert np.abs(ours["ft"][on]).max() > 0.05 * min(mu, 1.0) * f_n[on].mean()
+    hertz = lp.fricjam_forces(st, mu, dt)
+    assert diff(np.r_[st["fx"], st["fy"]], np.r_[hertz["fx"], hertz["fy"]], fs) > 1e-3

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from fricjam.params import PROTOCOL_DEFAULTS, SCALED_DAMPING
-from fricjam.preparation import (BASE, bimodality, closest_protocol, protocol_design, protocol_values,
-                                 study_files, study_points)
+from fricjam.preparation_design import BASE, protocol_design, protocol_values, study_files, study_points
+from fricjam.preparation_findings import closest_protocol
+from fricjam.stats import bimodality
 
 BASE_PROTOCOL = {**PROTOCOL_DEFAULTS, **SCALED_DAMPING}  # the preparation study's base
 
@@ -106,8 +107,9 @@ def test_three_observations_on_a_made_up_table():
     """Observation 1: dz's slope in log10 p (0.2 here) and dz at the smallest p; 2: the n_m
     change and the two populations of a bimodal point (3 seeds at 0, 5 at 1); 3: d n_m /
     d log10 gamma_g between protocols differing only in the drag (0.5 over a decade: 1 / 2)."""
-    from fricjam.preparation import (damping_families, damping_slope, observations, preparation_table,
-                                     two_populations)
+    from fricjam.preparation import preparation_table
+    from fricjam.preparation_findings import damping_families, damping_slope, observations
+    from fricjam.stats import two_populations
 
     assert two_populations([1.0, 0.0, 1.0, 0.0, 0.0]) == (0.0, 3, 1.0, 2)
     weak = lambda p, s: (0.0 if s < 3 else 1.0) if p == 1e-4 else 0.9  # noqa: E731
@@ -131,7 +133,8 @@ def test_a_dashpot_family_varies_gamma_n_equal_to_gamma_t_alone():
     """Observation 3 for the contact damping: protocols that differ only in gamma_n = gamma_t
     (the drag floor the same) form one family, whose slope is in log10 gamma_n; a protocol
     with gamma_n != gamma_t or without dashpots is in no dashpot family."""
-    from fricjam.preparation import damping_families, damping_slope, preparation_table
+    from fricjam.preparation import preparation_table
+    from fricjam.preparation_findings import damping_families, damping_slope
 
     floor = {"gamma_g": 0.005}
     protocols = {"d1": {**floor, "gamma_n": 0.1, "gamma_t": 0.1}, "d3": {**floor, "gamma_n": 0.3, "gamma_t": 0.3},
@@ -150,7 +153,7 @@ def test_a_dashpot_family_varies_gamma_n_equal_to_gamma_t_alone():
 def test_damping_slope_is_not_pinned_by_points_at_zero():
     """n_m = 0, 0, 0.8 +- 0.1 over gamma = 0.05, 0.1, 0.2 (two points with every seed at 0, SE 0):
     the slope is (0.8 - 0) / log10(4) with SE 0.1 / (2 log10 2), not the 0 a weighted fit gives."""
-    from fricjam.preparation import ols_slope
+    from fricjam.stats import ols_slope
 
     x = np.log10([0.05, 0.1, 0.2])
     d, e = ols_slope(x, np.array([0.0, 0.0, 0.8]), np.array([0.0, 0.0, 0.1]))

@@ -306,3 +306,28 @@ def test_claims_target_builds_the_ledger(study):
     for k in range(1, len(CLAIMS) + 1):
         assert f"\n## {k}. " in text and text.split(f"\n## {k}. ")[1].count("**Test.**") >= 1
     assert planned(study) == {}  # the default target is untouched
+
+
+def test_a_second_contact_law_runs_the_study_beside_the_hertz_tree(study):
+    """`--config 'contact={law: linear_spring}'` runs the whole paper study under
+    results/law-linear_spring/ (packings to figures, logs and timings beside): not one file of
+    the Hertz study changes, and the default study's dry run still plans nothing."""
+    def files(root):
+        return {p: p.stat().st_mtime_ns for p in root.rglob("*") if p.is_file()
+                and "law-linear_spring" not in p.parts}
+
+    before = {r: files(study / r) for r in ("results", "logs")}
+    assert planned(study) == {}
+    law = ["--config", "contact={law: linear_spring}"]
+    smk(study, "-j2", *law)
+    root = study / "results" / "law-linear_spring"
+    ds = xr.open_dataset(root / "dataset.nc")
+    assert ds.attrs["contact_law"] == "linear_spring"
+    assert ds["w"].attrs["long_name"] == "rescaled frequency omega"
+    assert (root / "figures" / "fig1.png").exists() and not (root / "figures" / "fig4.png").exists()
+    packing = next((root / "packings").rglob("seed0.nc"))
+    assert xr.open_dataset(packing).attrs["contact_law"] == "linear_spring"
+    assert list((study / "logs" / "law-linear_spring" / "pack").rglob("*.log"))
+    assert list((study / "logs" / "timings" / "law-linear_spring" / "pack").rglob("*.tsv"))
+    assert {r: files(study / r) for r in ("results", "logs")} == before
+    assert planned(study) == {} and planned(study, *law) == {}

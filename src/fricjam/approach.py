@@ -21,9 +21,9 @@ frictionless Hertz packings have dz ~ p^(1/3). dz is dimensionless; p in units o
 """
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
+
+from fricjam.stats import mean_se
 
 from fricjam.ncio import var
 from fricjam.records import read_classes
@@ -68,17 +68,6 @@ def offset_fit(p, mean, se):
     except (RuntimeError, ValueError):
         return np.nan, np.nan, np.nan
     return float(dz0), float(a), float(alpha)
-
-
-def mean_se(d):
-    """Mean, standard error (NaN below 2 values) and count over the last axis (seeds),
-    NaN-aware; a point with no value stays NaN without a warning."""
-    n = np.sum(np.isfinite(d), axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        mean = np.nanmean(d, axis=-1)
-        se = np.nanstd(d, axis=-1, ddof=1) / np.sqrt(n)
-    return mean, np.where(n >= 2, se, np.nan), n
 
 
 def _resample(d, rng):

@@ -10,7 +10,7 @@ Contract
 * the default study: ``results/dataset.nc`` and its per-packing tree (classes, modes of the
   slip, elastic, soft and frictionless treatments, eigenvectors at the smallest p);
 * the approach, preparation and finite-size studies' result files when they have run;
-* the protocol scans stored in the repository (``benchmarks/results/fixed_damping_scan_N*.jsonl``,
+* the protocol scans stored in the repository (``data/scans/fixed_damping_scan_N*.jsonl``,
   benchmarks/RESULTS.md §26), for the damping claim when the preparation study has not run.
 
 Each claim function takes the :class:`Sources` and returns a :class:`Claim`: the paper's
@@ -39,7 +39,7 @@ from fricjam.law import frequency_unit
 from fricjam.paths import protocol_tree
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
 from fricjam.verdicts import RULES, VERDICTS
-SCANS = ("benchmarks/results/fixed_damping_scan_N256.jsonl", "benchmarks/results/fixed_damping_scan_N1000.jsonl")
+SCANS = ("data/scans/fixed_damping_scan_N256.jsonl", "data/scans/fixed_damping_scan_N1000.jsonl")
 W_CUT = 0.2  # claim 7: modes below this w count as the soft treatment's near-zero modes
 
 
@@ -453,20 +453,20 @@ def claim_damping(src: Sources) -> Claim:
     c = Claim(3, "Stronger viscous damping gives larger n_m",
               "packings prepared with higher viscous damping have larger n_m", "Conclusion",
               "d n_m / d log10 gamma between protocols that differ only in the drag gamma_g, or only "
-              "in the contact dashpots gamma_n = gamma_t (fricjam.preparation.family_slopes; means +- "
+              "in the contact dashpots gamma_n = gamma_t (fricjam.preparation_findings.family_slopes; means +- "
               "SE over seeds), and where n_m switches, the damping of the switch. Rule: " + RULES["damping"])
     if src.preparation is not None:
         table, origin = src.preparation, f"{src.root}/preparation/preparation.nc (the preparation study)"
         c.command = "snakemake -j2 --configfile configs/preparation.yaml"
     elif src.scans:
-        from fricjam.preparation import scan_table
+        from fricjam.scans import scan_table
 
         table, origin = scan_table(src.scans, 1e-5), ", ".join(src.scans) + " (protocol scans, RESULTS §26)"
         c.command = ("python benchmarks/protocol_scan.py --n N ... --eps-f 1e-5 --out "
-                     "benchmarks/results/fixed_damping_scan_N{256,1000}.jsonl (the commands of RESULTS §26.2)")
+                     "data/scans/fixed_damping_scan_N{256,1000}.jsonl (the commands of RESULTS §26.2)")
     else:
         return _missing(c, "snakemake -j2 --configfile configs/preparation.yaml", "the preparation study")
-    from fricjam.preparation import damping_families, damping_switch, family_slopes
+    from fricjam.preparation_findings import damping_families, damping_switch, family_slopes
 
     rows, switches = [], []
     families = damping_families(table)
@@ -1157,11 +1157,11 @@ def claim_w_star_p(src: Sources) -> Claim:
     """13. w* grows with p at fixed mu."""
     c = Claim(13, "w* grows with p at fixed mu", "a normalized frequency w* which increases with pressure", "fig 3c",
               "per mu, the least-squares slope of the per-(mu, p) mean of the resolved per-packing w* "
-              "(+- SE over seeds) against log10 p (fricjam.preparation.ols_slope, its SE from the "
+              "(+- SE over seeds) against log10 p (fricjam.stats.ols_slope, its SE from the "
               "points' spread and errors). Rule: " + RULES["w_star_p"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
-    from fricjam.preparation import ols_slope
+    from fricjam.stats import ols_slope
 
     ds = src.default
     mus, ps = _grid(src)

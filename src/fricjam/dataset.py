@@ -16,7 +16,7 @@ one xarray Dataset, in five steps that are functions of their own: :func:`read_c
   n_free_rotations;
 * (mu, p): z_mean, n_m_mean, dz_mean, dz_std, n_converged (converged packings only);
   n_m_bimodal_dbic / n_m_bimodal_pvalue, the two-mode test of n_m over the converged seeds
-  (:func:`fricjam.preparation.bimodality`, NaN below 6 seeds); (mu, p, seed): n_m_population,
+  (:func:`fricjam.stats.bimodality`, NaN below 6 seeds); (mu, p, seed): n_m_population,
   0 or 1 for the seeds below or above the largest gap of n_m at a point where two modes are
   favoured (dBIC > 0) and significant (p-value < BIMODAL_PVALUE), NaN elsewhere
   (:func:`bimodal`; the law's test across the two populations is
@@ -246,7 +246,7 @@ def bimodal(per: dict, n_boot: int = 200) -> dict:
     """Per (mu, p): dBIC and p-value of two modes in n_m over the converged seeds (the
     preparation study's test, floor 1 / N'), and each converged seed's population (0 below
     the largest gap of n_m, 1 above) where dBIC > 0 and p < BIMODAL_PVALUE; NaN elsewhere."""
-    from fricjam.preparation import bimodality, largest_gap
+    from fricjam.stats import bimodality, largest_gap
 
     ok = per["converged"] == 1
     dbic = np.full(ok.shape[:2], np.nan)

@@ -33,6 +33,7 @@ TESTS = (("grows", "w* grows with dz (a > 0)", "a's interval reaches 0", "slope"
          ("collapse_p", "no residual trend in log10 p", "a residual trend in log10 p", "p_slope"))
 """(key, the test, what a failure means, the fit term that decides it)."""
 FIT_KEYS = ("slope", "intercept", "quadratic", "mu_slope", "p_slope")
+WEAK_RESOLVED = 30  # fewer packings resolving w* than this: the page says the tests are weak
 TERMS = dict(slope="a", intercept="b", quadratic="c", mu_slope="the log10 mu slope", p_slope="the log10 p slope")
 
 
@@ -136,8 +137,13 @@ def _summary(studies: list) -> list:
         v = st.verdicts
         failed = [f"{bad} ({TERMS[term]} = {_ci(st.fit[term])})" for k, _, bad, term in TESTS if not v[k]]
         head = f"- **{st.label}** ({get_law(st.law).NAME}, N = {st.n}, {st.seeds} seeds): "
-        out.append(head + ("every test of the paper's law holds." if not failed else
-                           f"{len(TESTS) - len(failed)} of {len(TESTS)} tests hold; " + "; ".join(failed) + "."))
+        text = ("every test of the paper's law holds." if not failed else
+                f"{len(TESTS) - len(failed)} of {len(TESTS)} tests hold; " + "; ".join(failed) + ".")
+        k, n = st.fit["n_resolved"], st.fit["n_packings"]
+        if k < WEAK_RESOLVED:
+            text += (f" Only {k} of {n} packings resolve w* (the rest are upper limits): a test that "
+                     "holds here has little power.")
+        out.append(head + text)
     return out
 
 

@@ -192,7 +192,7 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
     """The paper's three observations of fig 1, per protocol and N (fricjam.preparation.
     observations, damping_families and family_slopes), as the preparation page, the paper page
     (title ' (fig 1)', what follows the heading's words) and the scans print them."""
-    from fricjam.preparation import damping_families, family_slopes, observations
+    from fricjam.preparation_findings import damping_families, family_slopes, observations
 
     lines = [f"## The paper's three observations{title} (means ± SE over seeds)", "",
              "1. *approach*: dz at the smallest p, and its slope d dz / d log10 p over the "
@@ -237,7 +237,8 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
 
 def _glance_rows(ds, n: int) -> list[list]:
     """One row per protocol run at N = n: observations 1 and 2 (see glance_section)."""
-    from fricjam.preparation import high_p_drop, intermediate_mu, observations, two_populations
+    from fricjam.preparation_findings import high_p_drop, intermediate_mu, observations
+    from fricjam.stats import two_populations
 
     mid, p0 = intermediate_mu(ds), float(ds["p"].values[0])
     ex = [(i, j) for i, m in enumerate(ds["mu"].values) for j, p in enumerate(ds["p"].values)
@@ -263,9 +264,9 @@ def _glance_rows(ds, n: int) -> list[list]:
 
 def glance_section(ds, n: int) -> list[str]:
     """The three observations at N = n in one row per protocol (_glance_rows) and one per
-    damping family (fricjam.preparation.family_slopes): what answers "does this protocol show
+    damping family (fricjam.preparation_findings.family_slopes): what answers "does this protocol show
     fig 1?" at a glance, before the full tables."""
-    from fricjam.preparation import damping_families, family_slopes, intermediate_mu
+    from fricjam.preparation_findings import damping_families, family_slopes, intermediate_mu
 
     lines = [f"## The three observations at a glance (N = {n})", "",
              f"1: of the mu run down to p = {float(ds['p'].values[0]):.3g}, those where dz falls as p -> 0 "
@@ -291,7 +292,7 @@ def glance_section(ds, n: int) -> list[str]:
 
 def preparation_page(ds) -> str:
     """The preparation study's page (module contract)."""
-    from fricjam.preparation import closest_protocol, difference, high_p_drop, smallest_n
+    from fricjam.preparation_findings import closest_protocol, difference, high_p_drop, smallest_n
 
     n = smallest_n(ds)
     s = ds.sel(N=n)

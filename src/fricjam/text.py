@@ -6,7 +6,7 @@ Contract
   point not run, the mean alone where the error is not finite).
 * :func:`table` writes a Markdown table from a header and rows (any values, by ``str``).
 * :func:`seed_mean_se` is the mean and standard error over one point's seeds
-  (:func:`fricjam.approach.mean_se`) as plain floats.
+  (:func:`fricjam.stats.mean_se`) as plain floats.
 * :func:`beyond` is the pages' one test of "d > 0 beyond its error": more than
   :data:`SE_LEVEL` (2) standard errors.
 
@@ -28,8 +28,8 @@ def pm(m, e, fmt=".3f") -> str:
 
 
 def seed_mean_se(x) -> tuple[float, float]:
-    """(mean, SE) of one point's seeds as floats (fricjam.approach.mean_se)."""
-    from fricjam.approach import mean_se
+    """(mean, SE) of one point's seeds as floats (fricjam.stats.mean_se)."""
+    from fricjam.stats import mean_se
 
     m, e, _ = mean_se(np.asarray(x, float))
     return float(m), float(e)
