@@ -77,6 +77,9 @@ def dynmat_file(tmp_path, capsys):
 IMPORT = ["import", "--mu", "0.1"]
 CASES = {
     # case: (argv from tmp_path and capsys, exit code, regex the one error line must match)
+    "pack under a contact law that does not exist": (
+        lambda t, c: ["pack", "--n", "16", "--mu", "0.3", "--p", "1e-4", "--seed", "0", "--law", "cubic"],
+        BAD_INPUT, r"argument --law: invalid choice: 'cubic'"),
     "contacts-csv with 1 disc": (
         lambda t, c: IMPORT + ["--format", "contacts-csv", csv(t, ["1.0,1.0,0.5"], [], 4.0)],
         BAD_INPUT, r"in\.csv: 1 disc: a contact network needs at least 3"),

@@ -280,7 +280,8 @@ def test_grid_from_the_command_line(study):
 
 @pytest.mark.parametrize("entry,key", [("mu=[abc]", "mu"), ("pressures=[-1e-5]", "pressures"),
                                        ("n_discs=1", "n_discs"), ("seeds=0", "seeds"),
-                                       ("figures={fig3c_mu: 0.5}", "fig3c_mu")])
+                                       ("figures={fig3c_mu: 0.5}", "fig3c_mu"),
+                                       ("contact={law: cubic}", "contact.law")])
 def test_bad_command_line_config_refused_before_any_job(study, entry, key):
     r = smk(study, "-n", "--config", entry, check=False)
     assert r.returncode != 0 and "Job stats" not in r.stdout
