@@ -79,6 +79,8 @@ def point(stage, mu, p, seed, treatment=None, n=None):
 def modes_needed():
     """(treatment, mu, p) whose eigenvalues the figures need (model §7), nothing else."""
     need = {("slip", mu, p) for mu in MUS for p in PS}  # fig2a, fig3a, fig3c
+    if LAW != DEFAULT_LAW:  # fig1 only (FIGS): the slip spectra give the dataset's w* for the laws page
+        return sorted(need)
     need |= {("elastic", mu, P_MIN) for mu in MUS}  # fig3b
     need |= {("soft", fnum(FIGC["fig3d_mu"]), p) for p in PS}  # fig3d
     return sorted(need)
@@ -92,9 +94,10 @@ def all_classes():
     return [point("classes", mu, p, s) for mu in MUS for p in PS for s in SEEDS]
 
 
-# Under a law other than the default, the figures whose numbers the laws page compares (fig4, a
-# mode drawn in the Hertz frequency unit, is the default law's only).
-FIGS = PAPER_FIGURES if LAW == DEFAULT_LAW else tuple(f for f in PAPER_FIGURES if f != "fig4")
+# Under a law other than the default, fig1 only: the figures in w (2a, 3a-d, 4) write the Hertz
+# unit omega / p^(1/6) on their axes; the laws page (python -m fricjam laws) draws w* against dz
+# in each law's own unit, from this study's dataset.
+FIGS = PAPER_FIGURES if LAW == DEFAULT_LAW else ("fig1",)
 
 
 def all_figures():

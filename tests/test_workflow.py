@@ -325,7 +325,8 @@ def test_a_second_contact_law_runs_the_study_beside_the_hertz_tree(study):
     ds = xr.open_dataset(root / "dataset.nc")
     assert ds.attrs["contact_law"] == "linear_spring"
     assert ds["w"].attrs["long_name"] == "rescaled frequency omega"
-    assert (root / "figures" / "fig1.png").exists() and not (root / "figures" / "fig4.png").exists()
+    assert (root / "figures" / "fig1.png").exists()
+    assert not [f for f in (root / "figures").iterdir() if not f.name.startswith("fig1.")]  # w's figures: Hertz's unit
     packing = next((root / "packings").rglob("seed0.nc"))
     assert xr.open_dataset(packing).attrs["contact_law"] == "linear_spring"
     assert list((study / "logs" / "law-linear_spring" / "pack").rglob("*.log"))
