@@ -206,3 +206,25 @@ def test_the_law_names_the_tree_and_the_pack_version():
     assert tree_root(weak, d, pr, "weak_drag", "linear_spring") == "results/law-linear_spring/protocol-weak_drag"
     assert pack_version(d) == pack_version(d, "hertz_mindlin") == PACK_VERSION
     assert pack_version(d, "linear_spring") == f"{PACK_VERSION}.linear_spring1"
+
+
+def _fricjam_imports(path: Path) -> set[str]:
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("fricjam"):
+            out.add(node.module)
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.startswith("fricjam")}
+    return out
+
+
+def test_the_law_is_the_ground_floor():
+    """The law modules import no other part of fricjam (the compiled dispatch: numba's cache
+    folder only), and the modules under them never import the packer or the spectrum: the
+    arrows run one way, the rest -> law."""
+    for path in sorted(LAW_DIR.glob("*.py")):
+        allowed = {"fricjam.law", "fricjam.kernel_cache"} if path.name == "compiled.py" else {"fricjam.law"}
+        assert _fricjam_imports(path) <= allowed, (path.name, _fricjam_imports(path) - allowed)
+    assert _fricjam_imports(SRC / "stats.py") == set()

@@ -19,7 +19,7 @@ def test_each_test_fails_on_the_input_that_must_fail_it():
 def study(label, law, fit, n=256):
     st = LawStudy(label, law, n, 2, [0.3], [1e-4], fit=fit)
     st.points.append(dict(mu=0.3, p=1e-4, n=2, z=3.5, n_m=0.2, n_m_se=0.01, dz=0.3, dz_se=0.02, w=0.05,
-                          w_lo=0.04, w_hi=0.06, resolved=True))
+                          w_lo=0.04, w_hi=0.06, limit=0.02, resolved=True))
     return st
 
 

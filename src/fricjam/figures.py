@@ -799,11 +799,11 @@ def fig_laws(cmp, outs):
                      label=st.label)
         ax = axes[1 + laws.index(st.law)]
         res = [p for p in q if p["resolved"]]
-        up = [p for p in q if not p["resolved"] and np.isfinite(p["w_hi"])]
+        up = [p for p in q if not p["resolved"] and np.isfinite(p["limit"])]
         ax.errorbar([p["dz"] for p in res], [p["w"] for p in res],
                     yerr=[[p["w"] - p["w_lo"] for p in res], [p["w_hi"] - p["w"] for p in res]],
                     fmt=marks[k % 5], color=c, ms=4, lw=0.8, label=st.label)
-        ax.plot([p["dz"] for p in up], [p["w_hi"] for p in up], marks[k % 5], mfc="none", color=c, ms=4)
+        ax.plot([p["dz"] for p in up], [p["limit"] for p in up], marks[k % 5], mfc="none", color=c, ms=4)
         a, b = st.fit["slope"][0], st.fit["intercept"][0]
         dzs = np.array([0.0, max(p["dz"] for p in q) * 1.05])
         ax.plot(dzs, a * dzs + b, "-", color=c, lw=1)

@@ -47,7 +47,7 @@ class LawStudy:
     seeds: int
     mus: list
     ps: list
-    points: list = field(default_factory=list)  # dicts: mu, p, z, n_m, dz, dz_se, n_m_se, w, w_lo, w_hi, n
+    points: list = field(default_factory=list)  # dicts: mu, p, n, z, n_m(_se), dz(_se), w, w_lo, w_hi, limit, resolved
     fit: dict = field(default_factory=dict)  # key: (value, low, high); n_packings, n_resolved, pvalue_b0
     n_unconverged: int = 0
 
@@ -90,6 +90,7 @@ def study_of(ds, label: str) -> LawStudy:
                 w=float(ds["omega_star"].values[slip, i, j]),
                 w_lo=float(ds["omega_star_low"].values[slip, i, j]),
                 w_hi=float(ds["omega_star_high"].values[slip, i, j]),
+                limit=float(ds["omega_star_resolution"].values[slip, i, j]),
                 resolved=bool(ds["omega_star_resolved"].values[slip, i, j])))
     return st
 
@@ -127,7 +128,7 @@ def _ci(v, fmt=".4f") -> str:
 def _diagram_rows(st: LawStudy) -> list:
     return [(f"{q['mu']:g}", f"{q['p']:.3g}", str(q["n"]), f"{q['z']:.3f}", pm(q["n_m"], q["n_m_se"]),
              pm(q["dz"], q["dz_se"]), (f"{q['w']:.3f} [{q['w_lo']:.3f}, {q['w_hi']:.3f}]" if q["resolved"]
-                                       else f"< {q['w_hi']:.3f}" if np.isfinite(q["w_hi"]) else "n/a"))
+                                       else f"< {q['limit']:.3f}" if np.isfinite(q["limit"]) else "-"))
             for q in st.points]
 
 
