@@ -16,7 +16,7 @@ configfile: "config.yaml"
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 from fricjam.config import coerce_numbers, figure_choices, resolve_preset  # noqa: E402
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS  # noqa: E402
-from fricjam.law import DEFAULT_LAW  # noqa: E402
+from fricjam.law import DEFAULT_LAW, get as get_law  # noqa: E402
 from fricjam.paths import law_root, tree_root  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "schemas" / "config.schema.yaml"

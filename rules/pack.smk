@@ -8,7 +8,7 @@ rule pack:
         f"logs/timings/{RUN}pack/N{{N}}/mu{{mu}}/p{{p}}/seed{{seed}}.tsv"
     params:
         protocol=protocol_args(),
-        version=pack_version(config["protocol"], LAW),
+        version=pack_version(config["protocol"], LAW, get_law(LAW).VERSION),
     threads: pack_threads
     priority: pack_priority
     resources:

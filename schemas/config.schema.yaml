@@ -141,7 +141,7 @@ properties:
     additionalProperties: false
     properties:
       poisson: {type: number, minimum: 0, maximum: 0.5}
-      law: {enum: [hertz_mindlin, linear_spring], description: "the contact law (fricjam.law; absent: hertz_mindlin): Hertz-Mindlin, or linear springs (Cundall-Strack, constant k_t); another law's files live under results/law-{law}/"}
+      law: {type: string, description: "the contact law, a name of fricjam.law.LAWS (absent: hertz_mindlin): hertz_mindlin, or linear_spring (Cundall-Strack, constant k_t); another law's files live under results/law-{law}/; a name that is no law is refused by the Snakefile before any job"}
   protocol:
     type: object
     additionalProperties: false

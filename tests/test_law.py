@@ -15,7 +15,7 @@ from fricjam.law import hertz_mindlin, linear_spring
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "fricjam"
 LAW_DIR = SRC / "law"
-CONTRACT = ("NAME", "CODE", "FREQUENCY_LABEL", "LAMMPS_STYLE", "normal", "tangential",
+CONTRACT = ("NAME", "CODE", "VERSION", "FREQUENCY_LABEL", "LAMMPS_STYLE", "normal", "tangential",
             "normal_numpy", "energy", "overlap_scale", "stiffness_scale", "dashpot_unit",
             "overlap_per_log_pressure", "frequency_unit", "lammps_lines")
 
@@ -205,7 +205,7 @@ def test_the_law_names_the_tree_and_the_pack_version():
     weak = {**d, **pr["weak_drag"]}
     assert tree_root(weak, d, pr, "weak_drag", "linear_spring") == "results/law-linear_spring/protocol-weak_drag"
     assert pack_version(d) == pack_version(d, "hertz_mindlin") == PACK_VERSION
-    assert pack_version(d, "linear_spring") == f"{PACK_VERSION}.linear_spring1"
+    assert pack_version(d, "linear_spring", linear_spring.VERSION) == f"{PACK_VERSION}.linear_spring1"
 
 
 def _fricjam_imports(path: Path) -> set[str]:
@@ -228,3 +228,15 @@ def test_the_law_is_the_ground_floor():
         allowed = {"fricjam.law", "fricjam.kernel_cache"} if path.name == "compiled.py" else {"fricjam.law"}
         assert _fricjam_imports(path) <= allowed, (path.name, _fricjam_imports(path) - allowed)
     assert _fricjam_imports(SRC / "stats.py") == set()
+
+
+def test_the_compiled_dispatch_has_a_branch_for_every_law():
+    """A law added to the registry without its branch in fricjam.law.compiled would be given
+    Hertz's forces silently: each law's compiled kernels equal its module's, by its CODE."""
+    from fricjam.law import compiled
+
+    for m in laws.LAWS.values():
+        for delta in (1e-6, 1e-3):
+            assert compiled.normal(m.CODE, delta, 0.24, 1.3) == m.normal(delta, 0.24, 1.3), m.NAME
+            k_n = m.normal(delta, 0.24, 1.3)[1]
+            assert compiled.tangential(m.CODE, k_n, 2 / 3) == m.tangential(k_n, 2 / 3), m.NAME

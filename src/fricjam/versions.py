@@ -35,22 +35,23 @@ CLAIMS_VERSION = 2  # 2: every verdict by its rule (fricjam.verdicts), 19 claims
 
 DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)
 PAIRWISE_VERSION = 1  # the pairwise exact dashpot substep (fricjam.integrate.dashpot_sweep)
-LAW_VERSIONS = {"linear_spring": 1}  # each contact law but the default (fricjam.law), its own version
+DEFAULT_LAW = "hertz_mindlin"  # fricjam.law.DEFAULT_LAW (this module imports nothing): no suffix
 
 
-def pack_version(protocol: dict, law: str | None = None):
+def pack_version(protocol: dict, law: str | None = None, law_version: int = 1):
     """The pack stage's version for a protocol and a contact law: a change that only touches
     runs with contact dashpots (gamma_n or gamma_t > 0) reruns only those packings, and only
     those of the update it changes (dashpot_update, default pairwise); a law other than the
-    default adds its own version (LAW_VERSIONS), so the Hertz packings keep theirs."""
+    default adds its name and its module's VERSION (law_version, fricjam.law), so the Hertz
+    packings keep theirs and a change of one law reruns that law's packings only."""
     v = PACK_VERSION
     if float(protocol.get("gamma_n", 0)) > 0 or float(protocol.get("gamma_t", 0)) > 0:
         if protocol.get("dashpot_update", "pairwise") == "pairwise":
             v = f"{PACK_VERSION}.pairwise{PAIRWISE_VERSION}"
         else:
             v = f"{PACK_VERSION}.dashpot{DASHPOT_VERSION}"
-    if law in LAW_VERSIONS:
-        v = f"{v}.{law}{LAW_VERSIONS[law]}"
+    if law not in (None, DEFAULT_LAW):
+        v = f"{v}.{law}{int(law_version)}"
     return v
 
 

@@ -4,7 +4,8 @@ incremental Mindlin spring k_t = kappa k_n(delta), the Coulomb cap |f_t| <= mu f
 Contract (what every law module supplies; docs/model.md "Contact laws")
 -----------------------------------------------------------------------
 * ``NAME`` (the value of config ``contact.law``), ``CODE`` (its index in the compiled
-  dispatch, :mod:`fricjam.law.compiled`), ``LAMMPS_STYLE`` and :func:`lammps_lines`;
+  dispatch, :mod:`fricjam.law.compiled`), ``VERSION`` (bumped when what the law computes
+  changes: its packings rerun), ``LAMMPS_STYLE`` and :func:`lammps_lines`;
 * the scalar kernels :func:`normal` (f_n, k_n) and :func:`tangential` (k_t), plain Python on
   floats, compiled by :mod:`fricjam.law.compiled` (this module imports no numba, so the light
   stages never pay for it), and their NumPy twins :func:`normal_numpy`, :func:`energy`;
@@ -25,6 +26,7 @@ import numpy as np
 
 NAME = "hertz_mindlin"
 CODE = 0
+VERSION = 1  # what this law computes (fricjam.versions.pack_version); the default's adds no suffix
 FREQUENCY_LABEL = "omega / p^(1/6)"
 LAMMPS_STYLE = "gran/hertz/history"
 R_EFF_TYPICAL = 0.25  # R_eff of two mean discs, used for the overlap scale delta_p

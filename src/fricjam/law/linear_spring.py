@@ -18,6 +18,7 @@ import numpy as np
 
 NAME = "linear_spring"
 CODE = 1
+VERSION = 1  # what this law computes: the pack version of its packings is 1.linear_spring1
 FREQUENCY_LABEL = "omega"
 LAMMPS_STYLE = "gran/hooke/history"
 
