@@ -70,7 +70,7 @@ def test_every_law_module_supplies_the_contract():
     for name, m in laws.LAWS.items():
         missing = [k for k in CONTRACT if not hasattr(m, k)]
         assert not missing and m.NAME == name, (name, missing)
-        assert m.LAMMPS_STYLE in m.lammps_lines(0.3)
+        assert m.LAMMPS_STYLE in m.lammps_lines(0.3, 0.5, 2 / 3)
     with pytest.raises(ValueError, match="contact.law 'cubic'"):
         laws.get("cubic")
 

@@ -23,10 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from fricjam.stats import mean_se
-
 from fricjam.ncio import var
 from fricjam.records import read_classes
+from fricjam.stats import mean_se
 
 APPROACH_P_MAX = 1e-4  # the approach is fitted below the pressures where n_m changes (the paper's 2.4e-4)
 

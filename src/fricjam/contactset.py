@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fricjam.law import get as get_law, of_attrs
+from fricjam.params import KAPPA_DEFAULT
 
 
 def wrap(d, L):
@@ -89,8 +90,6 @@ def build_contact_set(x, y, R, L, ci, cj, f_t, mu, kn0=1.0, kappa=None, eps_m=1e
     kappa None: the default Poisson ratio's (fricjam.params.KAPPA_DEFAULT); law: a name of
     fricjam.law.LAWS (None: the default, Hertz–Mindlin).
     """
-    from fricjam.params import KAPPA_DEFAULT
-
     model = get_law(law)
     kappa = KAPPA_DEFAULT if kappa is None else kappa
     ci = np.asarray(ci, np.int64)
@@ -118,6 +117,4 @@ def from_packing(pk, eps_m: float = 1e-6) -> ContactSet:
 
 def file_kappa(attrs) -> float:
     """k_t / k_n of a file: its ``kappa`` attribute, or the default Poisson ratio's."""
-    from fricjam.params import KAPPA_DEFAULT
-
     return float(attrs.get("kappa", KAPPA_DEFAULT))

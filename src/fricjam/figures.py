@@ -812,7 +812,7 @@ def fig_laws(cmp, outs):
     for i, law in enumerate(laws):
         m = get_law(law)
         axes[1 + i].set(xlabel=r"$\Delta z = z - 3 - n_m$", ylabel=f"$w^*$ ({m.FREQUENCY_LABEL})",
-                        title=f"({'bc'[i]}) {law}: w* against dz")
+                        title=f"({chr(ord('b') + i)}) {law}: w* against dz")
         axes[1 + i].legend(fontsize=6)
     fig.tight_layout()
     for o in outs:

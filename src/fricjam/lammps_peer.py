@@ -44,8 +44,9 @@ def open_lammps():
 def pair_styles(mu: float, poisson: float = 0.5, law: str | None = None) -> dict:
     """The pair_style and pair_coeff lines of the LAMMPS styles of a law (None: Hertz–Mindlin)."""
     from fricjam.law import get
+    from fricjam.params import ContactParams
 
-    return get(law).lammps_lines(mu, poisson)
+    return get(law).lammps_lines(mu, poisson, ContactParams(mu=mu, poisson=poisson).kappa)
 
 
 def write_data(path: str, x, y, R, L: float, vx, vy, w) -> None:

@@ -19,6 +19,7 @@ the tests, not the numbers, compare; dz = z - 3 - n_m, z and n_m dimensionless.
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,7 +33,7 @@ TESTS = (("grows", "w* grows with dz (a > 0)", "a's interval reaches 0", "slope"
          ("collapse_mu", "no residual trend in log10 mu", "a residual trend in log10 mu", "mu_slope"),
          ("collapse_p", "no residual trend in log10 p", "a residual trend in log10 p", "p_slope"))
 """(key, the test, what a failure means, the fit term that decides it)."""
-FIT_KEYS = ("slope", "intercept", "quadratic", "mu_slope", "p_slope")
+FIT_KEYS = tuple(term for *_, term in TESTS)
 WEAK_RESOLVED = 30  # fewer packings resolving w* than this: the page says the tests are weak
 TERMS = dict(slope="a", intercept="b", quadratic="c", mu_slope="the log10 mu slope", p_slope="the log10 p slope")
 
@@ -81,12 +82,11 @@ def study_of(ds, label: str) -> LawStudy:
     ok = ds["converged"].values.astype(bool)
     for i, mu in enumerate(st.mus):
         for j, p in enumerate(st.ps):
-            k = max(int(nc[i, j]), 1)
-            nm_se = seed_mean_se(ds["n_m"].values[i, j][ok[i, j]])[1]
+            se = {q: seed_mean_se(ds[q].values[i, j][ok[i, j]])[1] for q in ("n_m", "dz")}
             st.points.append(dict(
                 mu=mu, p=p, n=int(nc[i, j]), z=float(ds["z_mean"].values[i, j]),
-                n_m=float(ds["n_m_mean"].values[i, j]), n_m_se=nm_se,
-                dz=float(ds["dz_mean"].values[i, j]), dz_se=float(ds["dz_std"].values[i, j] / np.sqrt(k)),
+                n_m=float(ds["n_m_mean"].values[i, j]), n_m_se=se["n_m"],
+                dz=float(ds["dz_mean"].values[i, j]), dz_se=se["dz"],
                 w=float(ds["omega_star"].values[slip, i, j]),
                 w_lo=float(ds["omega_star_low"].values[slip, i, j]),
                 w_hi=float(ds["omega_star_high"].values[slip, i, j]),
@@ -97,17 +97,12 @@ def study_of(ds, label: str) -> LawStudy:
 
 def _size(ds) -> int:
     """N of a study dataset (its settings' N, written by the rules into attribute config)."""
-    import json
-
     return int(json.loads(ds.attrs.get("config", "{}")).get("N", 0))
 
 
 def compare(datasets: list, commands: dict) -> LawComparison:
     """The comparison of [(label, dataset), ...] (each dataset one law), with the commands."""
-    studies = []
-    for label, ds in datasets:
-        studies.append(study_of(ds, label))
-    return LawComparison(studies, dict(commands))
+    return LawComparison([study_of(ds, label) for label, ds in datasets], dict(commands))
 
 
 def _inside(v) -> bool:

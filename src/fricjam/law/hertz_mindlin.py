@@ -69,7 +69,9 @@ def stiffness_scale(p: float, kn0: float = 1.0) -> float:
 
 
 def dashpot_unit(p: float, kn0: float, m: float) -> float:
-    """sqrt(m k_n(delta_p)), the unit of a contact dashpot of mass m at pressure p."""
+    """sqrt(m k_n(delta_p)), the unit of a contact dashpot of mass m at pressure p (written out,
+    not m * stiffness_scale: the product in this order is the one pack.py had, so the dashpots
+    keep their bits)."""
     return math.sqrt(m * 1.5 * kn0 * math.sqrt(R_EFF_TYPICAL * overlap_scale(p, kn0)))
 
 
@@ -84,12 +86,13 @@ def frequency_unit(p):
     return p ** (1.0 / 6.0)
 
 
-def lammps_lines(mu: float, poisson: float = 0.5, kn0: float = 1.0) -> dict:
+def lammps_lines(mu: float, poisson: float, kappa: float, kn0: float = 1.0) -> dict:
     """The LAMMPS pair_style and pair_coeff lines of the styles that are this law:
     ``gran/hertz/history`` with k_n = kn0, k_t = kn0, no damping (F_n = sqrt(R_eff)
     delta^(3/2), F_t increment k_t sqrt(R_eff delta) v_t dt = kappa k_n(delta) v_t dt at
     nu = 0.5), and ``granular`` with ``hertz/material E nu`` (E = 1.5 (1 - nu^2) so that
-    4/3 E_eff = 1) and ``mindlin/force`` (k_t = 8 G_eff sqrt(R_eff delta) = kappa k_n(delta))."""
+    4/3 E_eff = 1) and ``mindlin/force`` (k_t = 8 G_eff sqrt(R_eff delta) = kappa k_n(delta)):
+    both set kappa through poisson, so kappa itself is unused here."""
     E = 1.5 * (1.0 - poisson**2) * kn0
     return {
         "gran/hertz/history": [f"pair_style gran/hertz/history {kn0!r} {kn0!r} 0.0 0.0 {mu!r} 0",

@@ -70,9 +70,8 @@ def frequency_unit(p):
     return np.ones(np.shape(p)) if np.ndim(p) else 1.0
 
 
-def lammps_lines(mu: float, poisson: float = 0.5, kn0: float = 1.0) -> dict:
-    """``gran/hooke/history`` with Kn = kn0, Kt = kappa kn0 (kappa = 2(1-nu)/(2-nu)), no
-    damping: F_n = Kn delta, shear displacement history capped at mu F_n, as here."""
-    kt = 2.0 * (1.0 - poisson) / (2.0 - poisson) * kn0
-    return {"gran/hooke/history": [f"pair_style gran/hooke/history {kn0!r} {kt!r} 0.0 0.0 {mu!r} 0",
+def lammps_lines(mu: float, poisson: float, kappa: float, kn0: float = 1.0) -> dict:
+    """``gran/hooke/history`` with Kn = kn0, Kt = kappa kn0, no damping: F_n = Kn delta,
+    shear displacement history capped at mu F_n, as here (poisson: unused, kappa carries it)."""
+    return {"gran/hooke/history": [f"pair_style gran/hooke/history {kn0!r} {kappa * kn0!r} 0.0 0.0 {mu!r} 0",
                                    "pair_coeff * *"]}
