@@ -33,12 +33,24 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fricjam import measures as M
-from fricjam import verdicts as V
-from fricjam.approach import APPROACH_P_MAX
+from fricjam import __version__, verdicts as V
+from fricjam.approach import APPROACH_P_MAX, build_approach
 from fricjam.law import frequency_unit
-from fricjam.paths import protocol_tree
+from fricjam.paths import point, protocol_tree
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table
 from fricjam.verdicts import RULES, VERDICTS
+from fricjam.contactset import separations
+from fricjam.counting import TARGETS, packing_rows
+from fricjam.dos import count_grid, lowest_w, omega_star_counts, packing_w_star
+from fricjam.figures import _mode_displacement, contact_slip
+from fricjam.finite_size import beyond_datasets, censored_fits, datasets, n_of, samples_at
+from fricjam.linearity import across_populations, linearity_report
+from fricjam.ncio import open_dataset_checked
+from fricjam.preparation_findings import damping_families, damping_switch, family_slopes
+from fricjam.records import read_classes, read_modes, read_packing
+from fricjam.scans import scan_table
+from fricjam.stats import ols_slope
+
 SCANS = ("data/scans/fixed_damping_scan_N256.jsonl", "data/scans/fixed_damping_scan_N1000.jsonl")
 W_CUT = 0.2  # claim 7: modes below this w count as the soft treatment's near-zero modes
 
@@ -67,8 +79,6 @@ class Claim:
 
 # ------------------------------------------------------------------------------ sources
 def _open(path, kind):
-    from fricjam.ncio import open_dataset_checked
-
     return open_dataset_checked(path, kind) if os.path.exists(path) else None
 
 
@@ -77,8 +87,6 @@ class Sources:
     None), with the default study's per-packing spectra and mode shapes read on demand."""
 
     def __init__(self, root: str = "results", scans=SCANS):
-        from fricjam.finite_size import beyond_datasets, datasets
-
         self.root = root
         self.default = _open(f"{root}/dataset.nc", "dataset")
         self.approach = _open(f"{root}/approach/approach.nc", "approach")
@@ -99,8 +107,6 @@ class Sources:
             self.tree = protocol_tree(proto, root)
 
     def path(self, stage, mu, p, seed, treatment=None):
-        from fricjam.paths import point
-
         return point(stage, mu, p, seed, treatment, n=self.n, tree=self.tree)
 
     def spectra(self, treatment: str, mu: float, p: float):
@@ -112,9 +118,6 @@ class Sources:
         return self._cache[key]
 
     def _read_spectra(self, treatment, mu, p):
-        from fricjam.dos import lowest_w
-        from fricjam.records import read_modes
-
         out = dict(counts=[], n_zero=[], n_negative=[], n_prime=[], seeds=[], lowest=[])
         for s in self.seeds:
             f = self.path("modes", mu, p, s, treatment)
@@ -143,10 +146,6 @@ class Sources:
         return self._cache[key]
 
     def _shape(self, mu, p, s):
-        from fricjam.contactset import separations
-        from fricjam.figures import _mode_displacement, contact_slip
-        from fricjam.records import read_classes, read_modes, read_packing
-
         files = [self.path("vectors", mu, p, s, "slip"), self.path("packings", mu, p, s),
                  self.path("classes", mu, p, s)]
         if not all(os.path.exists(f) for f in files):
@@ -211,8 +210,6 @@ def _approach_fit(src):
 
 
 def _approach_table(src):
-    from fricjam.approach import build_approach
-
     mus, ps = _grid(src)
     low = [p for p in ps if p <= APPROACH_P_MAX * (1 + 1e-9)]
     if len(low) < 3:
@@ -252,8 +249,6 @@ def _fs_pairs(src) -> list[tuple]:
 
 def _fs_mean(ds, q, mu, p):
     """(mean, SE) over the converged seeds of a finite-size dataset at (mu, p); NaN if absent."""
-    from fricjam.finite_size import samples_at
-
     v = samples_at({0: ds}, mu, p, q).get(0)
     return _mean_se(v) if v is not None else (np.nan, np.nan)
 
@@ -322,8 +317,6 @@ def _law_numbers(fits: dict):
     (fricjam.finite_size.censored_fits, computed once for the claim's page): the slope a at the
     dataset's N, SE from its 95 % interval's width. Not b: the smoothing's onset bias in b is
     proportional to h (claim 8's synthetic spectra), and h shrinks with N."""
-    from fricjam.finite_size import n_of
-
     def numbers(ds, ps):
         f = fits[f"N = {n_of(ds)}"]
         return [("a (slope of w* against dz, at each N's own bandwidth h)", f["slope"],
@@ -459,14 +452,11 @@ def claim_damping(src: Sources) -> Claim:
         table, origin = src.preparation, f"{src.root}/preparation/preparation.nc (the preparation study)"
         c.command = "snakemake -j2 --configfile configs/preparation.yaml"
     elif src.scans:
-        from fricjam.scans import scan_table
-
         table, origin = scan_table(src.scans, 1e-5), ", ".join(src.scans) + " (protocol scans, RESULTS §26)"
         c.command = ("python benchmarks/protocol_scan.py --n N ... --eps-f 1e-5 --out "
                      "data/scans/fixed_damping_scan_N{256,1000}.jsonl (the commands of RESULTS §26.2)")
     else:
         return _missing(c, "snakemake -j2 --configfile configs/preparation.yaml", "the preparation study")
-    from fricjam.preparation_findings import damping_families, damping_switch, family_slopes
 
     rows, switches = [], []
     families = damping_families(table)
@@ -735,8 +725,6 @@ def packing_w_stars(src: Sources, h: float):
     bandwidth factor f in H_FACTORS, w*, its resolution, counting error and flag at f h: at h
     the dataset's own (fricjam.dataset.per_packing, the same estimator), at h/2 from the modes
     file's counts."""
-    from fricjam.dos import packing_w_star
-
     ds = src.default
     mus, ps = _grid(src)
     out = {k: [] for k in ("dz", "sigma_dz", "mu", "p")}
@@ -778,8 +766,6 @@ def estimator_fits(pw: dict, n_boot: int = 200) -> list[dict]:
     """The law's fit for every estimator x {censored, resolved only} x {weighted, unweighted}
     (fricjam.linearity.linearity_report; unweighted: zero measurement errors, so every
     packing weighs the same and only the intrinsic scatter is fitted)."""
-    from fricjam.linearity import linearity_report
-
     rows = []
     for name, (w, res, lim, sw) in estimator_sets(pw).items():
         for cens in (True, False):
@@ -798,8 +784,6 @@ def estimator_fits(pw: dict, n_boot: int = 200) -> list[dict]:
 def synthetic_bias(h: float, edges, onsets=(0.05, 0.1, 0.2, 0.4), n_modes=(3000, 100000)) -> list[tuple]:
     """The w* estimator's error on spectra with a known crossing (fricjam.measures.synthetic_counts):
     (shape, n_modes, w0, true w*, error at h, at h/2, extrapolated)."""
-    from fricjam.dos import count_grid, omega_star_counts
-
     g = count_grid(edges, h)
     out = []
     for shape in ("flat", "linear"):
@@ -864,7 +848,6 @@ def claim_law(src: Sources, n_boot: int = 200) -> Claim:
     c.lines += [""] + _law_finite_size(fs_fits)
     primary = next(r for r in fits if r["estimator"] == "h" and r["censored"] and r["weighted"])
     others = [r for r in fits if r is not primary]
-    from fricjam.linearity import across_populations
 
     pops = [(r["dw_observed"], r["dw_observed_se"], r["dw_law"], r["dw_z_only"]) for r in across_populations(ds)]
     _decide(c, V.rule_law(primary, others, pops))
@@ -918,8 +901,6 @@ def _law_summary(fits, bias, h) -> list[str]:
 
 
 def _law_populations(ds) -> list[str]:
-    from fricjam.linearity import across_populations
-
     rows = across_populations(ds)
     if not rows:
         return ["No (mu, p) of the default study has two populations of n_m; the bimodal-point test is not made."]
@@ -934,8 +915,6 @@ def _law_populations(ds) -> list[str]:
 
 def _fs_fits(src) -> dict:
     """{label: fit} of the finite-size study's censored fits (all N, N >= 1000, each N), {} without it."""
-    from fricjam.finite_size import censored_fits
-
     return dict(censored_fits(src.finite_size)) if src.finite_size else {}
 
 
@@ -1004,8 +983,6 @@ FLOPPY_SEEDS = 2  # claim 10: packings per mu (the first seeds) whose slip matri
 def doctored(src: Sources) -> list[tuple]:
     """(mu, seed, dz', N', zero + negative modes, free spins) of fricjam.counting.packing_rows
     for the first FLOPPY_SEEDS converged packings of every mu at the smallest p."""
-    from fricjam.counting import packing_rows
-
     if "doctored" not in src._cache:
         mus, ps = _grid(src)
         eps_m = float(src.settings.get("config", {}).get("classify", {}).get("eps_m", 1e-6))
@@ -1025,8 +1002,6 @@ def doctored(src: Sources) -> list[tuple]:
 
 def claim_floppy(src: Sources) -> Claim:
     """10. Floppy modes appear at generalized isostaticity (Maxwell counting)."""
-    from fricjam.counting import TARGETS
-
     c = Claim(10, "Floppy modes arise at generalized isostaticity z = 3 + n_m",
               "the number of constraints of the motion is exactly equal to the number of degrees of "
               "freedom only if z = z_iso^m = 3 + n_m --- floppy modes arise at generalized isostaticity",
@@ -1161,7 +1136,6 @@ def claim_w_star_p(src: Sources) -> Claim:
               "points' spread and errors). Rule: " + RULES["w_star_p"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
-    from fricjam.stats import ols_slope
 
     ds = src.default
     mus, ps = _grid(src)
@@ -1451,8 +1425,6 @@ def with_comparison(text: str, other: str, label: str) -> str:
 
 def render_page(src: Sources, cl: list[Claim], root: str, out: str = PAGE) -> str:
     """The page of the claims cl (claims_page)."""
-    from fricjam import __version__
-
     lines = ["# Every claim of the paper, tested", "",
              f"Generated by `python -m fricjam report claims --file {root} --out {out}` "
              f"(fricjam {__version__}; `snakemake -j2 claims` builds what it reads). Means ± standard "

@@ -21,6 +21,11 @@ import dataclasses
 
 import numpy as np
 
+from fricjam.dynmat import dynamical_matrix
+from fricjam.contactset import file_kappa, from_packing
+from fricjam.eigen import spectrum
+from fricjam.records import classes_for_packing, read_packing
+
 TARGETS = (0.2, 0.1, 0.05, -0.05, -0.1, -0.2)  # dz of the doctored networks (their nearest)
 
 
@@ -30,9 +35,6 @@ def doctored_rows(cs, radius, rattler, kappa: float, n_prime: int, dz: float, ta
     contacts made sliding, k = round((dz - target) N') for each target below dz (k at most the
     sticking contacts). cs: the contacts that carry force with their mobilized flags
     (fricjam.records.classes_for_packing); rattler (N,) bool; dz, n_prime the packing's."""
-    from fricjam.dynmat import dynamical_matrix
-    from fricjam.eigen import spectrum
-
     back = ~(rattler[cs.i] | rattler[cs.j])
     sticking = np.flatnonzero(back & ~cs.mobilized)
     order = np.random.default_rng(seed).permutation(sticking)
@@ -52,9 +54,6 @@ def doctored_rows(cs, radius, rattler, kappa: float, n_prime: int, dz: float, ta
 def packing_rows(packing_path: str, classes_path: str, targets=TARGETS, seed: int = 0,
                  eps_m: float = 1e-6) -> list[tuple]:
     """:func:`doctored_rows` of one packing file and its classes file (converged only: [] else)."""
-    from fricjam.contactset import file_kappa, from_packing
-    from fricjam.records import classes_for_packing, read_packing
-
     pk = read_packing(packing_path)
     if not int(pk.attrs.get("converged", 0)):
         return []

@@ -59,6 +59,7 @@ from fricjam.law import get as get_law, law_attrs, of_attrs
 from fricjam.linearity import linearity_report
 from fricjam.ncio import var
 from fricjam.records import read_classes as read_classes_file, read_modes as read_modes_file
+from fricjam.stats import bimodality, largest_gap
 
 PER_PACKING = ("z", "n_m", "dz", "p_measured", "steps", "wall_time_s", "n_nonrattlers", "n_dropped")
 SCAN = ("z_eps_f", "n_m_eps_f", "dz_eps_f")
@@ -246,8 +247,6 @@ def bimodal(per: dict, n_boot: int = 200) -> dict:
     """Per (mu, p): dBIC and p-value of two modes in n_m over the converged seeds (the
     preparation study's test, floor 1 / N'), and each converged seed's population (0 below
     the largest gap of n_m, 1 above) where dBIC > 0 and p < BIMODAL_PVALUE; NaN elsewhere."""
-    from fricjam.stats import bimodality, largest_gap
-
     ok = per["converged"] == 1
     dbic = np.full(ok.shape[:2], np.nan)
     pval = dbic.copy()

@@ -30,6 +30,12 @@ import sys
 
 import numpy as np
 
+from fricjam.law import get
+from fricjam.contacts import Law, pair_forces
+from fricjam.neighbors import build_pairs
+from fricjam.pack import jammed_preparation
+from fricjam.params import ContactParams, KAPPA_DEFAULT
+
 
 def open_lammps():
     """A LAMMPS instance (the lammps[mpi] wheel), silent. ImportError if not installed."""
@@ -43,9 +49,6 @@ def open_lammps():
 
 def pair_styles(mu: float, poisson: float = 0.5, law: str | None = None) -> dict:
     """The pair_style and pair_coeff lines of the LAMMPS styles of a law (None: Hertz–Mindlin)."""
-    from fricjam.law import get
-    from fricjam.params import ContactParams
-
     return get(law).lammps_lines(mu, poisson, ContactParams(mu=mu, poisson=poisson).kappa)
 
 
@@ -110,11 +113,6 @@ def fricjam_forces(state: dict, mu: float, dt: float, kappa: float | None = None
     """fricjam's kernel at a LAMMPS force evaluation's state, from zero tangential history,
     under a law (None: Hertz–Mindlin; kappa None: the default's): (fx, fy, tau, p_virial,
     contacts)."""
-    from fricjam.contacts import Law, pair_forces
-    from fricjam.law import get
-    from fricjam.neighbors import build_pairs
-    from fricjam.params import KAPPA_DEFAULT
-
     kappa = KAPPA_DEFAULT if kappa is None else kappa
     x, y, R, L = state["x"], state["y"], state["R"], float(state["L"])
     pi, pj = build_pairs(x, y, R, L, skin)
@@ -137,8 +135,6 @@ def tile_preparation(st, k: int):
     """The state repeated k x k times (a periodic packing of k^2 N discs, velocities zero)."""
     import copy
     import dataclasses
-
-    from fricjam.neighbors import build_pairs
 
     s = copy.deepcopy(st)
     L = st.L
@@ -187,8 +183,6 @@ def benchmark(n_list=(1000, 4000, 16000), repeats: int = 5, steps: int = 2000, t
     import copy
     import statistics
     import time
-
-    from fricjam.pack import jammed_preparation
 
     base = jammed_preparation()
     out = {}

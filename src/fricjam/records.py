@@ -38,9 +38,11 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from fricjam.classify import EPS_F_LIST, RATTLER_RULES
+from fricjam.classify import EPS_F_LIST, RATTLER_RULES, eps_label
 from fricjam.ncio import NcData, open_checked, read_attrs, var
 from fricjam.law import law_attrs, of_attrs
+from fricjam.dos import omega2_at
+from fricjam.eigen import LANCZOS_TOL, eigenvalue_tolerance
 
 PACKING_VARS = ("x", "y", "radius", "contact_i", "contact_j", "delta", "f_n", "f_t", "box_length")
 """The variables of a packing file (written by :func:`packing_record`)."""
@@ -166,9 +168,6 @@ def spectrum_differences(a: Modes, b: Modes, skip_attrs=()) -> list[str]:
     differ by at most that many. Eigenvectors are not compared (a sign, and a rotation within
     a degenerate cluster, are arbitrary). Returns the names that differ ('@name' for
     attributes), with the worst difference; [] when the spectra agree."""
-    from fricjam.dos import omega2_at
-    from fricjam.eigen import LANCZOS_TOL, eigenvalue_tolerance
-
     lam_max = max(float(a.attrs.get("lambda_max", 0.0)), float(b.attrs.get("lambda_max", 0.0)))
     tol = eigenvalue_tolerance(int(a.attrs.get("n_dof", 1)), lam_max)
     if "slice" in (a.attrs.get("method"), b.attrs.get("method")):
@@ -321,8 +320,6 @@ def classes_record(c: dict, sc: dict, ds: Packing, source: str, eps_m: float, ep
                    rattler_rule: str) -> NcData:
     """The classes file of packing ds (read from file source): c from fricjam.classify.classify, sc from
     fricjam.classify.scan."""
-    from fricjam.classify import eps_label
-
     attrs = dict(identity(ds), z=c["z"], n_m=c["n_m"], dz=c["dz"],
                  n_nonrattlers=c["n_nonrattlers"], n_contacts_backbone=c["n_contacts_backbone"],
                  eps_m=eps_m, flag=c["flag"], source=source,

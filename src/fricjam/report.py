@@ -35,6 +35,21 @@ import os
 import numpy as np
 
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table  # the pages' one spelling
+from fricjam.claims import claims_page
+from fricjam.creep import EVENTS, SPLIT, files, mechanism, read_records, summary
+from fricjam.dos import linear_fit
+from fricjam.finite_size import (SE_BOUNDS, approach_by_n, beyond_datasets, censored_fits,
+    classes_only_files, classes_samples, datasets, fit_and_beyond, limit_text, line_at, point_text,
+    precision_rows, resolved_points, samples_at, size_laws, smallest_p_trend, unresolved_near_line, w_text)
+from fricjam.intensive import intensive_page
+from fricjam.linearity import across_populations
+from fricjam.ncio import open_dataset_checked
+from fricjam.params import PROTOCOL_DEFAULTS
+from fricjam.paths import protocol_tree
+from fricjam.preparation import preparation_table
+from fricjam.preparation_findings import (closest_protocol, damping_families, difference, family_slopes,
+    high_p_drop, intermediate_mu, observations, smallest_n)
+from fricjam.stats import two_populations
 
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
              preparation="results/preparation/preparation.nc", finite_size="results", claims="results",
@@ -94,9 +109,6 @@ def paper_page(ds) -> str:
 def _paper_observations(ds) -> list[str]:
     """The three observations of fig 1 for the study's own packings (one protocol: the
     damping's observation is the preparation study's)."""
-    from fricjam.params import PROTOCOL_DEFAULTS
-    from fricjam.preparation import preparation_table
-
     settings = json.loads(ds.attrs.get("config", "{}"))
     proto = {**PROTOCOL_DEFAULTS, **settings.get("config", {}).get("protocol", {})}
     n = int(settings.get("N", 0))
@@ -118,8 +130,6 @@ def _paper_observations(ds) -> list[str]:
 
 
 def _across_populations(ds) -> list[str]:
-    from fricjam.linearity import across_populations
-
     rows = across_populations(ds)
     out = ["## The law across the change of n_m (fricjam.linearity.across_populations)", "",
            "Where n_m has two populations at one (mu, p) (dBIC > 0 and p < 0.05), nearly one z "
@@ -192,8 +202,6 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
     """The paper's three observations of fig 1, per protocol and N (fricjam.preparation.
     observations, damping_families and family_slopes), as the preparation page, the paper page
     (title ' (fig 1)', what follows the heading's words) and the scans print them."""
-    from fricjam.preparation_findings import damping_families, family_slopes, observations
-
     lines = [f"## The paper's three observations{title} (means ± SE over seeds)", "",
              "1. *approach*: dz at the smallest p, and its slope d dz / d log10 p over the "
              "pressures (> 0: dz falls as p -> 0); 2. *the n_m change*: n_m at the largest p minus "
@@ -237,9 +245,6 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
 
 def _glance_rows(ds, n: int) -> list[list]:
     """One row per protocol run at N = n: observations 1 and 2 (see glance_section)."""
-    from fricjam.preparation_findings import high_p_drop, intermediate_mu, observations
-    from fricjam.stats import two_populations
-
     mid, p0 = intermediate_mu(ds), float(ds["p"].values[0])
     ex = [(i, j) for i, m in enumerate(ds["mu"].values) for j, p in enumerate(ds["p"].values)
           if np.isclose(m, 0.001) and np.isclose(p, 2.4e-4)]
@@ -266,8 +271,6 @@ def glance_section(ds, n: int) -> list[str]:
     """The three observations at N = n in one row per protocol (_glance_rows) and one per
     damping family (fricjam.preparation_findings.family_slopes): what answers "does this protocol show
     fig 1?" at a glance, before the full tables."""
-    from fricjam.preparation_findings import damping_families, family_slopes, intermediate_mu
-
     lines = [f"## The three observations at a glance (N = {n})", "",
              f"1: of the mu run down to p = {float(ds['p'].values[0]):.3g}, those where dz falls as p -> 0 "
              f"(slope > 2 SE), and mean dz at that p over {', '.join(f'{m:g}' for m in intermediate_mu(ds))} "
@@ -292,8 +295,6 @@ def glance_section(ds, n: int) -> list[str]:
 
 def preparation_page(ds) -> str:
     """The preparation study's page (module contract)."""
-    from fricjam.preparation_findings import closest_protocol, difference, high_p_drop, smallest_n
-
     n = smallest_n(ds)
     s = ds.sel(N=n)
     lines = _head("preparation", ds)
@@ -393,9 +394,6 @@ def _fs_fit_row(label, f) -> list:
 def _fs_lines(dss) -> list[str]:
     """Least squares through the pooled resolved points (all N, N >= 1000), and each upper limit
     with dz <= 0.1 at N >= 1000 against the all-N line's band there."""
-    from fricjam.dos import linear_fit
-    from fricjam.finite_size import line_at, resolved_points, unresolved_near_line
-
     pts = resolved_points(dss)
     out = []
     big = [q for q in pts if q[0] >= 1000]
@@ -416,8 +414,6 @@ def _fs_lines(dss) -> list[str]:
 
 
 def _fs_precision(dss, extra) -> list[str]:
-    from fricjam.finite_size import SE_BOUNDS, precision_rows
-
     prows = precision_rows(dss, extra)
     rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", r["seeds"]) + tuple(_pm(*r[q][:2]) for q in ("z", "n_m", "dz"))
             + ("yes" if r["within"] else "no", r["seeds_needed"]) for r in prows]
@@ -428,8 +424,6 @@ def _fs_precision(dss, extra) -> list[str]:
 
 
 def _fs_laws(dss, extra, n_boot: int = 400) -> list[str]:
-    from fricjam.finite_size import limit_text, size_laws
-
     rows = []
     for r in size_laws(dss, extra, n_boot):
         law, q = r["law"], r["q"]
@@ -451,8 +445,6 @@ def _fs_laws(dss, extra, n_boot: int = 400) -> list[str]:
 
 
 def _fs_smallest_p(dss) -> list[str]:
-    from fricjam.finite_size import smallest_p_trend
-
     rows = []
     for r in smallest_p_trend(dss):
         b, e = r["slope"]
@@ -487,8 +479,6 @@ def _fs_approach(rows) -> list[str]:
 
 def creep_section(records) -> list[str]:
     """What moves n_m during the creep: fricjam.creep's summary of the records, and its mechanism."""
-    from fricjam.creep import EVENTS, SPLIT, mechanism, summary
-
     rows = summary(list(records))
     if not rows:
         return ["No creep records under this results folder (finite_size.creep; `fricjam creep`)."]
@@ -520,8 +510,6 @@ def creep_section(records) -> list[str]:
 def _fs_points_pending(cfg: dict, beyond, extra: dict) -> str:
     """The header's note on the single points the config plans and the page has not (all) got:
     a point beyond the grid without its dataset, a classify-only point short of its seeds."""
-    from fricjam.finite_size import samples_at
-
     fs = cfg.get("finite_size", {})
     have = {(int(json.loads(ds.attrs["config"])["N"]), float(ds["mu"].values[0]), float(ds["p"].values[0]))
             for ds in beyond}
@@ -540,9 +528,6 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) ->
     (fricjam.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}}), approach = the
     fits of dz = dz0 + A p^alpha per N (fricjam.finite_size.approach_by_n), creep = the creep
     records (fricjam.creep.read_records)."""
-    from fricjam.finite_size import censored_fits, fit_and_beyond, point_text, w_text
-    from fricjam.paths import protocol_tree
-
     first = next(iter(dss.values()))
     version = first.attrs.get("fricjam_version", "?")
     cfg = json.loads(first.attrs["config"]).get("config", {})
@@ -596,29 +581,22 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) ->
 
 
 def _finite_size_from(results: str) -> str:
-    from fricjam.finite_size import approach_by_n, beyond_datasets, classes_only_files, classes_samples, datasets
-
     dss = datasets(results)
     if not dss:
         raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
                                 "snakemake -j2 --configfile configs/finite_size.yaml first")
-    from fricjam.creep import files, read_records
 
     return finite_size_page(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)),
                             approach_by_n(dss, results), read_records(files(results)))
 
 
 def _claims_from(results: str, out: str | None = None) -> str:
-    from fricjam.claims import claims_page
-
     if not os.path.exists(f"{results}/dataset.nc"):
         raise FileNotFoundError(f"report claims: no {results}/dataset.nc; run snakemake -j2 claims first")
     return claims_page(results, out=out)
 
 
 def _intensive_page(ds) -> str:
-    from fricjam.intensive import intensive_page
-
     return intensive_page(ds)
 
 
@@ -629,8 +607,6 @@ PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_p
 def page(study: str, path: str | None = None, out: str | None = None) -> str:
     """The Markdown page of one study, read from its result file (FILES[study] by default; for
     finite_size, the results folder); out: claims only, the page's path named on it."""
-    from fricjam.ncio import open_dataset_checked
-
     if study not in PAGES:
         raise ValueError(f"report: unknown study {study!r} (one of {', '.join(PAGES)})")
     if study == "finite_size":  # a folder of datasets, not one file

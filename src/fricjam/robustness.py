@@ -28,6 +28,9 @@ from fricjam.contactset import file_kappa, from_packing
 from fricjam.dos import count_grid, lowest_w, packing_w_star
 from fricjam.linearity import linearity_report
 from fricjam.records import read_classes, read_modes, read_packing
+from fricjam.dataset import dz_error
+from fricjam.dynmat import dynamical_matrix
+from fricjam.eigen import analyse
 
 H_FACTORS = (0.5, 1.0, 2.0)
 LEVELS = (0.15, 0.2, 0.3)
@@ -35,8 +38,6 @@ LEVELS = (0.15, 0.2, 0.3)
 
 def _dz_error(n_m_eps, n_nonrattlers) -> float:
     """fricjam.dataset.dz_error of one packing (n_m_eps ordered as EPS_M_LIST)."""
-    from fricjam.dataset import dz_error
-
     return float(dz_error(np.asarray(n_m_eps, float), max(int(n_nonrattlers), 1)))
 
 
@@ -49,9 +50,6 @@ def _key(c) -> str:
 
 
 def _spectrum(pk, cs, c, w_grid, zero_tol):
-    from fricjam.dynmat import dynamical_matrix
-    from fricjam.eigen import analyse
-
     kept = cs.subset(c["carries_force"])
     D = dynamical_matrix(kept, pk.radius, c["rattler"], "slip",
                          file_kappa(pk.attrs))[0]

@@ -31,6 +31,9 @@ import time
 import numpy as np
 
 from fricjam.records import packing_attrs, read_classes
+from fricjam import eigen
+from fricjam.dos import (W_REF, count_grid, omega2_at, omega_star, omega_star_counts, omega_star_with_errors,
+    rescaled_frequencies)
 
 QUANTITIES = ("z", "n_m", "dz")
 
@@ -97,9 +100,6 @@ def spectrum_measure(D, p: float, method: str, setting: float, edges, bandwidth:
     method: dense (setting unused), slice (setting k: the fine count grid has spacing h/k) or
     shift-invert (setting K: the K lowest non-trivial modes).
     """
-    from fricjam import eigen
-    from fricjam.dos import count_grid, omega2_at, omega_star, omega_star_counts, rescaled_frequencies
-
     sig_edges = omega2_at(edges, p)
     t0 = time.perf_counter()
     out = dict(kind="spectrum", method=method, setting=float(setting), n_dof=int(D.shape[0]))
@@ -139,8 +139,6 @@ def spectrum_measure(D, p: float, method: str, setting: float, edges, bandwidth:
 
 def _fine_grid(edges, h, k):
     """The count grid with fine spacing h/k (k = 2 is the standard, dos.count_grid)."""
-    from fricjam.dos import W_REF
-
     dw = h / float(k)
     fine = dw * np.arange(int(np.ceil((W_REF + 12.0 * h) / dw)) + 1)
     return np.unique(np.round(np.concatenate([fine, np.asarray(edges, float)]), 12))
@@ -186,8 +184,6 @@ def bootstrap_vs_seeds(counts_by_point, w_grid, h, subsets=(4, 8, 16), n_boot=40
     counts_by_point: {(mu, p): (S, G) counts}. Returns rows (mu, p, seeds, omega_star,
     half_width_rel) and, per point, the seeds for 5 % from half_width = c / sqrt(seeds).
     """
-    from fricjam.dos import omega_star_with_errors
-
     rows, need = [], {}
     for (mu, p), c in sorted(counts_by_point.items()):
         hw = []

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from fricjam.stats import mean_se
+
 SE_LEVEL = 2.0  # a difference "beyond its error": more than 2 standard errors
 
 
@@ -29,8 +31,6 @@ def pm(m, e, fmt=".3f") -> str:
 
 def seed_mean_se(x) -> tuple[float, float]:
     """(mean, SE) of one point's seeds as floats (fricjam.stats.mean_se)."""
-    from fricjam.stats import mean_se
-
     m, e, _ = mean_se(np.asarray(x, float))
     return float(m), float(e)
 

@@ -156,7 +156,7 @@ def read(fmt: str, path: str, mu: float, **kw) -> Packing:
         raise ValueError(f"parameter 'format' = {fmt!r} must be one of {FORMATS}")
     if not (np.isfinite(mu) and mu >= 0):
         raise ValueError(f"parameter 'mu' = {mu!r} must be finite and >= 0")
-    from fricjam.importers import contacts_csv, lammps
+    from fricjam.importers import contacts_csv, lammps  # here: the readers import this module's helpers
 
     pairs = kw.pop("pairs", None)
     if pairs is not None and fmt == "contacts-csv":

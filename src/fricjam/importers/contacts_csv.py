@@ -35,6 +35,8 @@ from __future__ import annotations
 import numpy as np
 
 from fricjam.ncio import FileFormatError
+from fricjam.contactset import separations
+from fricjam.importers import as_packing, check_count, read_text
 
 COLUMNS = {"particles": ("x", "y", "radius"), "contacts": ("i", "j", "f_n", "f_t")}
 ASSUMED = ("units of the file are fricjam's (lengths in mean diameters, forces in "
@@ -44,8 +46,6 @@ ASSUMED = ("units of the file are fricjam's (lengths in mean diameters, forces i
 
 def _sections(path: str) -> dict:
     """{section: [(line number, [fields])]} of the file, comments and blank lines dropped."""
-    from fricjam.importers import read_text
-
     out, name = {}, None
     for k, raw in enumerate(read_text(path, "contacts-csv"), start=1):
         line = raw.split("#", 1)[0].strip()
@@ -131,8 +131,6 @@ def _check_particles(path, P, lines, L):
 
 
 def _check_contacts(path, C, lines, n, x, y, R, L):
-    from fricjam.contactset import separations
-
     i, j = C["i"], C["j"]
     for k in range(i.size):
         if not (0 <= i[k] < n and 0 <= j[k] < n) or i[k] == j[k]:
@@ -158,8 +156,6 @@ def _check_contacts(path, C, lines, n, x, y, R, L):
 def read(path: str, mu: float, seed: int = 0, balance_tol: float = 1e-2, poisson: float = 0.5,
          kn0: float = 1.0):
     """The :class:`fricjam.records.Packing` of a contacts-csv file (module docstring)."""
-    from fricjam.importers import as_packing, check_count
-
     s = _sections(path)
     L = _box(path, s["box"])
     P, plines = _table(path, "particles", s["particles"])

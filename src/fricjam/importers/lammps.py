@@ -30,6 +30,10 @@ from __future__ import annotations
 import numpy as np
 
 from fricjam.ncio import FileFormatError
+from fricjam.contactset import separations
+from fricjam.importers import as_packing, check_count, read_text
+from fricjam.law import get
+from fricjam.neighbors import build_pairs
 
 HISTORY_ABSENT = "absent"
 
@@ -53,8 +57,6 @@ def _square(path, lo_hi: dict):
 def read_data_file(path: str):
     """(x, y, R, L) of a LAMMPS data file of atom_style sphere (module docstring), positions
     shifted to [0, L)."""
-    from fricjam.importers import read_text
-
     lines = read_text(path, "lammps-data")
     bounds, n, k0 = {}, None, None
     for k, raw in enumerate(lines, start=1):
@@ -94,8 +96,6 @@ def read_data_file(path: str):
 def _last_snapshot(path: str):
     """(box bounds {x: (lo, hi), y: ...}, column names, rows with their line numbers, the
     declared number of rows or None) of the last snapshot of a LAMMPS dump file (custom or local)."""
-    from fricjam.importers import read_text
-
     lines = read_text(path, "LAMMPS dump")
     starts = [k for k, s in enumerate(lines) if s.startswith("ITEM: TIMESTEP")]
     if not starts:
@@ -154,8 +154,6 @@ def read_pairs_dump(path: str, ids, x, y, L):
     """(i, j, f_n, f_t) of the touching pairs of a dump local of pair/local (module
     docstring), i and j as indices of the atoms' id order, i < j; FileFormatError if its
     distances are not the positions'."""
-    from fricjam.contactset import separations
-
     _, cols, rows, declared = _last_snapshot(path)
     if len(cols) < 6:
         raise FileFormatError(f"{path}: a pairs dump needs the columns patom1 patom2 dist force p1 p2, "
@@ -190,10 +188,6 @@ def read_pairs_dump(path: str, ids, x, y, L):
 
 def hertz_contacts(x, y, R, L, kn0: float = 1.0, law: str | None = None):
     """(i, j, f_n) of every overlapping pair, f_n of the law (None: Hertz, model §2)."""
-    from fricjam.contactset import separations
-    from fricjam.law import get
-    from fricjam.neighbors import build_pairs
-
     i, j = build_pairs(x, y, R, L, 0.0)
     i, j = i.astype(np.int64), j.astype(np.int64)
     _, _, r = separations(x, y, i, j, L)
@@ -209,8 +203,6 @@ def read(path: str, mu: float, pairs: str | None = None, dump: bool = False, see
          balance_tol: float = 1e-2, poisson: float = 0.5, kn0: float = 1.0):
     """The :class:`fricjam.records.Packing` of a LAMMPS data file (dump False) or dump, its
     tangential forces from the pairs dump when given (module docstring)."""
-    from fricjam.importers import as_packing, check_count
-
     if dump:
         ids, x, y, R, L = read_atoms_dump(path)
     else:
