@@ -17,16 +17,16 @@ sys.path.insert(0, str(Path(workflow.basedir) / "src"))
 from fricjam.config import coerce_numbers, figure_choices, resolve_preset  # noqa: E402
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS  # noqa: E402
 from fricjam.law import DEFAULT_LAW, get as get_law  # noqa: E402
-from fricjam.paths import law_root, tree_root  # noqa: E402
+from fricjam.store.paths import law_root, tree_root  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "schemas" / "config.schema.yaml"
 config.update(coerce_numbers(config, yaml.safe_load(SCHEMA.read_text())))
 PRESET = (config.get("protocol") or {}).get("preset")
 config.update(resolve_preset(config, PROTOCOL_PRESETS))
 # The per-packing tree of this run's protocol: results/ for the default, its own folder for
-# another (fricjam.paths.tree_root), so two protocols at one N never share a packing file.
+# another (fricjam.store.paths.tree_root), so two protocols at one N never share a packing file.
 # The contact law (config contact.law; absent: the default, Hertz-Mindlin): another law's
-# files, the dataset and figures too, live under results/law-{law}/ (fricjam.paths.law_root).
+# files, the dataset and figures too, live under results/law-{law}/ (fricjam.store.paths.law_root).
 LAW = (config.get("contact") or {}).get("law", DEFAULT_LAW)
 OUT = law_root(LAW)
 TREE = tree_root(config["protocol"], PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, PRESET, LAW)

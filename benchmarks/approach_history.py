@@ -1,6 +1,6 @@
 """When is n_m set? z and n_m along the preparation, at two box sizes (issue #29).
 
-Prepares packings with fricjam.pack.prepare's diagnostic trace (one row per convergence
+Prepares packings with fricjam.packer.pack.prepare's diagnostic trace (one row per convergence
 check: step, p / p_target, z, n_m among the non-rattlers, contacts at the Coulomb cap) and
 reports n_m at three moments of each run: when the pressure first reaches half the target
 (the jamming of the compression), when it first comes within 1 % of it, and at the end; means
@@ -17,7 +17,7 @@ import math
 import statistics
 from concurrent.futures import ProcessPoolExecutor
 
-from fricjam.pack import prepare
+from fricjam.packer.pack import prepare
 from fricjam.params import ContactParams, ProtocolParams
 
 

@@ -30,7 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from fricjam.records import read_modes
+from fricjam.store.records import read_modes
 
 FRICJAM = [sys.executable, "-m", "fricjam"]
 BLAS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")

@@ -1,9 +1,9 @@
 """Cost of the contact dashpots per particle-step, and per unit of simulated time.
 
-From one jammed packing (fricjam.pack.jammed_preparation, N, mu, p below) the damped step is
+From one jammed packing (fricjam.packer.pack.jammed_preparation, N, mu, p below) the damped step is
 timed (thread CPU time, one core) with: the drag alone (the default protocol's step, the
-baseline), the pairwise exact dashpot substep (fricjam.integrate.dashpot_sweep, dt = c_dt
-tau_c) and the explicit dashpots (forces of the step, dt capped by fricjam.pack.dashpot_dt),
+baseline), the pairwise exact dashpot substep (fricjam.packer.integrate.dashpot_sweep, dt = c_dt
+tau_c) and the explicit dashpots (forces of the step, dt capped by fricjam.packer.pack.dashpot_dt),
 each gamma_n = gamma_t = --gamma in the units of the contact at the packing's pressure,
 alternated over --repeats runs so that machine noise hits all alike. The cost per unit of
 simulated time divides by dt: the explicit update's cap is most of its cost.
@@ -18,9 +18,9 @@ import os
 import statistics
 import time
 
-from fricjam.contacts import Law
-from fricjam.integrate import run_chunk
-from fricjam.pack import dashpot_dt, jammed_preparation
+from fricjam.packer.contacts import Law
+from fricjam.packer.integrate import run_chunk
+from fricjam.packer.pack import dashpot_dt, jammed_preparation
 from fricjam.params import R_MIN
 
 

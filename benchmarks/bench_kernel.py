@@ -24,9 +24,9 @@ import time
 
 import numpy as np
 
-from fricjam.contacts import pair_forces_numpy
-from fricjam.integrate import TINY
-from fricjam.pack import jammed_preparation
+from fricjam.packer.contacts import pair_forces_numpy
+from fricjam.packer.integrate import TINY
+from fricjam.packer.pack import jammed_preparation
 from fricjam.params import ProtocolParams
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -1,6 +1,6 @@
 """Microseconds per particle-step of fricjam's kernel and of LAMMPS's two granular pair styles
 on the same jammed packing, one core each, runs alternated, median of --repeats
-(fricjam.lammps_peer.benchmark; the speed_error study runs the same as a rule).
+(fricjam.peers.lammps_peer.benchmark; the speed_error study runs the same as a rule).
 
 A jammed N = 1000 packing at p = 1e-4 (mu = 0.3) is prepared; N = 4000 and 16000 are its 2 x 2
 and 4 x 4 periodic tilings (the same local structure, so the same cost per disc). fricjam:
@@ -17,7 +17,7 @@ import tempfile
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from fricjam.lammps_peer import benchmark  # noqa: E402
+from fricjam.peers.lammps_peer import benchmark  # noqa: E402
 
 
 def main():

@@ -24,10 +24,10 @@ import numpy as np
 
 def matrix_of(base: str, n: int, packing: str | None):
     """The slip dynamical matrix (CSR), p, and what it was built from."""
-    from fricjam.classify import classify
-    from fricjam.contactset import build_contact_set
-    from fricjam.dynmat import dynamical_matrix
-    from fricjam.records import read_packing
+    from fricjam.spectrum.classify import classify
+    from fricjam.store.contactset import build_contact_set
+    from fricjam.spectrum.dynmat import dynamical_matrix
+    from fricjam.store.records import read_packing
 
     src = packing or base
     pk = read_packing(src)
@@ -36,7 +36,7 @@ def matrix_of(base: str, n: int, packing: str | None):
     mu = float(pk.attrs["mu"])
     k = 1 if packing else int(round(np.sqrt(n / x.size)))
     if k > 1:
-        from fricjam.contactset import separations
+        from fricjam.store.contactset import separations
 
         dx, dy, _ = separations(x, y, ci, cj, L)
         cells = [(a, b) for a in range(k) for b in range(k)]
@@ -58,8 +58,8 @@ def matrix_of(base: str, n: int, packing: str | None):
 
 def measure(base, n, packing, method, h):
     """One measurement (run in its own process): time, peak RSS, counts."""
-    from fricjam.dos import count_grid
-    from fricjam.eigen import analyse
+    from fricjam.spectrum.dos import count_grid
+    from fricjam.spectrum.eigen import analyse
 
     D, p, what, n_real = matrix_of(base, n, packing)
     grid = count_grid(np.linspace(0, 3, 61), h)

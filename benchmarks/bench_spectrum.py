@@ -19,12 +19,12 @@ import time
 import numpy as np
 import scipy.linalg
 
-from fricjam.classify import classify
-from fricjam.contactset import from_packing as contact_set_of
-from fricjam.dos import _grid, rescaled_frequencies, smoothed_dos
-from fricjam.dynmat import dynamical_matrix
-from fricjam.eigen import spectrum
-from fricjam.records import read_packing as load_packing
+from fricjam.spectrum.classify import classify
+from fricjam.store.contactset import from_packing as contact_set_of
+from fricjam.spectrum.dos import _grid, rescaled_frequencies, smoothed_dos
+from fricjam.spectrum.dynmat import dynamical_matrix
+from fricjam.spectrum.eigen import spectrum
+from fricjam.store.records import read_packing as load_packing
 
 
 def cli(args):
@@ -33,7 +33,7 @@ def cli(args):
 
 
 def ratio_low(w, h):
-    """D_s(0.1) / D_s(1) of the smoothed DOS (the standard grid of fricjam.dos)."""
+    """D_s(0.1) / D_s(1) of the smoothed DOS (the standard grid of fricjam.spectrum.dos)."""
     grid = _grid()
     d = smoothed_dos(w, grid, h)
     return float(np.interp(0.1, grid, d) / np.interp(1.0, grid, d))

@@ -19,8 +19,8 @@ import time
 import numpy as np
 
 from bench_kernel import advance_with, baseline_kernel
-from fricjam.integrate import TINY
-from fricjam.pack import jammed_preparation
+from fricjam.packer.integrate import TINY
+from fricjam.packer.pack import jammed_preparation
 
 
 def subnormals(st) -> int:

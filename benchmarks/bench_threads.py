@@ -21,8 +21,8 @@ import time
 import numba
 import numpy as np
 
-from fricjam.lammps_peer import tile_preparation
-from fricjam.pack import jammed_preparation, use_threads
+from fricjam.peers.lammps_peer import tile_preparation
+from fricjam.packer.pack import jammed_preparation, use_threads
 
 STATE = ("x", "y", "th", "vx", "vy", "w", "fx", "fy", "tau", "ft", "pi", "pj", "box")
 

@@ -23,9 +23,9 @@ import numpy as np
 
 
 def check(path: str, hs, edges) -> list[dict]:
-    from fricjam import eigen
-    from fricjam.records import read_dynmat as load_matrix
-    from fricjam.dos import count_grid, omega2_at, omega_star, omega_star_counts, rescaled_frequencies
+    from fricjam.spectrum import eigen
+    from fricjam.store.records import read_dynmat as load_matrix
+    from fricjam.spectrum.dos import count_grid, omega2_at, omega_star, omega_star_counts, rescaled_frequencies
 
     dm = load_matrix(path)
     D, p = dm.D, float(dm.attrs["p_target"])

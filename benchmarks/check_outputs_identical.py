@@ -12,7 +12,7 @@ import subprocess
 import sys
 import tempfile
 
-from fricjam.records import differences, read_classes, read_dynmat, read_modes
+from fricjam.store.records import differences, read_classes, read_dynmat, read_modes
 
 SKIP = {"wall_time_s", "assembly_time_s", "eigen_time_s", "source"}
 

@@ -2,9 +2,9 @@
 
 The creep is the stage of a preparation at the target pressure: from the first convergence check
 with |p / p_t - 1| <= 1 % to convergence (benchmarks/RESULTS.md §28, where n_m falls by 0.06 to
-0.13 while z stays). Each packing is prepared with fricjam.pack.prepare's trace, whose records
+0.13 while z stays). Each packing is prepared with fricjam.packer.pack.prepare's trace, whose records
 count, between consecutive checks (every check_every steps) and among the non-rattlers'
-contacts (fricjam.pack.contact_events): contacts made and broken, contacts onto the Coulomb
+contacts (fricjam.packer.pack.contact_events): contacts made and broken, contacts onto the Coulomb
 cap, off it while staying in contact, and off it by breaking. Per packing the script sums them
 over the creep and divides by the mean number of contacts then (events per contact), and
 splits the net change of the contacts at the cap into its three terms. Means +- SE over seeds
@@ -20,7 +20,7 @@ with its creep's totals and its first and last records) go to a JSON-lines file.
 The study's own records (the protocol's check_every, one JSON per packing) come from the
 finite-size study's rule creep_events (`fricjam creep`, configs/finite_size.yaml's
 finite_size.creep); this script is for other samplings (--check-every). The records and the
-tables are fricjam.creep's and fricjam.report.creep_section's.
+tables are fricjam.studies.creep's and fricjam.pages.report.creep_section's.
 """
 import argparse
 import json
@@ -28,10 +28,10 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
-from fricjam.creep import creep_record, read_records
-from fricjam.pack import prepare
+from fricjam.studies.creep import creep_record, read_records
+from fricjam.packer.pack import prepare
 from fricjam.params import ContactParams, ProtocolParams
-from fricjam.report import creep_section
+from fricjam.pages.report import creep_section
 
 
 def run(args):

@@ -1,9 +1,9 @@
 """The paper's three observations of fig 1 for the protocols of a protocol scan (issue #27).
 
 Reads the JSON-lines records of benchmarks/protocol_scan.py (one per packing), builds the
-preparation study's table from them (fricjam.scans.scan_table, fricjam.preparation.preparation_table: means, SE, the
+preparation study's table from them (fricjam.studies.scans.scan_table, fricjam.studies.preparation.preparation_table: means, SE, the
 two-mode test of n_m) and prints the preparation page's observation section
-(fricjam.report.observations_section): the approach to the line, the change of n_m with p
+(fricjam.pages.report.observations_section): the approach to the line, the change of n_m with p
 with its bimodal points, and d n_m / d log10 gamma_g between protocols that differ only in
 the drag. Records classified with another contact rule than --eps-f are refused.
 
@@ -13,8 +13,8 @@ the drag. Records classified with another contact rule than --eps-f are refused.
 import argparse
 from pathlib import Path
 
-from fricjam.scans import scan_table
-from fricjam.report import observations_section
+from fricjam.studies.scans import scan_table
+from fricjam.pages.report import observations_section
 
 
 def main():

@@ -4,9 +4,9 @@ Runs the golden packing (tests/golden) through pack, classify, dynmat and dos in
 environment and prints, as one JSON line: OpenBLAS's core type (threadpoolctl, if installed),
 the dos file's exact digest (the old golden test), its largest eigenvalue difference from the
 stored golden spectrum tests/golden/dos.nc in units of eps lambda_max, what
-fricjam.records.spectrum_differences finds (the golden test), and, for the N = 64 packing of
+fricjam.spectrum.eigen.spectrum_differences finds (the golden test), and, for the N = 64 packing of
 tests/data (a 186-dof matrix), the largest difference between the four LAPACK drivers in this
-run, against fricjam.eigen.eigenvalue_tolerance. Run it once per OpenBLAS core type:
+run, against fricjam.spectrum.eigen.eigenvalue_tolerance. Run it once per OpenBLAS core type:
 
     for c in Haswell Zen Sandybridge Nehalem Core2 Prescott; do
         OPENBLAS_CORETYPE=$c python benchmarks/lapack_variation.py; done
@@ -22,11 +22,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "golden"))
 import make_golden  # noqa: E402
 
-from fricjam.classify import classify  # noqa: E402
-from fricjam.contactset import from_packing  # noqa: E402
-from fricjam.dynmat import dynamical_matrix  # noqa: E402
-from fricjam.eigen import LAPACK_DRIVERS, eigenvalue_tolerance, spectrum  # noqa: E402
-from fricjam.records import read_modes, read_packing, spectrum_differences  # noqa: E402
+from fricjam.spectrum.classify import classify  # noqa: E402
+from fricjam.store.contactset import from_packing  # noqa: E402
+from fricjam.spectrum.dynmat import dynamical_matrix  # noqa: E402
+from fricjam.spectrum.eigen import LAPACK_DRIVERS, eigenvalue_tolerance, spectrum  # noqa: E402
+from fricjam.spectrum.eigen import spectrum_differences  # noqa: E402
+from fricjam.store.records import read_modes, read_packing  # noqa: E402
 
 EPS = float(np.finfo(float).eps)
 

@@ -4,7 +4,7 @@ finite-size laws (issue #40, step 3), from the stored protocol scans.
 Reads the scans' rows of the default protocol (the fixed damping: variant 'default' or its
 spelled-out overrides 'damping_p_ref=0.00024,gamma_g=0.05'), eps_f = 1e-5, at (mu, p), and
 prints per N the seeds, mean +- SE of z, n_m and dz, then per quantity the power law
-q = q_inf + c N^(-x) against q = a + b log10 N (fricjam.intensive.size_law: AIC, q_inf with its
+q = q_inf + c N^(-x) against q = a + b log10 N (fricjam.studies.intensive.size_law: AIC, q_inf with its
 95 % bootstrap interval where the power law wins, else "no limit within N <= the largest").
 
     python benchmarks/n_limit.py --mu 0.3 --p 1e-5 benchmarks/results/intensive_scan.jsonl \
@@ -17,7 +17,7 @@ import json
 
 import numpy as np
 
-from fricjam.intensive import size_law
+from fricjam.studies.intensive import size_law
 
 DEFAULT = ("default", "damping_p_ref=0.00024,gamma_g=0.05")
 

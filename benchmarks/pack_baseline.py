@@ -17,7 +17,7 @@ import sys
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 
-from fricjam.records import differences, packing_attrs, read_packing
+from fricjam.store.records import differences, packing_attrs, read_packing
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 METADATA = {"wall_time_s"}

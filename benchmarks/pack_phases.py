@@ -16,7 +16,7 @@ import sys
 CHILD = r"""
 import json, sys, time
 t0 = time.perf_counter()
-from fricjam.pack import Preparation, use_threads
+from fricjam.packer.pack import Preparation, use_threads
 from fricjam.params import ContactParams, ProtocolParams
 n, mu, p, seed, steps, T = sys.argv[1:7]
 n, seed, steps, T = int(n), int(seed), int(steps), int(T)

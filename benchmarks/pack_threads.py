@@ -14,7 +14,7 @@ import sys
 import tempfile
 import time
 
-from fricjam.records import differences, read_packing
+from fricjam.store.records import differences, read_packing
 
 METADATA = {"wall_time_s", "threads"}
 

@@ -13,7 +13,7 @@ straight line of RESULTS 12.3 instead:
         results/modes/slip/N16000/mu1000/p1.41e-06/seed{0,1}.nc \\
         results/classes/N16000/mu1000/p1.41e-06/seed{0,1}.nc
 
-This script pools those files exactly as the study's datasets do (fricjam.dataset.build_dataset
+This script pools those files exactly as the study's datasets do (fricjam.studies.dataset.build_dataset
 on a one-point grid: mean dz, w* with its bootstrap interval, the resolution test), and prints
 the point beside the line fitted to the resolved points of results/finite_size/N*/dataset.nc
 (the line's value and 95 % bootstrap band at the point's dz).
@@ -28,10 +28,10 @@ import sys
 import numpy as np
 import yaml
 
-from fricjam.dataset import build_dataset
-from fricjam.dos import bandwidth_at
-from fricjam.finite_size import datasets, line_at, point_text, resolved_points
-from fricjam.paths import fnum
+from fricjam.studies.dataset import build_dataset
+from fricjam.spectrum.dos import bandwidth_at
+from fricjam.studies.finite_size import datasets, line_at, point_text, resolved_points
+from fricjam.store.paths import fnum
 
 
 def point_files(results, n, mu, p):

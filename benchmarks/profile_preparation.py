@@ -1,7 +1,7 @@
 """Where the steps of a preparation go: a phase profile of the packer (diagnostic).
 
 For every (N, mu, p, seed) one packing is prepared with the trace switched on
-(``fricjam.pack.prepare(trace=...)``: one record per convergence check, with the scaled force
+(``fricjam.packer.pack.prepare(trace=...)``: one record per convergence check, with the scaled force
 residual, pressure error, kinetic energy, z, n_m and the number of contacts at the Coulomb
 cap). The run is cut into four phases (:func:`phases`):
 
@@ -57,7 +57,7 @@ def phases(trace, p_tol):
 
 def run_one(args):
     n, mu, p, seed, overrides = args
-    from fricjam.pack import prepare
+    from fricjam.packer.pack import prepare
     from fricjam.params import ContactParams, ProtocolParams
 
     trace = []

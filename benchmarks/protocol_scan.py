@@ -15,11 +15,11 @@ import statistics
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from fricjam.classify import classify
-from fricjam.contactset import build_contact_set
-from fricjam.pack import prepare
+from fricjam.spectrum.classify import classify
+from fricjam.store.contactset import build_contact_set
+from fricjam.packer.pack import prepare
 from fricjam.params import ContactParams, ProtocolParams
-from fricjam.scans import parse_variant
+from fricjam.studies.scans import parse_variant
 
 
 def run_one(n, mu, p, seed, overrides, variant=None, eps_f=0.0):

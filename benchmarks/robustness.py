@@ -2,7 +2,7 @@
 
 For every packing of a study (results/packings/N{N}/...), every contact rule (eps_f of the
 scan x rattler rule), bandwidth h/2, h, 2h and level 0.15, 0.2, 0.3: the censored per-packing
-fit (fricjam.robustness, fricjam.linearity). Writes the per-packing rows and the fits as CSV
+fit (fricjam.studies.robustness, fricjam.studies.linearity). Writes the per-packing rows and the fits as CSV
 and prints the table.
 
     python benchmarks/robustness.py --n 1000 --mu 0.001 0.01 0.1 0.3 1 10 1000 \
@@ -33,8 +33,8 @@ from multiprocessing import Pool
 
 import numpy as np
 
-from fricjam.classify import EPS_F_LIST
-from fricjam.robustness import all_settings, fit_rows, packing_rows, rows_from_files
+from fricjam.spectrum.classify import EPS_F_LIST
+from fricjam.studies.robustness import all_settings, fit_rows, packing_rows, rows_from_files
 
 COLS = ("eps_f", "rattler_rule", "h_factor", "level", "n_resolved", "n_upper_limits", "slope",
         "slope_low", "slope_high", "intercept", "intercept_low", "intercept_high",

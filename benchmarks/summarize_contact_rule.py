@@ -14,8 +14,8 @@ import glob
 
 import numpy as np
 
-from fricjam.ncio import open_dataset_checked
-from fricjam.records import read_packing
+from fricjam.store.ncio import open_dataset_checked
+from fricjam.store.records import read_packing
 
 
 def scan_table(ds):

@@ -1,7 +1,7 @@
 """The finite-size study's tables (RESULTS.md sections 12, 23, 24): its results page.
 
 Kept for the commands quoted in RESULTS; the tables are now the library's
-(:func:`fricjam.report.finite_size_page`), the page that
+(:func:`fricjam.pages.report.finite_size_page`), the page that
 
     python -m fricjam report finite_size --out docs/results/finite_size.md
 
@@ -11,7 +11,7 @@ writes. This prints the same page from a results folder (default results):
 """
 import sys
 
-from fricjam.report import page
+from fricjam.pages.report import page
 
 
 def main(results="results"):

@@ -8,8 +8,8 @@ import os
 import sys
 
 import numpy as np
-from fricjam.ncio import open_dataset_checked
-from fricjam.records import packing_attrs
+from fricjam.store.ncio import open_dataset_checked
+from fricjam.store.records import packing_attrs
 
 
 def main(results):

@@ -2,7 +2,7 @@
 # they move with the box? Every protocol at N = 256, 1000 (16 seeds) and 4000 (6 seeds), at
 # the points where the finite-size study saw n_m move (mu = 0.3, p = 1e-4) and their
 # neighbours. Protocols: the base (config.yaml's, the fixed damping) and each candidate cause
-# varied alone from it (fricjam.preparation.protocol_design), plus the earlier default.
+# varied alone from it (fricjam.studies.preparation.protocol_design), plus the earlier default.
 #   snakemake -j2 --configfile configs/intensive.yaml
 #   python -m fricjam report intensive --out docs/results/intensive.md
 # Writes results/intensive/ (intensive.nc, figures/fig_intensive); the base protocol's

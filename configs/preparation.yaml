@@ -5,7 +5,7 @@
 # Writes results/preparation/ only: preparation.nc over (protocol, N, mu, p, seed) with the
 # protocol values as coordinates, and figures/. Protocols: the base protocol (config.yaml's
 # `protocol`, whose packings are the shared files) and each axis below varied alone from it
-# (fricjam.preparation.protocol_design); every packing classified with config.yaml's contact
+# (fricjam.studies.preparation.protocol_design); every packing classified with config.yaml's contact
 # rule (classify.eps_f, rattler_rule).
 study: preparation
 # The protocol of this study's results: the scaled damping (every damping in the units of the

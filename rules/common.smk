@@ -7,14 +7,15 @@ import hashlib
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import numpy as np
 
-from fricjam.dos import bandwidth_at, count_grid
-from fricjam.dynmat import TREATMENTS
+from fricjam.spectrum.dos import bandwidth_at, count_grid
+from fricjam.spectrum.dynmat import TREATMENTS
 from fricjam.params import has_dashpots
-from fricjam.paths import PAPER_FIGURES, fnum, point as _point  # the one spelling of numbers and paths
+from fricjam.store.paths import PAPER_FIGURES, fnum, point as _point  # the one spelling of numbers and paths
 from fricjam.versions import STAGES, pack_version  # each rule's params: what its stage computes
 
 SRC = Path(workflow.basedir) / "src" / "fricjam"
@@ -51,24 +52,36 @@ wildcard_constraints:
     treatment="|".join(TREATMENTS),
 
 
+# The sub-packages by layer (src/fricjam/<layer>/): a module's layer is where it lives, not what
+# it computes, so the figure hashes read every import path and module name as if the module
+# stood in src/fricjam itself (fricjam.studies.finite_size -> fricjam.finite_size): moving a
+# module between layers reruns no figure, editing its code does.
+_LAYER = re.compile(r"\bfricjam([./])(?:store|spectrum|packer|studies|peers|pages)[./]|\bfricjam\.(?:store|spectrum|packer|studies|peers|pages)(?= import )")
+
+
+def _layerless(text):
+    return _LAYER.sub(lambda m: "fricjam" + (m.group(1) or ""), text)
+
+
 @functools.lru_cache(maxsize=None)
 def _figures_source():
-    """figures.py as (name or None, source) per top-level node, parsed once per run."""
-    src = (SRC / "figures.py").read_text()
+    """pages/figures.py as (name or None, source) per top-level node, parsed once per run."""
+    src = (SRC / "pages" / "figures.py").read_text()
     return tuple((node.name if isinstance(node, ast.FunctionDef) else None,
-                  ast.get_source_segment(src, node) or "") for node in ast.parse(src).body)
+                  _layerless(ast.get_source_segment(src, node) or "")) for node in ast.parse(src).body)
 
 
 def figure_hash(name, *modules):
-    """Hash of one figure's function in figures.py plus the module's shared code (helpers
-    named _*, imports, constants) and of the library modules whose analysis it draws (file
-    names under src/fricjam): editing one figure reruns only that figure."""
+    """Hash of one figure's function in pages/figures.py plus the module's shared code
+    (helpers named _*, imports, constants) and of the library modules whose analysis it draws
+    (file names under src/fricjam), each read layer-free (_layerless): editing one figure
+    reruns only that figure."""
     h = hashlib.sha256()
     for fn, segment in _figures_source():
         if fn is None or fn == name or fn.startswith("_"):
             h.update(segment.encode())
     for m in ("cli/study.py",) + modules:
-        h.update((SRC / m).read_bytes())
+        h.update(_layerless((SRC / m).read_text()).encode())
     return h.hexdigest()[:16]
 
 
@@ -121,7 +134,7 @@ def protocol_args(overrides=None):
 
 def bandwidth(n):
     """The w* bandwidth at n discs (config dos.omega_star_bandwidth, shrinking as 1/L above
-    dos.bandwidth_ref_n where that is set): fricjam.dos.bandwidth_at."""
+    dos.bandwidth_ref_n where that is set): fricjam.spectrum.dos.bandwidth_at."""
     d = config["dos"]
     return bandwidth_at(float(d["omega_star_bandwidth"]), int(n), d.get("bandwidth_ref_n"))
 

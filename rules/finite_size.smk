@@ -62,7 +62,7 @@ rule fig5:
     benchmark:
         "logs/timings/finite_size/fig5.tsv"
     params:
-        code=figure_hash("fig5", "finite_size.py", "linearity.py"),  # its fit and the points' reading
+        code=figure_hash("fig5", "studies/finite_size.py", "studies/linearity.py"),  # its fit and the points' reading
     threads: 1
     resources:
         mem_mb=1000,
@@ -86,7 +86,7 @@ rule fig1_sizes:
     benchmark:
         "logs/timings/finite_size/fig1_sizes.tsv"
     params:
-        code=figure_hash("fig1_sizes", "finite_size.py", "intensive.py"),  # the laws behind its stars
+        code=figure_hash("fig1_sizes", "studies/finite_size.py", "studies/intensive.py"),  # the laws behind its stars
     threads: 1
     resources:
         mem_mb=1000,

@@ -1,6 +1,6 @@
 # The preparation study (config study: preparation, configs/preparation.yaml; and the intensive
 # study, config study: intensive, the same design over box sizes into results/intensive/): the protocol's
-# damping and compression as axes (fricjam.preparation_design.protocol_design: each axis varied
+# damping and compression as axes (fricjam.studies.preparation_design.protocol_design: each axis varied
 # alone from the base protocol), every packing classified with the study's contact rule, one
 # table results/preparation/preparation.nc over (protocol, N, mu, p, seed) with the protocol
 # values as coordinates, and its figures. The base protocol's packings are the shared

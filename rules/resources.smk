@@ -1,7 +1,7 @@
 # Resources of each job, sized from measurements (benchmarks/RESULTS.md, "Cluster resources"):
 # a job's runtime and memory as functions of N and p, and the priority that starts long
-# packings first. The spectrum method follows fricjam.eigen's auto rule.
-from fricjam.eigen import AUTO_SLICE_DOF
+# packings first. The spectrum method follows fricjam.spectrum.eigen's auto rule.
+from fricjam.spectrum.eigen import AUTO_SLICE_DOF
 
 # Median steps of a preparation at the default protocol: 7.5e5 (N/1000)^0.72 (p/1.41e-6)^-0.70
 # (fit to N = 256 / 1000 / 4000 and p = 1e-5 / 1.41e-6, 4-16 seeds); the slowest of 48
@@ -49,7 +49,7 @@ DOF_PER_DISC = 2.8  # x, y, theta of the non-rattlers: about 2.8 per disc at N =
 
 
 def spectrum_method(n):
-    """The method `fricjam dos --method auto` takes (fricjam.eigen.AUTO_SLICE_DOF = 3000 dof, at
+    """The method `fricjam dos --method auto` takes (fricjam.spectrum.eigen.AUTO_SLICE_DOF = 3000 dof, at
     ~2.8 dof per disc), or the configured one."""
     m = config["dos"].get("method", "auto")
     return m if m != "auto" else ("slice" if DOF_PER_DISC * n > AUTO_SLICE_DOF else "dense")

@@ -89,7 +89,7 @@ def fs_approach_classes():
 
 
 def fs_creep():
-    """The creep records of finite_size.creep (fricjam.creep): one JSON per (N, mu, p, seed)."""
+    """The creep records of finite_size.creep (fricjam.studies.creep): one JSON per (N, mu, p, seed)."""
     return [f"{FS_DIR}/creep/N{n}/mu{fnum(c['mu'])}/p{fnum(c['p'])}/seed{s}.json"
             for c in FS.get("creep", []) for n in c["n_discs"] for s in range(int(c["seeds"]))]
 
@@ -165,8 +165,8 @@ def se_targets():
 
 
 # --- preparation (rules/preparation.smk) -----
-from fricjam.paths import INTENSIVE_FIGURES, PREPARATION_FIGURES
-from fricjam.preparation_design import protocol_design, protocol_values, study_files
+from fricjam.store.paths import INTENSIVE_FIGURES, PREPARATION_FIGURES
+from fricjam.studies.preparation_design import protocol_design, protocol_values, study_files
 
 # The intensive study (configs/intensive.yaml) is a preparation study over box sizes: the same
 # rules, its own folder, table name and figure.
@@ -176,7 +176,7 @@ PREP_DIR = f"results/{PREP_STUDY}"
 PREP_TABLE = f"{PREP_DIR}/{PREP_STUDY}.nc"
 # The axes' keys are checked here, before any job is planned (ValueError naming the key).
 PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("extra", {})) if PREP else {}
-# The study's settings: the one list of its points (fricjam.preparation_design.study_points), for the
+# The study's settings: the one list of its points (fricjam.studies.preparation_design.study_points), for the
 # Snakefile's inputs and the table alike.
 PREP_SETTINGS = dict(base=config["protocol"], tree=TREE, protocols=PROTOCOLS, n_discs=N, mu=config["mu"],
                      pressures=config["pressures"], seeds=config["seeds"],
@@ -198,8 +198,8 @@ def preparation_targets():
 # --- claims (rules/claims.smk) -----
 def claims_inputs():
     """What the ledger reads beyond the default target, at the smallest p: the frictionless
-    treatment's spectra and the lowest eigenvectors of every packing (fricjam.claims), and the
-    packings and classes files whose slip matrices claim 10 doctors (fricjam.counting)."""
+    treatment's spectra and the lowest eigenvectors of every packing (fricjam.pages.claims), and the
+    packings and classes files whose slip matrices claim 10 doctors (fricjam.studies.counting)."""
     return dict(dataset="results/dataset.nc",
                 frictionless=[point("modes", mu, P_MIN, s, "frictionless") for mu in MUS for s in SEEDS],
                 vectors=[point("vectors", mu, P_MIN, s, "slip") for mu in MUS for s in SEEDS],

@@ -11,7 +11,7 @@ properties:
     type: object
     additionalProperties: false
     required: [axes]
-    description: "the preparation study (configs/preparation.yaml): protocols around the base protocol (fricjam.preparation.protocol_design)"
+    description: "the preparation study (configs/preparation.yaml): protocols around the base protocol (fricjam.studies.preparation.protocol_design)"
     properties:
       axes:
         type: object
@@ -101,7 +101,7 @@ properties:
             seeds: {type: integer, minimum: 2}
       creep:
         type: array
-        description: "(mu, p) points whose preparations are rerun with their trace, writing the contact events of the creep (fricjam.creep) per N and seed; the page's creep section reads them"
+        description: "(mu, p) points whose preparations are rerun with their trace, writing the contact events of the creep (fricjam.studies.creep) per N and seed; the page's creep section reads them"
         items:
           type: object
           additionalProperties: false
@@ -176,7 +176,7 @@ properties:
     additionalProperties: false
     required: [zero_tol, bins, omega_star_bandwidth, bootstrap]
     properties:
-      method: {enum: [dense, slice, auto], description: "eigvalsh, spectrum slicing, or by size (fricjam.eigen.AUTO_SLICE_DOF)"}
+      method: {enum: [dense, slice, auto], description: "eigvalsh, spectrum slicing, or by size (fricjam.spectrum.eigen.AUTO_SLICE_DOF)"}
       zero_tol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.001}
       bins:
         type: object
@@ -190,7 +190,7 @@ properties:
       bandwidth_ref_n:
         type: integer
         minimum: 1
-        description: "above this N the bandwidth shrinks with the box, h sqrt(bandwidth_ref_n / N) (fricjam.dos.bandwidth_at); absent: the same h at every N"
+        description: "above this N the bandwidth shrinks with the box, h sqrt(bandwidth_ref_n / N) (fricjam.spectrum.dos.bandwidth_at); absent: the same h at every N"
       bootstrap: {type: integer, minimum: 0}
   figures:
     description: "figure choices; fig3c_mu, fig3d_mu and fig4.mu default to the grid value nearest the paper's (0.3, 0.001, 0.001)"

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fricjam.pack import prepare
+from fricjam.packer.pack import prepare
 from fricjam.params import ContactParams, ProtocolParams
 
 

@@ -1,7 +1,7 @@
-"""fricjam.approach: the power-law and offset fits recover known laws."""
+"""fricjam.studies.approach: the power-law and offset fits recover known laws."""
 import numpy as np
 
-from fricjam.approach import offset_fit, power_fit
+from fricjam.studies.approach import offset_fit, power_fit
 
 P = np.array([3e-7, 6e-7, 1.41e-6, 3e-6, 1e-5, 3e-5, 1e-4])
 

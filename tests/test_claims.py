@@ -1,11 +1,11 @@
-"""fricjam.claims: the ledger's pieces on known inputs (the mu -> 0 limit of an exact power
+"""fricjam.pages.claims: the ledger's pieces on known inputs (the mu -> 0 limit of an exact power
 law, the estimators' per-packing sets, the verdict vocabulary) and a results folder where no
 study has run (every claim that needs one says so). The ledger of a real study is built by
 the workflow test (tests/test_workflow.py::test_claims_target_builds_the_ledger)."""
 import numpy as np
 import pytest
 
-from fricjam import claims as C
+from fricjam.pages import claims as C
 
 
 def test_mu_limit_of_an_exact_power_law():
@@ -49,16 +49,16 @@ def test_no_study_run_every_claim_says_so(tmp_path):
 
 
 def test_report_claims_needs_the_dataset(tmp_path):
-    from fricjam.report import page
+    from fricjam.pages.report import page
 
     with pytest.raises(FileNotFoundError, match="dataset.nc"):
         page("claims", str(tmp_path))
 
 
 # ------------------------------------------------------------------------------ the rules
-# For every rule of fricjam.verdicts: an input that must make it fail, one that must make it
+# For every rule of fricjam.studies.verdicts: an input that must make it fail, one that must make it
 # hold, and (where the rule has one) the reading of too little data, as constructed numbers.
-from fricjam import verdicts as V  # noqa: E402
+from fricjam.studies import verdicts as V  # noqa: E402
 
 NAN = float("nan")
 FIT_OK = dict(slope=0.2, slope_low=0.18, slope_high=0.22, **{f"{k}_{e}": v for k in
@@ -151,7 +151,7 @@ def test_claim_17_measure_on_spectra_with_and_without_the_hertz_softening(soften
 
 
 def _law_inputs(rng, shuffle: bool):
-    """A per-packing table as fricjam.claims.packing_w_stars gives it: w* = 0.2 dz exactly (plus
+    """A per-packing table as fricjam.pages.claims.packing_w_stars gives it: w* = 0.2 dz exactly (plus
     a counting error), every packing resolved at h and h/2; dz shuffled across packings if asked."""
     n = 60
     mu = np.repeat([0.001, 0.01, 0.1, 0.3, 1.0, 1000.0], n // 6)
@@ -171,7 +171,7 @@ def _law_inputs(rng, shuffle: bool):
 @pytest.mark.slow
 @pytest.mark.parametrize("shuffle,verdict", [(False, "holds"), (True, "fails")])
 def test_claim_8_rule_on_a_law_and_on_its_dz_shuffled(shuffle, verdict):
-    """The claim's own fits (fricjam.claims.estimator_fits) on a table where w* = a dz holds, and
+    """The claim's own fits (fricjam.pages.claims.estimator_fits) on a table where w* = a dz holds, and
     on the same table with dz shuffled across packings (no law): holds, then fails. The law's
     scatter is made free of trends in log mu and log p: the rule tests four 95 % intervals on
     the primary estimator, so a noisy exact law would fail it by chance in about 1 - 0.95^4 =
@@ -183,11 +183,11 @@ def test_claim_8_rule_on_a_law_and_on_its_dz_shuffled(shuffle, verdict):
 
 
 def test_doctored_networks_obey_maxwell_below_the_line(packings):
-    """fricjam.counting on a small packing: every doctored matrix at dz < 0 has at least -N' dz
+    """fricjam.studies.counting on a small packing: every doctored matrix at dz < 0 has at least -N' dz
     zero and negative modes (Maxwell's count cannot fail there)."""
-    from fricjam.classify import classify
-    from fricjam.contactset import from_packing
-    from fricjam.counting import doctored_rows
+    from fricjam.spectrum.classify import classify
+    from fricjam.store.contactset import from_packing
+    from fricjam.studies.counting import doctored_rows
 
     pk = packings(n=48, mu=0.3, p=1e-4)
     cs = from_packing(pk)

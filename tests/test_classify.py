@@ -4,9 +4,9 @@ from pathlib import Path
 
 import numpy as np
 
-from fricjam.classify import (EPS_F_LIST, RATTLER_RULES, carries_force, classify, eps_label,
+from fricjam.spectrum.classify import (EPS_F_LIST, RATTLER_RULES, carries_force, classify, eps_label,
                               find_rattlers, scan)
-from fricjam.contactset import build_contact_set
+from fricjam.store.contactset import build_contact_set
 
 
 def test_rattler_removal_is_iterative():
@@ -136,7 +136,7 @@ def test_eps_f_zero_reproduces_the_stored_classes_file_bit_for_bit(tmp_path):
     (commit 755b9ff) from the stored packing beside it; eps_f = 0 gives every variable and
     attribute of it again, bit for bit (the new file only adds the rule's own)."""
     from fricjam.cli import main
-    from fricjam.ncio import open_checked
+    from fricjam.store.ncio import open_checked
 
     data = Path(__file__).parent / "data"
     out = tmp_path / "c.nc"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fricjam.cli import BAD_INPUT, UNCONVERGED, main, negative_values_joined
-from fricjam.records import read_packing
+from fricjam.store.records import read_packing
 from test_importers import _write_dumps
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -34,7 +34,7 @@ def csv(tmp_path, particles, contacts, length):
 
 
 def lammps_data(tmp_path, n):
-    from fricjam.lammps_peer import write_data
+    from fricjam.peers.lammps_peer import write_data
 
     pk = read_packing(str(PACKING))
     f, z = tmp_path / "in.data", np.zeros(n)

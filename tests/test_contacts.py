@@ -3,9 +3,9 @@ numba against NumPy."""
 import numpy as np
 import pytest
 
-from fricjam.contacts import Law, pair_forces, pair_forces_numpy
+from fricjam.packer.contacts import Law, pair_forces, pair_forces_numpy
 from fricjam.law.hertz_mindlin import energy as hertz_energy
-from fricjam.contactset import build_contact_set, mobilization
+from fricjam.store.contactset import build_contact_set, mobilization
 
 KAPPA = 2.0 / 3.0
 
@@ -173,8 +173,8 @@ def test_threaded_forces_equal_serial_to_the_bit(rng, strips_n):
     any number of strips (the thread count only sets the strips)."""
     import numba
 
-    from fricjam.contacts import pair_forces_threaded, pair_reff
-    from fricjam.neighbors import domain_history, domains, strips
+    from fricjam.packer.contacts import pair_forces_threaded, pair_reff
+    from fricjam.packer.neighbors import domain_history, domains, strips
 
     x, y, R, L, pi, pj = random_dense(rng, n=120)
     n = x.size

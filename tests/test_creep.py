@@ -1,11 +1,11 @@
-"""fricjam.creep: the creep stage of a trace, its records and their summary per (mu, p, N)."""
+"""fricjam.studies.creep: the creep stage of a trace, its records and their summary per (mu, p, N)."""
 import json
 
 import numpy as np
 import pytest
 
-from fricjam.creep import creep_stage, read_records, summary
-from fricjam.pack import EVENTS, prepare
+from fricjam.studies.creep import creep_stage, read_records, summary
+from fricjam.packer.pack import EVENTS, prepare
 from fricjam.params import ContactParams, ProtocolParams
 
 
@@ -119,7 +119,7 @@ def _row(n, start, end, dn, se=0.005, steps=1e4, loss=None):
 def test_mechanism_says_the_creep_makes_the_n_dependence_only_when_the_numbers_do():
     """Written first, the input that must not read 'made during the creep': n_m already
     N-dependent at the start of the creep. Then one where the start agrees and the end does not."""
-    from fricjam.creep import mechanism
+    from fricjam.studies.creep import mechanism
 
     already = mechanism([_row(256, 0.30, 0.24, -0.06), _row(4000, 0.20, 0.14, -0.06)])[0]
     assert "made during the creep" not in already and "depends on N" in already and "about as many" in already
@@ -129,7 +129,7 @@ def test_mechanism_says_the_creep_makes_the_n_dependence_only_when_the_numbers_d
 
 
 def test_the_page_section_tables_the_records_and_says_when_there_are_none():
-    from fricjam.report import creep_section
+    from fricjam.pages.report import creep_section
 
     assert creep_section([])[0].startswith("No creep records")
     recs = [_record(256, s, 20 + s, -0.1) for s in range(3)] + [_record(4000, s, 60 + s, -0.2) for s in range(3)]
@@ -141,7 +141,7 @@ def test_the_page_section_tables_the_records_and_says_when_there_are_none():
 def test_mechanism_reads_a_longer_creep_only_at_one_loss_rate():
     """Written first: the bigger box loses faster per step (the rates differ by 2 SE): no 'lasts
     longer' sentence. Then a longer creep at one rate: the sentence."""
-    from fricjam.creep import mechanism
+    from fricjam.studies.creep import mechanism
 
     faster = mechanism([_row(256, 0.29, 0.24, -0.05, steps=1e4), _row(4000, 0.29, 0.16, -0.13, steps=1e4)])[0]
     assert "loss of n_m per 10^4 creep steps depends on N" in faster and "longer creep" not in faster
@@ -151,7 +151,7 @@ def test_mechanism_reads_a_longer_creep_only_at_one_loss_rate():
 
 def test_mechanism_says_so_when_one_seed_leaves_no_se():
     """A size with one seed (SE NaN) is not read as 'does not depend on N'."""
-    from fricjam.creep import mechanism
+    from fricjam.studies.creep import mechanism
 
     nan = float("nan")
     one = _row(256, 0.29, 0.24, -0.05, se=nan, loss=(-0.05, nan))
@@ -163,7 +163,7 @@ def test_mechanism_says_so_when_one_seed_leaves_no_se():
 def test_mechanism_reads_one_loss_rate_only_if_no_size_departs_from_the_largest():
     """Written first: the smallest N agrees with the largest only through its large SE, the
     middle one departs by 2 SE: the rate depends on N. Then all agree: one rate."""
-    from fricjam.creep import mechanism
+    from fricjam.studies.creep import mechanism
 
     rows = [_row(256, 0.29, 0.28, -0.01, steps=1e3, loss=(-0.05, 0.2)),
             _row(4000, 0.29, 0.20, -0.09, steps=1.3e4, loss=(-0.066, 0.014)),

@@ -1,4 +1,4 @@
-"""The pairwise exact dashpot update (model §3, fricjam.integrate.dashpot_sweep): each pair's
+"""The pairwise exact dashpot update (model §3, fricjam.packer.integrate.dashpot_sweep): each pair's
 relative velocity relaxes exactly, momentum is conserved, the kinetic energy never grows
 whatever the damping, the sweep agrees with a plain NumPy version, a free two-disc collision
 loses the energy of the exact solution, and a run with it keeps every file contract."""
@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from fricjam.contacts import Law, pair_forces
-from fricjam.integrate import Consts, Particles, dashpot_coefficients, dashpot_sweep, run_chunk
-from fricjam.neighbors import build_pairs
+from fricjam.packer.contacts import Law, pair_forces
+from fricjam.packer.integrate import Consts, Particles, dashpot_coefficients, dashpot_sweep, run_chunk
+from fricjam.packer.neighbors import build_pairs
 from fricjam.params import ContactParams, ProtocolParams
 
 
@@ -104,7 +104,7 @@ def _sweep_numpy(x, y, vx, vy, w, R, m, I, pi, pj, L, edot, gn, gt, dt):
 def test_the_sweep_equals_a_numpy_reference_on_a_dense_fluid(rng):
     """40 discs at phi = 0.85 (many touching pairs, pairs across the boundary): the compiled
     sweep equals the reference to rounding; momentum conserved, kinetic energy lowered."""
-    from fricjam.pack import remove_overlaps
+    from fricjam.packer.pack import remove_overlaps
 
     n = 40
     R = rng.uniform(0.4, 0.6, n)
@@ -177,7 +177,7 @@ def test_a_free_collision_loses_the_exact_energy(gamma_n):
 
 
 def test_pairwise_needs_no_dt_cap_and_fire_refuses_it():
-    from fricjam.pack import Setup
+    from fricjam.packer.pack import Setup
     from fricjam.params import contact_time
 
     su = Setup.of(16, 0, ContactParams(mu=0.3), 1e-4, ProtocolParams(gamma_n=10.0, gamma_t=10.0))
@@ -193,7 +193,7 @@ def test_the_key_is_recorded_and_hashed_only_with_dashpots():
     """Without dashpots dashpot_update changes nothing: not an attribute, not in a tree's name,
     not in pack's version; an explicit dashpot tree keeps the name it had before the key."""
     from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
-    from fricjam.paths import tree_root
+    from fricjam.store.paths import tree_root
     from fricjam.versions import pack_version
 
     assert "dashpot_update" not in ProtocolParams().as_attrs()
@@ -212,7 +212,7 @@ def test_old_trees_keep_their_names():
     import json
 
     from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
-    from fricjam.paths import tree_root
+    from fricjam.store.paths import tree_root
 
     for extra in (dict(gamma_g=0.2), dict(gamma_n=0.5, gamma_t=0.5, dashpot_update="explicit")):
         full = {**PROTOCOL_DEFAULTS, **extra}
@@ -227,9 +227,9 @@ def test_the_two_updates_prepare_the_same_packings_statistically():
     gamma_n = gamma_t = 0.05 at mu = 0.3, p = 1e-4, 12 seeds: z and n_m of the pairwise and
     the explicit update agree within 3 combined standard errors, and the pairwise one took
     the full step (the explicit one, capped, many more steps)."""
-    from fricjam.classify import classify
-    from fricjam.contactset import from_packing
-    from fricjam.pack import prepare
+    from fricjam.spectrum.classify import classify
+    from fricjam.store.contactset import from_packing
+    from fricjam.packer.pack import prepare
 
     out = {}
     for update in ("explicit", "pairwise"):

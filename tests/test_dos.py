@@ -4,11 +4,11 @@ import pytest
 import xarray as xr
 
 from fricjam.cli import main
-from fricjam.dos import (bandwidth_at, count_grid, histogram_from_counts, linear_fit, omega_star,
+from fricjam.spectrum.dos import (bandwidth_at, count_grid, histogram_from_counts, linear_fit, omega_star,
                          omega_star_counts, omega_star_with_errors)
-from fricjam.eigen import spectrum
-from fricjam.ncio import write_atomic
-from fricjam.records import packing_record
+from fricjam.spectrum.eigen import spectrum
+from fricjam.store.ncio import write_atomic
+from fricjam.store.records import packing_record
 
 
 def debye_then_flat(rng, w0, w_max, n):
@@ -45,7 +45,7 @@ def test_omega_star_errors_and_smoothing(rng):
 
 
 def test_binned_smoothing_matches_direct_kde(rng):
-    from fricjam.dos import _grid, smoothed_dos
+    from fricjam.spectrum.dos import _grid, smoothed_dos
 
     w = rng.uniform(0, 2.5, 2000)
     grid = _grid()
@@ -106,7 +106,7 @@ def test_negative_eigenvalues_counted_not_rooted():
     A = np.diag([-1e-3, 0.0, 1e-12, 2.0, 5.0])
     s = spectrum(A)
     assert s["n_negative"] == 1 and s["n_zero"] == 2
-    from fricjam.dos import rescaled_frequencies
+    from fricjam.spectrum.dos import rescaled_frequencies
     w = rescaled_frequencies(s["omega2"], s["tol"], 1e-6)
     assert np.all(np.isfinite(w)) and w.size == 2
 
@@ -156,7 +156,7 @@ def test_all_rattlers_and_single_contact(tmp_path, packings):
 
 def test_bootstrap_shortcut_equals_recomputation(rng):
     """The weighted per-seed curves give exactly the w* of the pooled resample."""
-    from fricjam.dos import _eval_grid, crossing, smoothed_dos_counts
+    from fricjam.spectrum.dos import _eval_grid, crossing, smoothed_dos_counts
 
     grid = count_grid(EDGES, 0.02)
     seeds = np.array([counts_on(debye_then_flat(rng, 0.4, 3.0, n), grid) for n in (3000, 5000, 4000)])

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from fricjam.classify import classify
-from fricjam.contactset import build_contact_set
-from fricjam.dynmat import TREATMENTS, dynamical_matrix, hessian, tangential_stiffness
-from fricjam.eigen import spectrum
+from fricjam.spectrum.classify import classify
+from fricjam.store.contactset import build_contact_set
+from fricjam.spectrum.dynmat import TREATMENTS, dynamical_matrix, hessian, tangential_stiffness
+from fricjam.spectrum.eigen import spectrum
 
 KAPPA = 2.0 / 3.0
 
@@ -37,7 +37,7 @@ def mixed(packings_module):
 
 @pytest.fixture(scope="module")
 def packings_module():
-    from fricjam.pack import prepare
+    from fricjam.packer.pack import prepare
     from fricjam.params import SCALED_DAMPING, ContactParams, ProtocolParams
 
     out = {}
@@ -194,7 +194,7 @@ def test_soft_tends_to_frictionless(packings_module):
 def test_disc_sliding_at_all_contacts_is_one_extra_zero_mode(packings_module):
     """Make every contact of one well-connected disc fully mobilized: in the slip treatment it
     spins freely, exactly one more zero mode, and free_rotations counts it."""
-    from fricjam.dynmat import free_rotations
+    from fricjam.spectrum.dynmat import free_rotations
 
     mu = 0.3
     pk = packings_module[mu]

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from fricjam.classify import classify
-from fricjam.contactset import build_contact_set
-from fricjam.dos import count_grid, omega_star_counts
-from fricjam.dynmat import TREATMENTS, dynamical_matrix
-from fricjam.eigen import (SHIFTS, SliceError, analyse, count_below, counts_from_eigenvalues,
+from fricjam.spectrum.classify import classify
+from fricjam.store.contactset import build_contact_set
+from fricjam.spectrum.dos import count_grid, omega_star_counts
+from fricjam.spectrum.dynmat import TREATMENTS, dynamical_matrix
+from fricjam.spectrum.eigen import (SHIFTS, SliceError, analyse, count_below, counts_from_eigenvalues,
                            largest_eigenvalue, slice_counts, spectrum)
 
 EDGES = np.linspace(0, 3, 61)
@@ -26,7 +26,7 @@ def tiled(pk, k=3):
     """The packing repeated k x k times (a periodic packing of k^2 N discs): its modes are
     Bloch waves, and those of wave vectors q and -q are exactly degenerate (time reversal),
     so the spectrum is full of degenerate pairs."""
-    from fricjam.contactset import separations
+    from fricjam.store.contactset import separations
 
     L, n = pk.box_length, pk.x.size
     dx, dy, _ = separations(pk.x, pk.y, pk.contact_i, pk.contact_j, L)

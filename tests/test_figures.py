@@ -4,7 +4,7 @@ import os
 
 import numpy as np
 
-from fricjam import figures
+from fricjam.pages import figures
 
 
 def test_fig2b_sketch_is_consistent(tmp_path):
@@ -20,8 +20,8 @@ def test_one_packings_dos_is_drawn_with_its_w_star(tmp_path, capsys):
     from pathlib import Path
 
     from fricjam.cli import main
-    from fricjam.dos import omega_star_counts
-    from fricjam.records import read_modes
+    from fricjam.spectrum.dos import omega_star_counts
+    from fricjam.store.records import read_modes
 
     pk = str(Path(__file__).parent / "data" / "packing_N64_mu0.1_p1e-4_seed1.nc")
     f = {k: str(tmp_path / f"{k}.nc") for k in ("cl", "D", "modes")}
@@ -43,7 +43,7 @@ def test_fig1_sizes_draws_n_1000_beside_the_largest_n_and_the_limits(tmp_path):
     16000, and a star at (z_inf, n_m_inf) for each (mu, p), near the true limits."""
     from test_finite_size import per_seed, power
 
-    from fricjam.figures import fig1_sizes
+    from fricjam.pages.figures import fig1_sizes
 
     rng = np.random.default_rng(5)
     dss = [per_seed(n, power, 12, rng) for n in (256, 1000, 4000, 16000)]

@@ -1,4 +1,4 @@
-"""fricjam.finite_size on synthetic per-N datasets: rows, resolved points, upper limits near the
+"""fricjam.studies.finite_size on synthetic per-N datasets: rows, resolved points, upper limits near the
 line, and the line read at one dz."""
 import json
 import os
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.finite_size import (line_at, point_rows, point_text, read_beyond, resolved_points,
+from fricjam.studies.finite_size import (line_at, point_rows, point_text, read_beyond, resolved_points,
                                  unresolved_near_line)
 
 
@@ -87,7 +87,7 @@ def logarithmic(n, q):
 def test_size_laws_give_a_limit_for_a_power_law_and_none_for_a_log_law(law, limit):
     """A quantity converging as N^(-1/2) to a limit gets q_inf with an interval that holds the
     limit; one falling as log10 N does not (the log law is preferred, no limit within N)."""
-    from fricjam.finite_size import limit_text, size_laws
+    from fricjam.studies.finite_size import limit_text, size_laws
 
     rng = np.random.default_rng(1)
     dss = {n: per_seed(n, law, 16, rng) for n in (256, 1000, 4000, 16000)}
@@ -101,7 +101,7 @@ def test_size_laws_give_a_limit_for_a_power_law_and_none_for_a_log_law(law, limi
 
 
 def test_precision_rows_say_which_points_meet_the_bounds_and_the_seeds_that_would():
-    from fricjam.finite_size import SE_BOUNDS, precision_rows
+    from fricjam.studies.finite_size import SE_BOUNDS, precision_rows
 
     rng = np.random.default_rng(2)
     dss = {256: per_seed(256, power, 8, rng), 16000: per_seed(16000, power, 8, rng)}
@@ -114,7 +114,7 @@ def test_precision_rows_say_which_points_meet_the_bounds_and_the_seeds_that_woul
 
 
 def test_dz_at_the_smallest_pressure_against_n():
-    from fricjam.finite_size import smallest_p_trend
+    from fricjam.studies.finite_size import smallest_p_trend
 
     rng = np.random.default_rng(3)
     grows = lambda n, q: 0.1 + 0.05 * np.log10(n)  # noqa: E731
@@ -128,7 +128,7 @@ def test_dz_at_the_smallest_pressure_against_n():
 def test_the_page_prints_precision_laws_and_the_smallest_pressure():
     """The page's new sections from synthetic datasets (the rest of the page needs the full
     dataset variables, so those sections are checked through their writers)."""
-    from fricjam import report
+    from fricjam.pages import report
 
     rng = np.random.default_rng(4)
     dss = {n: per_seed(n, power, 8, rng) for n in (256, 1000, 4000, 16000)}
@@ -139,7 +139,7 @@ def test_the_page_prints_precision_laws_and_the_smallest_pressure():
 
 def _write_classes(root, n, mu, p, seed, dz, nm=0.2):
     """A classes file with the attributes the approach fit and the size laws read."""
-    from fricjam.paths import point
+    from fricjam.store.paths import point
 
     path = point("classes", mu, p, seed, n=n, tree=str(root))
     os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -155,7 +155,7 @@ def test_the_approach_per_n_finds_a_limit_above_the_line_and_one_at_it(tmp_path)
     """dz = dz0 + 2 p^0.3 with dz0 = 0.1 at N = 256 and 0 at N = 1000 (plus seed noise), five
     pressures <= 1e-4 from the grid and the approach pressures: dz0's interval excludes 0 at
     N = 256 and holds 0 at N = 1000; the classify-only point N = 64000 is read by the laws."""
-    from fricjam.finite_size import approach_by_n, classes_only_files, classes_samples
+    from fricjam.studies.finite_size import approach_by_n, classes_only_files, classes_samples
 
     rng = np.random.default_rng(6)
     grid, extra_p = [1e-4, 1e-5, 1.41e-6], [3e-6, 2.4e-5]
@@ -180,7 +180,7 @@ def test_the_approach_per_n_finds_a_limit_above_the_line_and_one_at_it(tmp_path)
 def test_page_header_names_the_planned_points_it_has_not_got():
     """A point beyond the grid without its dataset and a classify-only point short of its seeds
     are named in the header; with everything in, nothing is."""
-    from fricjam.report import _fs_points_pending
+    from fricjam.pages.report import _fs_points_pending
 
     cfg = dict(finite_size=dict(beyond_grid=[dict(n_discs=16000, mu=1000, p=1.41e-6, seeds=2)],
                                 classify_only=[dict(n_discs=64000, mu=0.3, p=1e-5, seeds=2)]))

@@ -5,7 +5,7 @@ else would notice a change of physics: these tests run one tiny packing through 
 classify, dynmat and dos and compare each output with tests/golden/. pack, classify and
 dynmat are our own arithmetic and are compared by digest (the same bits on every CPU); the
 dos stage's eigenvalues come from LAPACK, whose last bits depend on the CPU's kernels, so its
-file is compared to fricjam.eigen.eigenvalue_tolerance (fricjam.records.spectrum_differences).
+file is compared to fricjam.spectrum.eigen.eigenvalue_tolerance (fricjam.spectrum.eigen.spectrum_differences).
 That the tolerance is needed and enough is shown here with LAPACK's own variation: the
 drivers evr, evd, ev and evx give other last bits (other digests) and the same spectrum to the
 tolerance; and a change of the stage's physics still fails.
@@ -20,8 +20,9 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent / "golden"))
 import make_golden  # noqa: E402
 
-from fricjam.eigen import LAPACK_DRIVERS  # noqa: E402
-from fricjam.records import read_modes, spectrum_differences  # noqa: E402
+from fricjam.spectrum.eigen import LAPACK_DRIVERS  # noqa: E402
+from fricjam.spectrum.eigen import spectrum_differences  # noqa: E402
+from fricjam.store.records import read_modes  # noqa: E402
 
 GOLDEN = json.loads(make_golden.DIGESTS.read_text())
 VOLATILE = set(make_golden.VOLATILE)
@@ -86,24 +87,24 @@ def test_lapack_drivers_differ_in_last_bits_and_agree_to_the_tolerance(by_driver
 
 
 def _perturbed(files, tmp_path, monkeypatch, what):
-    import fricjam.eigen
+    import fricjam.spectrum.eigen
 
     bandwidth = make_golden.DOS_BANDWIDTH
     if what == "w grid":  # the fine grid follows the bandwidth
         bandwidth *= 1.1
     elif what == "rescaling":  # w = omega / p^(1/5) instead of p^(1/6)
-        monkeypatch.setattr(fricjam.eigen, "omega2_at", lambda w, p, law=None: (np.asarray(w) * p**0.2) ** 2)
+        monkeypatch.setattr(fricjam.spectrum.eigen, "omega2_at", lambda w, p, law=None: (np.asarray(w) * p**0.2) ** 2)
     elif what == "stiffness":  # every eigenvalue 1e-6 larger (k_n0 off by a millionth)
-        real = fricjam.eigen.spectrum
-        monkeypatch.setattr(fricjam.eigen, "spectrum", lambda D, *a: real(D * (1 + 1e-6), *a))
+        real = fricjam.spectrum.eigen.spectrum
+        monkeypatch.setattr(fricjam.spectrum.eigen, "spectrum", lambda D, *a: real(D * (1 + 1e-6), *a))
     elif what == "zero-mode level":  # one zero mode fewer: the smallest |lambda| is not zero
-        real = fricjam.eigen.spectrum
+        real = fricjam.spectrum.eigen.spectrum
 
         def fewer(D, *a):
             s = real(D, *a)
             s["n_zero"] -= 1
             return s
-        monkeypatch.setattr(fricjam.eigen, "spectrum", fewer)
+        monkeypatch.setattr(fricjam.spectrum.eigen, "spectrum", fewer)
     return make_golden.dos_in_process(files["dynmat"], str(tmp_path / "changed.nc"), None, bandwidth)
 
 

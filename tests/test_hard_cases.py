@@ -11,15 +11,15 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.classify import classify
+from fricjam.spectrum.classify import classify
 from fricjam.cli import main
-from fricjam.contactset import build_contact_set
-from fricjam.dos import count_grid
-from fricjam.dynmat import dynamical_matrix
-from fricjam.eigen import METHODS, analyse, spectrum
-from fricjam.ncio import write_atomic
-from fricjam.pack import prepare
-from fricjam.records import packing_record
+from fricjam.store.contactset import build_contact_set
+from fricjam.spectrum.dos import count_grid
+from fricjam.spectrum.dynmat import dynamical_matrix
+from fricjam.spectrum.eigen import METHODS, analyse, spectrum
+from fricjam.store.ncio import write_atomic
+from fricjam.packer.pack import prepare
+from fricjam.store.records import packing_record
 from fricjam.params import SCALED_DAMPING, ContactParams, ProtocolParams
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -117,9 +117,9 @@ def test_blow_up_check_stops_and_flags(monkeypatch):
     stops at the first check above it, is restarted once at half the time step, stops there
     too, and ends unconverged with both reasons; a normal run never approaches the real
     threshold (p_max <= 1.5 p_t, test_pack.test_barostat_is_gentle)."""
-    import fricjam.pack
+    import fricjam.packer.pack
 
-    monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.05)
+    monkeypatch.setattr(fricjam.packer.pack, "P_BLOWUP", 0.05)
     pk = prepare(24, 1, ContactParams(mu=0.3), 1e-4, ProtocolParams(), progress=None)
     a = pk.attrs
     assert a["converged"] == 0 and "blow-up" in a["stop_reason"]
@@ -132,10 +132,10 @@ def test_blow_up_check_stops_and_flags(monkeypatch):
 def test_no_restart_when_not_allowed(monkeypatch, setting):
     """No restart when MAX_DT_HALVINGS is 0, nor for FIRE (its dt adapts up to FIRE_DT_MAX
     whatever c_dt is): the first blow-up ends the run, as before restarts existed."""
-    import fricjam.pack
+    import fricjam.packer.pack
 
-    monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.05)
-    monkeypatch.setattr(fricjam.pack, "MAX_DT_HALVINGS", setting.get("max_halvings", 1))
+    monkeypatch.setattr(fricjam.packer.pack, "P_BLOWUP", 0.05)
+    monkeypatch.setattr(fricjam.packer.pack, "MAX_DT_HALVINGS", setting.get("max_halvings", 1))
     proto = ProtocolParams(integrator=setting.get("integrator", "damped"))
     a = prepare(24, 1, ContactParams(mu=0.3), 1e-4, proto, progress=None).attrs
     assert a["converged"] == 0 and a["stop_reason"].startswith("blow-up")
@@ -235,7 +235,7 @@ def test_strong_tangential_dashpot_is_stable(monkeypatch):
     the same run relaxes, without it it does not (issue: dashpots as a preparation)."""
     import math
 
-    from fricjam import pack
+    from fricjam.packer import pack
 
     def run():
         pk = pack.prepare(64, 0, ContactParams(mu=0.001), 1e-3,
@@ -257,7 +257,7 @@ def test_strong_tangential_dashpot_is_stable(monkeypatch):
 
 def test_dashpot_time_step_bound():
     """dt from the damping bound: no cap without dashpots, inverse in the rates otherwise."""
-    from fricjam import pack
+    from fricjam.packer import pack
 
     assert pack.dashpot_dt(0.0, 0.0) == float("inf")
     m_min = pack.math.pi * pack.R_MIN**2
@@ -273,7 +273,7 @@ def test_strong_pairwise_dashpots_converge_at_the_full_step(mu, p):
     packing converges, balanced, at both ends of the pressure range and of mu (issue #28's
     hard cases at N = 64; N = 256 in benchmarks/RESULTS.md §31). The explicit update would
     need dt below tau_c / 400 here (pack.dashpot_dt), 200 times more steps."""
-    from fricjam import pack
+    from fricjam.packer import pack
 
     pr = ProtocolParams(gamma_n=10.0, gamma_t=10.0, max_steps=2_000_000)
     pk = pack.prepare(64, 0, ContactParams(mu=mu), p, pr, progress=None)

@@ -1,4 +1,4 @@
-"""fricjam.importers: a packing made elsewhere comes in as a fricjam packing (round trip to
+"""fricjam.peers.importers: a packing made elsewhere comes in as a fricjam packing (round trip to
 the bit, the same classification and matrix), every bad-file case is named with its line,
 unbalanced forces are measured and flagged; the usage page's example runs."""
 import re
@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from fricjam.cli import main
-from fricjam.importers import read
-from fricjam.importers.contacts_csv import write
-from fricjam.ncio import FileFormatError
-from fricjam.records import read_classes, read_dynmat, read_packing
+from fricjam.peers.importers import read
+from fricjam.peers.importers.contacts_csv import write
+from fricjam.store.ncio import FileFormatError
+from fricjam.store.records import read_classes, read_dynmat, read_packing
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"
@@ -135,7 +135,7 @@ def test_lammps_data_file_comes_in_without_history(original, tmp_path, capsys):
     """A LAMMPS data file (lammps_peer.write_data, no LAMMPS needed) has positions and radii
     but no pair history: the contacts and f_n come back (from the overlaps), f_t is unknown,
     and what needs it is refused by name while the elastic matrix is the original's."""
-    from fricjam.lammps_peer import write_data
+    from fricjam.peers.lammps_peer import write_data
 
     data = tmp_path / "pk.data"
     z = np.zeros(original.n)
@@ -165,7 +165,7 @@ def test_lammps_data_file_comes_in_without_history(original, tmp_path, capsys):
     (lambda t: t.replace("\n3 1 ", "\n3 1 x"), r"line \d+: atom: .* are not numbers"),
 ])
 def test_a_bad_lammps_data_file_is_named(original, tmp_path, edit, message):
-    from fricjam.lammps_peer import write_data
+    from fricjam.peers.lammps_peer import write_data
 
     data = tmp_path / "pk.data"
     z = np.zeros(original.n)
@@ -176,7 +176,7 @@ def test_a_bad_lammps_data_file_is_named(original, tmp_path, edit, message):
 
 
 def _lammps():
-    lp = pytest.importorskip("fricjam.lammps_peer")
+    lp = pytest.importorskip("fricjam.peers.lammps_peer")
     try:
         lp.open_lammps().close()
     except (ImportError, OSError) as exc:
@@ -219,9 +219,9 @@ def lammps_made(tmp_path_factory):
 @pytest.mark.lammps
 def test_forces_from_the_pairs_dump_are_lammps_forces(lammps_made):
     """fricjam's f_t = -(p1, p2) . t: the per-disc forces and torques rebuilt from the
-    imported contacts (fricjam.importers.contact_sums, the sums its balance is measured by)
+    imported contacts (fricjam.peers.importers.contact_sums, the sums its balance is measured by)
     equal LAMMPS's own (the atoms dump's fx, fy, tqz), to rounding."""
-    from fricjam.importers import contact_sums
+    from fricjam.peers.importers import contact_sums
 
     pk = read("lammps-dump", str(lammps_made / "atoms.dump"), mu=0.3, pairs=str(lammps_made / "pairs.dump"))
     rows = (lammps_made / "atoms.dump").read_text().split("ITEM: ATOMS")[-1].splitlines()[1:]
@@ -244,7 +244,7 @@ def test_a_lammps_made_packing_is_classified_and_its_slip_dos_drawn(lammps_made,
     assert main(["dos", f["D"], "--bandwidth", "0.1", "--out", f["modes"]]) == 0
     c = read_classes(f["cl"]).attrs
     assert 3.0 < c["z"] < 4.6 and 0 <= c["n_m"] < 1 and c["dz"] > -1e-9
-    from fricjam.records import read_modes
+    from fricjam.store.records import read_modes
 
     m = read_modes(f["modes"])
     assert m.count_below[-1] > 0 and m.attrs["n_negative"] >= 0
@@ -282,8 +282,8 @@ def test_round_trip_through_lammps(original, tmp_path):
     np.testing.assert_allclose(back.f_n, original.f_n, rtol=1e-9)
     assert np.abs(back.f_t).max() == 0
     f = {k: str(tmp_path / f"{k}.nc") for k in ("pk", "cl", "cl0", "D", "D0")}
-    from fricjam.ncio import write_atomic
-    from fricjam.records import packing_record
+    from fricjam.store.ncio import write_atomic
+    from fricjam.store.records import packing_record
 
     write_atomic(packing_record(back), f["pk"], kind="packing")
     assert main(["classify", f["pk"], "--out", f["cl"]]) == 0
@@ -291,7 +291,7 @@ def test_round_trip_through_lammps(original, tmp_path):
     a, b = read_classes(f["cl"]), read_classes(f["cl0"])
     assert a.attrs["z"] == b.attrs["z"] and np.array_equal(a.rattler, b.rattler)
     assert a.attrs["n_m"] == 0 and b.attrs["n_m"] > 0.4
-    from fricjam.eigen import spectrum
+    from fricjam.spectrum.eigen import spectrum
 
     for t, path in (("D", f["pk"]), ("D0", str(PACKING))):
         assert main(["dynmat", path, "--treatment", "elastic", "--out", f[t]]) == 0
@@ -302,7 +302,7 @@ def test_round_trip_through_lammps(original, tmp_path):
 def _write_dumps(pk, folder, f_t_sign=-1.0):
     """An atoms dump and a pairs dump of a fricjam packing, by hand, in the layout of
     docs/usage.md (p1, p2 = the tangential force vector on i, so f_t = -(p1, p2) . t)."""
-    from fricjam.contactset import separations
+    from fricjam.store.contactset import separations
 
     L = float(pk.box_length)
     x, y, R = pk.x.tolist(), pk.y.tolist(), pk.radius.tolist()

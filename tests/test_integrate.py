@@ -3,16 +3,16 @@ integrator's accuracy (undamped, frictionless), second-order convergence in dt."
 import numpy as np
 
 from fricjam.law.hertz_mindlin import energy as hertz_energy
-from fricjam.contacts import Law, pair_forces
-from fricjam.integrate import Consts, Particles, run_chunk
-from fricjam.neighbors import build_pairs
+from fricjam.packer.contacts import Law, pair_forces
+from fricjam.packer.integrate import Consts, Particles, run_chunk
+from fricjam.packer.neighbors import build_pairs
 
 KAPPA = 2.0 / 3.0
 
 
 def system(rng, n=40, phi=0.8):
     """A dense fluid: random discs with overlaps projected away, then random velocities."""
-    from fricjam.pack import remove_overlaps
+    from fricjam.packer.pack import remove_overlaps
 
     R = rng.uniform(0.4, 0.6, n)
     L = np.sqrt(np.sum(np.pi * R**2) / phi)
@@ -86,7 +86,7 @@ def test_drag_dissipates(rng):
 
 def test_flush_only_touches_subnormals():
     """_flush maps |v| < 2^-1022 to a zero of v's sign and leaves everything else (NaN too)."""
-    from fricjam.integrate import TINY, _flush
+    from fricjam.packer.integrate import TINY, _flush
 
     assert TINY == np.finfo(float).tiny
     for v in (1.0, -3e-300, TINY, -TINY, 0.0, np.inf):
@@ -124,8 +124,8 @@ def _kick_drift_scalar():
     each), compiled here: the reference for the vectorized integrate._kick_drift."""
     import numba
 
-    from fricjam.contacts import minimum_image
-    from fricjam.integrate import _close, _flush, _kick, wrap
+    from fricjam.packer.contacts import minimum_image
+    from fricjam.packer.integrate import _close, _flush, _kick, wrap
 
     @numba.njit(error_model="numpy")
     def ref(x, y, th, vx, vy, w, fx, fy, tau, inv_m, inv_I, rx, ry, step, fused):
@@ -158,7 +158,7 @@ def test_particle_pass_equals_scalar_reference(rng):
     (-0.0, -1e-17, L, 2.5 L, values that round onto L), subnormal, signed-zero, NaN and
     infinite velocities, reference positions half a box away, fused or not, box rescaled
     up, down or not at all."""
-    from fricjam.integrate import _kick_drift
+    from fricjam.packer.integrate import _kick_drift
 
     ref = _kick_drift_scalar()
     n, L = 2000, 31.7

@@ -1,10 +1,10 @@
-"""fricjam.intensive on constructed tables: an intensive protocol passes the size test, one
+"""fricjam.studies.intensive on constructed tables: an intensive protocol passes the size test, one
 whose n_m falls with log N by a known slope fails it and its slope is recovered."""
 import numpy as np
 import pytest
 
-from fricjam.intensive import intensive_protocols, log_slope, size_test
-from fricjam.preparation import preparation_table
+from fricjam.studies.intensive import intensive_protocols, log_slope, size_test
+from fricjam.studies.preparation import preparation_table
 
 
 def _rows(name, n, n_m, seeds=16, spread=0.01):
@@ -45,7 +45,7 @@ def test_size_steps_pool_the_protocols_and_count_a_packing_once():
     """Two protocols with the same steps in n_m (-0.05, then -0.025: a correction that
     converges); a third that is the first's packings at N = 1000 (as barostat_time_ref_n = 1000
     is the base there) is left out of both steps that touch N = 1000."""
-    from fricjam.intensive import size_steps
+    from fricjam.studies.intensive import size_steps
 
     drop = {256: 0.2, 1000: 0.15, 4000: 0.125}
     rows = []
@@ -60,9 +60,9 @@ def test_size_steps_pool_the_protocols_and_count_a_packing_once():
 
 
 def test_size_law_tells_a_power_law_limit_from_a_log_fall():
-    """fricjam.intensive.size_law on constructed samples: a power law with a limit is found
+    """fricjam.studies.intensive.size_law on constructed samples: a power law with a limit is found
     with that limit inside its 95 % interval; a straight fall in log N gives no limit."""
-    from fricjam.intensive import size_law
+    from fricjam.studies.intensive import size_law
 
     rng = np.random.default_rng(1)
     ns = (256, 1000, 4000, 16000, 64000)

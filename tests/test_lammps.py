@@ -4,10 +4,10 @@ Coulomb cap, and the forces, torques and virial pressure compared."""
 import numpy as np
 import pytest
 
-from fricjam.contactset import separations
+from fricjam.store.contactset import separations
 
 pytestmark = pytest.mark.lammps
-lp = pytest.importorskip("fricjam.lammps_peer")
+lp = pytest.importorskip("fricjam.peers.lammps_peer")
 try:
     lp.open_lammps().close()
 except (ImportError, OSError) as exc:  # the optional extra is not installed
@@ -18,7 +18,7 @@ except (ImportError, OSError) as exc:  # the optional extra is not installed
 def step(request, tmp_path_factory):
     """A packing, velocities that cap some contacts in one step, and LAMMPS's step of it with
     both styles. Velocities: a tangential increment k_t v dt of about mu f_n."""
-    from fricjam.pack import prepare
+    from fricjam.packer.pack import prepare
     from fricjam.params import ContactParams, ProtocolParams
 
     mu, p = request.param
@@ -97,7 +97,7 @@ def linear_step(request, tmp_path_factory):
     LAMMPS's step of it with gran/hooke/history. The pressures give the Hertz fixture's
     overlaps (delta = p here, 3e-3 to 1.6e-2 there): the comparison's floor is the rounding of
     the positions against the overlap, eps L / delta, 4e-12 at p = delta = 1e-4 (measured)."""
-    from fricjam.pack import prepare
+    from fricjam.packer.pack import prepare
     from fricjam.params import ContactParams, ProtocolParams
 
     mu, p = request.param

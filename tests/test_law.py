@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from fricjam import law as laws
-from fricjam.contacts import Law, pair_forces, pair_forces_numpy
+from fricjam.packer.contacts import Law, pair_forces, pair_forces_numpy
 from fricjam.law import hertz_mindlin, linear_spring
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "fricjam"
@@ -166,12 +166,12 @@ def test_scales_of_each_law():
 
 
 def test_a_linear_spring_packing_through_the_light_stages(tmp_path):
-    from fricjam.classify import classify
-    from fricjam.contactset import from_packing
-    from fricjam.dos import lowest_w
-    from fricjam.dynmat import dynamical_matrix
-    from fricjam.eigen import analyse
-    from fricjam.pack import prepare
+    from fricjam.spectrum.classify import classify
+    from fricjam.store.contactset import from_packing
+    from fricjam.spectrum.dos import lowest_w
+    from fricjam.spectrum.dynmat import dynamical_matrix
+    from fricjam.spectrum.eigen import analyse
+    from fricjam.packer.pack import prepare
     from fricjam.params import ContactParams, ProtocolParams
 
     pk = prepare(48, 0, ContactParams(mu=0.3, law="linear_spring"), 1e-4, ProtocolParams())
@@ -196,7 +196,7 @@ def test_a_linear_spring_packing_through_the_light_stages(tmp_path):
 
 def test_the_law_names_the_tree_and_the_pack_version():
     from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
-    from fricjam.paths import law_root, tree_root
+    from fricjam.store.paths import law_root, tree_root
     from fricjam.versions import PACK_VERSION, pack_version
 
     d, pr = PROTOCOL_DEFAULTS, PROTOCOL_PRESETS

@@ -1,10 +1,10 @@
-"""The censored fit of w* = a dz + b (fricjam.linearity): gradient, recovery of a known line
+"""The censored fit of w* = a dz + b (fricjam.studies.linearity): gradient, recovery of a known line
 with upper limits, the bias of dropping them, and the linearity and collapse tests."""
 import numpy as np
 import pytest
 from scipy.optimize import approx_fprime
 
-from fricjam.linearity import _design, _neg_log_likelihood, censored_fit, linearity_report
+from fricjam.studies.linearity import _design, _neg_log_likelihood, censored_fit, linearity_report
 
 
 def synthetic(seed=3, n=200, a=0.08, b=0.003, scatter=0.004, limit=0.02, curve=0.0, mu_trend=0.0):
@@ -91,7 +91,7 @@ def _bimodal_dataset(w_of):
     one z, so dz differs by 1; w* = w_of(z, dz)."""
     import xarray as xr
 
-    from fricjam.dataset import bimodal
+    from fricjam.studies.dataset import bimodal
 
     z = np.array([[3.9 + 0.01 * s for s in range(8)], [4.3 + 0.001 * s for s in range(8)]])[None]
     n_m = np.array([[0.8 + 0.01 * s for s in range(8)], [0.0] * 3 + [1.0] * 5])[None]
@@ -111,7 +111,7 @@ def test_the_law_across_two_populations_tells_dz_from_z():
     """w* = 0.2 dz: the law predicts both populations (chi^2 ~ 0) and the difference of their
     w* (0.2 x 1); the alternative in z alone predicts almost no difference and fails. With
     w* following z instead, the verdict turns."""
-    from fricjam.linearity import across_populations
+    from fricjam.studies.linearity import across_populations
 
     (r,) = across_populations(_bimodal_dataset(lambda z, dz: 0.2 * dz))
     assert (r["mu"], r["p"], r["low"]["n"], r["high"]["n"]) == (0.001, 2.4e-4, 3, 5)
@@ -122,7 +122,7 @@ def test_the_law_across_two_populations_tells_dz_from_z():
 
 
 def test_no_populations_below_six_seeds():
-    from fricjam.dataset import bimodal
+    from fricjam.studies.dataset import bimodal
 
     per = dict(converged=np.ones((1, 1, 5)), n_m=np.array([[[0, 0, 1, 1, 1.0]]]),
                n_nonrattlers=np.full((1, 1, 5), 900))
@@ -133,7 +133,7 @@ def test_no_populations_below_six_seeds():
 def test_dataset_dz_std_is_the_sample_deviation_the_pages_ses_use():
     """dz_std over converged seeds has ddof = 1, so dz_std / sqrt(n) is text.seed_mean_se's SE
     (it was ddof = 0, 7 % low at 8 seeds); unconverged seeds left out; one seed: NaN."""
-    from fricjam.dataset import means
+    from fricjam.studies.dataset import means
     from fricjam.text import seed_mean_se
 
     dz = np.array([[[0.10, 0.14, 0.12, 0.30], [0.2, 0.0, 0.0, 0.0]]])  # (mu, p, seed)

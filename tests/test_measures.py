@@ -1,16 +1,16 @@
-"""fricjam.measures on cases whose answer is known: a flat and a Debye DOS, identical and
+"""fricjam.spectrum.measures on cases whose answer is known: a flat and a Debye DOS, identical and
 disjoint spectra, pure rolling and pure spins, Maxwell's count on a real packing, and the w*
 estimator's bias on spectra with a known onset."""
 import numpy as np
 import pytest
 from scipy.stats import norm
 
-from fricjam import measures as M
-from fricjam.classify import classify
-from fricjam.contactset import build_contact_set
-from fricjam.dos import count_grid, omega_star_counts
-from fricjam.dynmat import dynamical_matrix
-from fricjam.eigen import spectrum
+from fricjam.spectrum import measures as M
+from fricjam.spectrum.classify import classify
+from fricjam.store.contactset import build_contact_set
+from fricjam.spectrum.dos import count_grid, omega_star_counts
+from fricjam.spectrum.dynmat import dynamical_matrix
+from fricjam.spectrum.eigen import spectrum
 
 EDGES = np.linspace(0.0, 3.0, 61)
 H = 0.02

@@ -3,7 +3,7 @@ import numpy as np
 
 import pytest
 
-from fricjam.neighbors import build_pairs, build_pairs_threaded, transfer_history, verlet_exceeded
+from fricjam.packer.neighbors import build_pairs, build_pairs_threaded, transfer_history, verlet_exceeded
 
 
 def brute(x, y, R, L, skin):

@@ -8,10 +8,10 @@ import pytest
 import xarray as xr
 
 from fricjam.cli import main
-from fricjam.classify import find_rattlers
-from fricjam.ncio import FileFormatError, open_checked, write_atomic
-from fricjam.pack import prepare
-from fricjam.records import PACKING_VARS, packing_record
+from fricjam.spectrum.classify import find_rattlers
+from fricjam.store.ncio import FileFormatError, open_checked, write_atomic
+from fricjam.packer.pack import prepare
+from fricjam.store.records import PACKING_VARS, packing_record
 from fricjam.params import ContactParams, ProtocolParams
 
 
@@ -160,9 +160,9 @@ def test_threads_give_the_same_file(tmp_path, protocol):
 def test_threads_same_across_a_restart(tmp_path, monkeypatch):
     """A run that blows up and restarts from the seed at half the time step (forced here with
     a blow-up threshold below the target) gives the same file with 1 and 2 threads."""
-    import fricjam.pack
+    import fricjam.packer.pack
 
-    monkeypatch.setattr(fricjam.pack, "P_BLOWUP", 0.95)
+    monkeypatch.setattr(fricjam.packer.pack, "P_BLOWUP", 0.95)
     a, fa = _packing_file(tmp_path, "a", 1, check_every=100)
     b, fb = _packing_file(tmp_path, "b", 2, check_every=100)
     assert a.attrs["dt_halvings"] == 1 and "blow-up" in a.attrs["restart_reasons"]
@@ -181,7 +181,7 @@ def test_overlap_removal_modulo_is_pythons():
     round onto L included (its fast path only for 0 < v < L)."""
     import numba
 
-    from fricjam.pack import _mod
+    from fricjam.packer.pack import _mod
 
     mod = numba.njit(lambda v, L: _mod(v, L))
     L = 37.25
@@ -216,7 +216,7 @@ def test_damping_in_physical_units_scales_as_the_contact_time():
     """One physical damping at every p: the drag is gamma_g / tau_c(p_ref) and the dashpots
     gamma sqrt(m_min k_n(delta(p_ref))) whatever the target, so relative to the target's
     contact (gamma_g tau_c(p)) the drag is (p_ref / p)^(1/6) times the reduced one (Hertz)."""
-    from fricjam.pack import Setup, dashpot_dt
+    from fricjam.packer.pack import Setup, dashpot_dt
     from fricjam.params import contact_time
 
     pr = ProtocolParams(gamma_g=0.1, gamma_n=0.2, gamma_t=0.2, damping_p_ref=2.4e-4,
@@ -261,7 +261,7 @@ def test_barostat_time_at_its_reference_size_is_todays_protocol():
 def test_barostat_time_grows_as_the_box_side():
     """tau_p = barostat_time (N / N_ref)^(1/2) ~ L: the barostat's gain (2/3) delta_p / tau_p
     halves from N_ref to 4 N_ref; unset, it is the same at every N."""
-    from fricjam.pack import Setup
+    from fricjam.packer.pack import Setup
 
     pr = ProtocolParams(barostat_time_ref_n=1000)
     gain = {n: Setup.of(n, 0, ContactParams(mu=0.3), 1e-4, pr).consts.gain for n in (250, 1000, 4000)}
@@ -283,7 +283,7 @@ def test_cli_barostat_time_ref_n(tmp_path):
 
 def test_contact_events_between_two_records():
     """Made, broken, onto and off the cap, from constructed contact sets (keys i N + j)."""
-    from fricjam.pack import contact_events
+    from fricjam.packer.pack import contact_events
 
     prev = (np.array([1, 2, 3, 4]), np.array([2, 3]))  # 2 and 3 at the cap
     now = (np.array([2, 3, 5, 6]), np.array([3, 5]))   # 1, 4 broken; 5, 6 made; 2 off; 5 onto

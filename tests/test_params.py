@@ -29,7 +29,7 @@ def test_every_subcommand_default_is_the_study_default():
     """A packing classified, its matrix built and its spectrum taken by hand, without options,
     agree with the study's dataset: config.yaml, the library and the command line share one
     set of defaults (fricjam.params)."""
-    from fricjam.dos import default_bandwidth
+    from fricjam.spectrum.dos import default_bandwidth
     from fricjam.params import CLASSIFY_DEFAULTS, DOS_DEFAULTS, SOFT_SCALE
 
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -46,7 +46,7 @@ def test_every_subcommand_default_is_the_study_default():
     dos = _cli_defaults("dos")
     b = cfg["dos"]["bins"]
     assert (dos["method"], dos["zero_tol"]) == (cfg["dos"]["method"], cfg["dos"]["zero_tol"])
-    # no --bandwidth: the packing's own N's (fricjam.dos.default_bandwidth), the study's at N = 1000
+    # no --bandwidth: the packing's own N's (fricjam.spectrum.dos.default_bandwidth), the study's at N = 1000
     assert dos["bandwidth"] is None and default_bandwidth(1000) == cfg["dos"]["omega_star_bandwidth"]
     assert [float(x) for x in dos["bins"].split(",")] == [b["w_min"], b["w_max"], b["n"]]
 

@@ -1,11 +1,11 @@
-"""fricjam.preparation: the protocol design (and its refusal of a key that is not a protocol
+"""fricjam.studies.preparation: the protocol design (and its refusal of a key that is not a protocol
 parameter), the study's point list, the two-mode test, and the table on stored packings."""
 import numpy as np
 import pytest
 
 from fricjam.params import PROTOCOL_DEFAULTS, SCALED_DAMPING
-from fricjam.preparation_design import BASE, protocol_design, protocol_values, study_files, study_points
-from fricjam.preparation_findings import closest_protocol
+from fricjam.studies.preparation_design import BASE, protocol_design, protocol_values, study_files, study_points
+from fricjam.studies.preparation_findings import closest_protocol
 from fricjam.stats import bimodality
 
 BASE_PROTOCOL = {**PROTOCOL_DEFAULTS, **SCALED_DAMPING}  # the preparation study's base
@@ -107,8 +107,8 @@ def test_three_observations_on_a_made_up_table():
     """Observation 1: dz's slope in log10 p (0.2 here) and dz at the smallest p; 2: the n_m
     change and the two populations of a bimodal point (3 seeds at 0, 5 at 1); 3: d n_m /
     d log10 gamma_g between protocols differing only in the drag (0.5 over a decade: 1 / 2)."""
-    from fricjam.preparation import preparation_table
-    from fricjam.preparation_findings import damping_families, damping_slope, observations
+    from fricjam.studies.preparation import preparation_table
+    from fricjam.studies.preparation_findings import damping_families, damping_slope, observations
     from fricjam.stats import two_populations
 
     assert two_populations([1.0, 0.0, 1.0, 0.0, 0.0]) == (0.0, 3, 1.0, 2)
@@ -133,8 +133,8 @@ def test_a_dashpot_family_varies_gamma_n_equal_to_gamma_t_alone():
     """Observation 3 for the contact damping: protocols that differ only in gamma_n = gamma_t
     (the drag floor the same) form one family, whose slope is in log10 gamma_n; a protocol
     with gamma_n != gamma_t or without dashpots is in no dashpot family."""
-    from fricjam.preparation import preparation_table
-    from fricjam.preparation_findings import damping_families, damping_slope
+    from fricjam.studies.preparation import preparation_table
+    from fricjam.studies.preparation_findings import damping_families, damping_slope
 
     floor = {"gamma_g": 0.005}
     protocols = {"d1": {**floor, "gamma_n": 0.1, "gamma_t": 0.1}, "d3": {**floor, "gamma_n": 0.3, "gamma_t": 0.3},

@@ -1,4 +1,4 @@
-"""The per-packing file kinds (fricjam.records): typed records that survive a round trip
+"""The per-packing file kinds (fricjam.store.records): typed records that survive a round trip
 through their files, and no other module that opens such a file or names its variables."""
 import ast
 from pathlib import Path
@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fricjam import records
+from fricjam.store import records
 from fricjam.cli import main
-from fricjam.ncio import FileFormatError, write_atomic
-from fricjam.records import (Classes, Dynmat, Modes, Packing, UnconvergedPacking, differences, packing_attrs,
+from fricjam.store.ncio import FileFormatError, write_atomic
+from fricjam.store.records import (Classes, Dynmat, Modes, Packing, UnconvergedPacking, differences, packing_attrs,
                              packing_record, read_classes, read_dynmat, read_modes, read_packing)
 
 ROOT = Path(__file__).parent.parent
@@ -91,10 +91,10 @@ def _calls(tree):
 
 
 def test_only_records_reads_or_writes_per_packing_files():
-    """No module but fricjam.records (and fricjam.ncio beneath it) opens a file with netCDF4
+    """No module but fricjam.store.records (and fricjam.store.ncio beneath it) opens a file with netCDF4
     or xarray's readers or reads a per-packing file kind, and only the command line writes
-    the records that fricjam.records builds; the study tables alone are read elsewhere (with
-    fricjam.ncio.open_dataset_checked)."""
+    the records that fricjam.store.records builds; the study tables alone are read elsewhere (with
+    fricjam.store.ncio.open_dataset_checked)."""
     kinds = {"packing", "classes", "dynmat", "modes"}
     bad = []
     files = [p for p in (ROOT / "src" / "fricjam").rglob("*.py") if p.name not in ("records.py", "ncio.py")]
@@ -109,7 +109,7 @@ def test_only_records_reads_or_writes_per_packing_files():
                 bad.append(f"{path.name}:{call.lineno}: {name}")
             args = call.args[1:2] + [k.value for k in call.keywords if k.arg == "kind"]
             kind = {a.value for a in args if isinstance(a, ast.Constant)} & kinds
-            # the command line writes the records fricjam.records built, under their kind
+            # the command line writes the records fricjam.store.records built, under their kind
             if kind and name in ("open_dataset_checked", "read_attrs") or (
                     kind and name == "write_atomic" and path.parent.name != "cli"):
                 bad.append(f"{path.name}:{call.lineno}: {name} of a {kind} file")

@@ -1,12 +1,12 @@
-"""fricjam.report: a results page is read from the study's file, every number from it."""
+"""fricjam.pages.report: a results page is read from the study's file, every number from it."""
 import json
 
 import numpy as np
 
 from fricjam.cli import main
-from fricjam.ncio import open_dataset_checked, write_atomic
-from fricjam.records import packing_record
-from fricjam.report import page
+from fricjam.store.ncio import open_dataset_checked, write_atomic
+from fricjam.store.records import packing_record
+from fricjam.pages.report import page
 
 
 def test_paper_page_from_a_one_point_dataset(tmp_path, packings):

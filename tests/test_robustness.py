@@ -1,11 +1,11 @@
-"""The robustness scan (fricjam.robustness) on the stored N = 64 packing: one spectrum per
+"""The robustness scan (fricjam.studies.robustness) on the stored N = 64 packing: one spectrum per
 distinct backbone, rows for every setting, and the settings the table fits."""
 from pathlib import Path
 
 import numpy as np
 
-from fricjam.classify import EPS_F_LIST
-from fricjam.robustness import H_FACTORS, LEVELS, all_settings, fit_rows, fit_settings, packing_rows
+from fricjam.spectrum.classify import EPS_F_LIST
+from fricjam.studies.robustness import H_FACTORS, LEVELS, all_settings, fit_rows, fit_settings, packing_rows
 
 PACKING = str(Path(__file__).parent / "data" / "packing_N64_mu0.1_p1e-4_seed1.nc")
 
@@ -43,7 +43,7 @@ def test_rows_from_the_study_files_equal_a_fresh_spectrum(tmp_path):
     """rows_from_files reads the study's classes and modes files instead of recomputing: the
     same w*, resolution and dz as packing_rows at the study's contact rule."""
     from fricjam.cli import main
-    from fricjam.robustness import rows_from_files
+    from fricjam.studies.robustness import rows_from_files
 
     c, d, m = (str(tmp_path / f"{k}.nc") for k in ("classes", "dynmat", "modes"))
     assert main(["classify", PACKING, "--eps-f", "1e-5", "--out", c]) == 0

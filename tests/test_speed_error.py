@@ -4,11 +4,11 @@ and w*'s interval shrinking with the seeds."""
 import numpy as np
 import pytest
 
-from fricjam import speed_error as se
-from fricjam.classify import classify
-from fricjam.contactset import build_contact_set
-from fricjam.dos import count_grid
-from fricjam.dynmat import dynamical_matrix
+from fricjam.studies import speed_error as se
+from fricjam.spectrum.classify import classify
+from fricjam.store.contactset import build_contact_set
+from fricjam.spectrum.dos import count_grid
+from fricjam.spectrum.dynmat import dynamical_matrix
 
 EDGES = np.linspace(0, 3, 61)
 

@@ -62,7 +62,7 @@ def test_finite_size_study(workdir):
     log = (workdir / "logs" / "finite_size" / "fig5.log").read_text()
     assert "beyond the grid: N = 32, mu = 0.3, p = 0.0001" in log
     # the study's page: the fit and the point's reading are fig5's, number for number
-    from fricjam.report import page
+    from fricjam.pages.report import page
 
     text = page("finite_size", str(workdir / "results"))
     readings = re.findall(r"fit there (\S+ \[\S+, \S+\]): ([a-z ]+?)(?:;|\n|$)", log)  # all N, then N = 32's own
@@ -107,7 +107,7 @@ preparation:
 
 def test_preparation_study(workdir):
     run(workdir, PREPARATION)
-    from fricjam.ncio import open_dataset_checked
+    from fricjam.store.ncio import open_dataset_checked
 
     prep = workdir / "results" / "preparation"
     ds = open_dataset_checked(str(prep / "preparation.nc"), "preparation")
@@ -131,7 +131,7 @@ def test_preparation_study(workdir):
     assert set(ds.attrs) >= {"eps_f", "rattler_rule", "overrides"}
     for f in ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu"):
         assert (prep / "figures" / f"{f}.png").stat().st_size > 1000
-    from fricjam.report import page
+    from fricjam.pages.report import page
 
     text = page("preparation", str(prep / "preparation.nc"))
     assert "## n_m" in text and "gamma_g=0.1" in text and "Closest to the line" in text
@@ -175,8 +175,8 @@ def test_intensive_study(workdir):
     """The intensive study: every protocol at every size, its table, page and figure; a
     barostat time referred to N = 16 is the base protocol to the bit at N = 16."""
     run(workdir, INTENSIVE)
-    from fricjam.ncio import open_dataset_checked
-    from fricjam.report import page
+    from fricjam.store.ncio import open_dataset_checked
+    from fricjam.pages.report import page
 
     out = workdir / "results" / "intensive"
     ds = open_dataset_checked(str(out / "intensive.nc"), "preparation")

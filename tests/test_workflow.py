@@ -98,7 +98,7 @@ def test_dataset_and_figures(study):
 
 
 def test_fig2a_draws_the_dataset_fit(study, tmp_path):
-    from fricjam import figures
+    from fricjam.pages import figures
 
     ds = xr.open_dataset(study / "results" / "dataset.nc")
     d = figures.fig2a(ds, [str(tmp_path / "f.png")])
@@ -119,8 +119,8 @@ def test_fig2a_draws_the_dataset_fit(study, tmp_path):
 def test_results_page_is_read_from_the_dataset(study, tmp_path):
     import shutil
 
-    from fricjam.ncio import open_dataset_checked
-    from fricjam.report import page
+    from fricjam.store.ncio import open_dataset_checked
+    from fricjam.pages.report import page
 
     # a copy: the other tests hold results/dataset.nc open lazily, and netCDF4 crashes when a
     # file open in xarray's cache is opened and closed again in the same process
@@ -291,8 +291,8 @@ def test_bad_command_line_config_refused_before_any_job(study, entry, key):
 def test_claims_target_builds_the_ledger(study):
     """`snakemake claims` computes only what the ledger adds to the default study (the
     frictionless spectra and the eigenvectors at the smallest p) and writes a page with every
-    claim, its test and a verdict from fricjam.claims.VERDICTS."""
-    from fricjam.claims import CLAIMS, VERDICTS
+    claim, its test and a verdict from fricjam.pages.claims.VERDICTS."""
+    from fricjam.pages.claims import CLAIMS, VERDICTS
 
     jobs = planned(study, "claims")
     n = 2 * 2  # mu x seeds at the smallest p

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numba
 
-KERNEL_MODULES = ("contacts", "integrate", "neighbors", "pack", "law/compiled", "law/hertz_mindlin",
+KERNEL_MODULES = ("packer/contacts", "packer/integrate", "packer/neighbors", "packer/pack", "law/compiled", "law/hertz_mindlin",
                   "law/linear_spring")
 
 

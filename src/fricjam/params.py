@@ -7,7 +7,8 @@ Contract
   time-step factor, tolerances, limits.
 * ``PROTOCOL_DEFAULTS`` is the single source of default values; the command line and
   ``config.yaml`` use the same numbers (a test checks ``config.yaml`` against it), and so are
-  ``CLASSIFY_DEFAULTS`` and ``DOS_DEFAULTS`` for the classification and the spectrum, so a
+  ``CLASSIFY_DEFAULTS`` (with the scanned thresholds ``EPS_M_LIST``, ``EPS_F_LIST`` and
+  ``RATTLER_RULES``) and ``DOS_DEFAULTS`` for the classification and the spectrum, so a
   packing classified by hand agrees with the study's dataset.
   ``PROTOCOL_PRESETS`` names earlier defaults (overrides of PROTOCOL_DEFAULTS), so that a
   comparison with them can be rerun.
@@ -95,7 +96,7 @@ PROTOCOL_DEFAULTS = dict(
     # How the contact dashpots (gamma_n, gamma_t > 0) are integrated: "pairwise", an exact
     # relaxation of each contact's relative normal and tangential velocity in a substep of its
     # own (model §3; no limit on dt), or "explicit", as forces of the velocity-Verlet step
-    # (dt capped by fricjam.pack.dashpot_dt). Without dashpots it changes nothing and is
+    # (dt capped by fricjam.packer.pack.dashpot_dt). Without dashpots it changes nothing and is
     # neither passed, recorded nor hashed.
     dashpot_update="pairwise",
 )
@@ -137,6 +138,19 @@ PROTOCOL_PRESETS = {
     # §17), and also the farthest from the line at low p.
     "weak_drag": dict(SCALED_DAMPING, gamma_g=0.03),
 }
+
+
+# The classification's thresholds (model §4): eps_m for |f_t| >= (1 - eps_m) mu f_n, eps_f for a
+# contact that carries force, the two rattler rules; the classes files scan them all.
+EPS_M_LIST = (1e-2, 1e-4, 1e-6, 1e-8)
+EPS_F_LIST = (0.0, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3)
+RATTLER_RULES = ("degree", "stability")
+
+
+def eps_label(eps: float) -> str:
+    """Attribute suffix of a threshold: 1e-06 -> '1e-6'."""
+    mant, exp = f"{eps:.0e}".split("e")
+    return f"{mant}e{int(exp)}"
 
 
 CLASSIFY_DEFAULTS = dict(

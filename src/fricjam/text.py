@@ -11,8 +11,8 @@ Contract
   :data:`SE_LEVEL` (2) standard errors.
 
 No units of its own: the numbers are the callers'. It imports nothing of the pages, so that
-:mod:`fricjam.report` (which dispatches to the pages) and the pages (:mod:`fricjam.claims`,
-:mod:`fricjam.intensive`) can all import it.
+:mod:`fricjam.pages.report` (which dispatches to the pages) and the pages (:mod:`fricjam.pages.claims`,
+:mod:`fricjam.studies.intensive`) can all import it.
 """
 from __future__ import annotations
 

@@ -22,19 +22,19 @@ After a deliberate change, bump the version here and regenerate the digests with
 No imports: the Snakefile reads this module at every start.
 """
 
-PACK_VERSION = 1  # preparation: the contact law, integrator, barostat, convergence (fricjam.pack)
+PACK_VERSION = 1  # preparation: the contact law, integrator, barostat, convergence (fricjam.packer.pack)
 CLASSIFY_VERSION = 2  # 2: contacts carrying f_n < eps_f <f_n> dropped (model §4), the eps_f scan
 DYNMAT_VERSION = 2  # 2: the dynamical matrix is built on the contacts that carry force
-DOS_VERSION = 1  # spectrum: counts on the grid, lowest modes (fricjam.eigen, fricjam.dos)
+DOS_VERSION = 1  # spectrum: counts on the grid, lowest modes (fricjam.spectrum.eigen, fricjam.spectrum.dos)
 DATASET_VERSION = 4  # 4: dz_std with ddof = 1, as every SE of the pages; 3: the two-mode test of n_m per (mu, p) and each seed's population
-APPROACH_VERSION = 1  # the approach table (fricjam.approach)
-SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.speed_error)
-LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.lammps_peer)
-PREPARATION_VERSION = 2  # 2: n_near, n_high and m_mean, the mobilization near the threshold (fricjam.preparation)
-CLAIMS_VERSION = 2  # 2: every verdict by its rule (fricjam.verdicts), 19 claims, claim 10 on doctored matrices
+APPROACH_VERSION = 1  # the approach table (fricjam.studies.approach)
+SPEED_ERROR_VERSION = 1  # the speed-against-error rows (fricjam.studies.speed_error)
+LAMMPS_VERSION = 1  # the LAMMPS timing rows (fricjam.peers.lammps_peer)
+PREPARATION_VERSION = 2  # 2: n_near, n_high and m_mean, the mobilization near the threshold (fricjam.studies.preparation)
+CLAIMS_VERSION = 2  # 2: every verdict by its rule (fricjam.studies.verdicts), 19 claims, claim 10 on doctored matrices
 
-DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.pack.dashpot_dt)
-PAIRWISE_VERSION = 1  # the pairwise exact dashpot substep (fricjam.integrate.dashpot_sweep)
+DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.packer.pack.dashpot_dt)
+PAIRWISE_VERSION = 1  # the pairwise exact dashpot substep (fricjam.packer.integrate.dashpot_sweep)
 DEFAULT_LAW = "hertz_mindlin"  # fricjam.law.DEFAULT_LAW (this module imports nothing): no suffix
 
 

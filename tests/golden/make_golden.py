@@ -12,7 +12,7 @@ slip` and `dos` on N = 16, mu = 0.3, p = 1e-3, seed 0, and writes into tests/gol
   code version) left out;
 * dos.nc: the dos stage's modes file itself. Its eigenvalues come from LAPACK, whose kernels
   (chosen by CPU at run time in OpenBLAS) decide their last bits, so it is compared to a
-  tolerance derived from the problem (fricjam.records.spectrum_differences), not by digest.
+  tolerance derived from the problem (fricjam.spectrum.eigen.spectrum_differences), not by digest.
 
 Bump the stage's version in src/fricjam/versions.py first.
 """
@@ -50,7 +50,7 @@ def _canon(v):
 
 
 def file_digest(path: str) -> str:
-    from fricjam.ncio import _read_nc4
+    from fricjam.store.ncio import _read_nc4
 
     d = _read_nc4(path)
     h = hashlib.sha256()
@@ -86,9 +86,9 @@ def dos_in_process(dynmat_path: str, out: str, driver=None, bandwidth: float = D
     """The dos stage of stage_files, in this process (so a test can vary the LAPACK driver
     or patch the library); returns out."""
     from fricjam.cli.spectrum import modes_of
-    from fricjam.dos import count_grid
-    from fricjam.ncio import write_atomic
-    from fricjam.records import parse_bins, read_dynmat
+    from fricjam.spectrum.dos import count_grid
+    from fricjam.store.ncio import write_atomic
+    from fricjam.store.records import parse_bins, read_dynmat
 
     grid = count_grid(parse_bins(DOS_BINS), bandwidth)
     rec = modes_of(read_dynmat(dynmat_path), dynmat_path, grid, bandwidth, "dense", driver=driver)

@@ -86,8 +86,8 @@ def negative_values_joined(argv: list[str]) -> list[str]:
 
 
 def main(argv=None) -> int:
-    from fricjam.ncio import FileFormatError
-    from fricjam.records import UnconvergedPacking
+    from fricjam.store.ncio import FileFormatError
+    from fricjam.store.records import UnconvergedPacking
 
     argv = negative_values_joined(list(sys.argv[1:] if argv is None else argv))
     args = build_parser().parse_args(argv)

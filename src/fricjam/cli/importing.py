@@ -2,7 +2,7 @@
 
 ``fricjam import --format contacts-csv|lammps-data|lammps-dump FILE [--pairs DUMP] --mu MU
 --out OUT.nc`` reads FILE with
-:mod:`fricjam.importers` (every check before anything is written), prints its balance and
+:mod:`fricjam.peers.importers` (every check before anything is written), prints its balance and
 writes the packing file atomically; ``classify``, ``dynmat``, ``dos`` take it unchanged.
 """
 from __future__ import annotations
@@ -11,9 +11,9 @@ import sys
 
 
 def run_import(a):
-    from fricjam.importers import read
-    from fricjam.ncio import check_writable, write_atomic
-    from fricjam.records import packing_record
+    from fricjam.peers.importers import read
+    from fricjam.store.ncio import check_writable, write_atomic
+    from fricjam.store.records import packing_record
 
     if not 0 < a.balance_tol < 1:
         raise ValueError(f"parameter 'balance_tol' = {a.balance_tol!r} must be in (0, 1)")
@@ -36,7 +36,7 @@ def run_import(a):
 
 
 def add_commands(sub):
-    from fricjam.importers import FORMATS
+    from fricjam.peers.importers import FORMATS
 
     p = sub.add_parser("import", help="a packing made elsewhere as a fricjam packing file")
     p.add_argument("file", help="the packing to read")

@@ -1,9 +1,9 @@
-"""``fricjam laws``: the two contact laws side by side (fricjam.laws), one page and its figure.
+"""``fricjam laws``: the two contact laws side by side (fricjam.studies.laws), one page and its figure.
 
     python -m fricjam laws --study LABEL DATASET COMMAND ... --out docs/results/laws.md \
         --figure docs/fig_laws.png
 
-Each ``--study`` is a label, a study dataset (fricjam.dataset) and the command that made it
+Each ``--study`` is a label, a study dataset (fricjam.studies.dataset) and the command that made it
 (written on the page). Every file is checked (a missing or foreign file is refused by name)
 before anything is drawn; the page and the figure are written atomically.
 """
@@ -15,9 +15,9 @@ from fricjam.cli import write_text
 
 
 def run_laws(a):
-    from fricjam import figures
-    from fricjam.laws import compare, page
-    from fricjam.ncio import check_writable, open_dataset_checked
+    from fricjam.pages import figures
+    from fricjam.studies.laws import compare, page
+    from fricjam.store.ncio import check_writable, open_dataset_checked
 
     studies = a.study
     if len({label for label, _, _ in studies}) < len(studies):
@@ -37,7 +37,7 @@ def run_laws(a):
 
 
 def add_commands(sub) -> None:
-    p = sub.add_parser("laws", help="the contact laws side by side: a page and its figure (fricjam.laws)")
+    p = sub.add_parser("laws", help="the contact laws side by side: a page and its figure (fricjam.studies.laws)")
     p.add_argument("--study", action="append", required=True, nargs=3, metavar=("LABEL", "DATASET", "COMMAND"),
                    help="a study: its label, its dataset, the command that made it (repeat for each)")
     p.add_argument("--out", required=True, help="the Markdown page to write")

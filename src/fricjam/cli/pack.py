@@ -1,6 +1,6 @@
 """Subcommands ``pack``: prepare one static packing at fixed mu and p (model §1-3), and
 ``creep``: the same preparation with its trace, writing the contact events of its creep
-(fricjam.creep) as one JSON record instead of the packing.
+(fricjam.studies.creep) as one JSON record instead of the packing.
 
     python -m fricjam pack --n 256 --mu 0.3 --p 1e-4 --seed 1 --out pk.nc
     python -m fricjam creep --n 256 --mu 0.3 --p 1e-5 --seed 1 --out creep.json
@@ -69,8 +69,8 @@ def checked_setup(a, suffix: str):
     """pack's and creep's start, before any work: the request and the output path checked
     (suffix: the output's file type), the kernel threads set, the kernels compiled; returns
     (ContactParams, ProtocolParams) of the arguments."""
-    from fricjam.ncio import check_writable
-    from fricjam.pack import use_threads, validate_request
+    from fricjam.store.ncio import check_writable
+    from fricjam.packer.pack import use_threads, validate_request
     from fricjam.params import ContactParams, ProtocolParams
 
     validate_request(a.n, a.seed, a.p)
@@ -84,9 +84,9 @@ def checked_setup(a, suffix: str):
 
 def run_pack(a):
     from fricjam.cli import UNCONVERGED
-    from fricjam.ncio import write_atomic
-    from fricjam.pack import prepare
-    from fricjam.records import packing_record, unconverged_reason
+    from fricjam.store.ncio import write_atomic
+    from fricjam.packer.pack import prepare
+    from fricjam.store.records import packing_record, unconverged_reason
 
     contact, protocol = checked_setup(a, ".nc")
     show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
@@ -104,7 +104,7 @@ def warm_kernels(contact, p, protocol, threads) -> None:
     """Compile the kernels before the packing, saying so where numba's cache is empty."""
     from numba import config
 
-    from fricjam.pack import compile_kernels, kernels_cached
+    from fricjam.packer.pack import compile_kernels, kernels_cached
 
     cached = kernels_cached()
     if not cached:
@@ -135,14 +135,14 @@ def _packing_args(p) -> None:
 
 
 def run_creep(a):
-    """Prepare one packing with its trace and write its creep record (fricjam.creep) as JSON;
+    """Prepare one packing with its trace and write its creep record (fricjam.studies.creep) as JSON;
     the packing itself is not kept (the pack stage's file is the study's)."""
     import json
     import time
 
     from fricjam.cli import write_text
-    from fricjam.creep import creep_record
-    from fricjam.pack import prepare
+    from fricjam.studies.creep import creep_record
+    from fricjam.packer.pack import prepare
 
     contact, protocol = checked_setup(a, ".json")
     trace, t0 = [], time.perf_counter()
@@ -169,7 +169,7 @@ def add_commands(sub):
     p.add_argument("--out", required=True, help="output packing file (.nc)")
     p.set_defaults(run=run_pack)
     c = sub.add_parser("creep", help="prepare one packing with its trace and write the contact events "
-                                     "of its creep (fricjam.creep) as JSON")
+                                     "of its creep (fricjam.studies.creep) as JSON")
     _packing_args(c)
     c.add_argument("--out", required=True, help="output record (.json)")
     c.set_defaults(run=run_creep)

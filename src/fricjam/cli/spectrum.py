@@ -1,24 +1,24 @@
 """Subcommands ``classify``, ``dynmat`` and ``dos``: from a packing file to its spectrum.
 
-Each reads its input with the checked readers of :mod:`fricjam.records` (clear error for a
+Each reads its input with the checked readers of :mod:`fricjam.store.records` (clear error for a
 missing or truncated file), refuses an unconverged packing unless ``--allow-unconverged`` (exit 3,
 an ``error:`` line, no output; allowed, a warning, and the output carries
 ``packing_converged = 0``), writes its output atomically and prints one summary line on stderr.
 ``dos`` takes the w* bandwidth for the matrix's own N where none is given
-(:func:`fricjam.dos.default_bandwidth`) and says which it took.
+(:func:`fricjam.spectrum.dos.default_bandwidth`) and says which it took.
 """
 from __future__ import annotations
 
 import sys
 import time
 
-from fricjam.classify import RATTLER_RULES, classify, scan
-from fricjam.contactset import file_kappa, from_packing
-from fricjam.dynmat import TREATMENTS
+from fricjam.spectrum.classify import RATTLER_RULES, classify, scan
+from fricjam.store.contactset import file_kappa, from_packing
+from fricjam.spectrum.dynmat import TREATMENTS
 from fricjam.law import of_attrs
-from fricjam.ncio import check_writable, write_atomic
+from fricjam.store.ncio import check_writable, write_atomic
 from fricjam.params import CLASSIFY_DEFAULTS as CD, DOS_DEFAULTS as DD, SOFT_SCALE
-from fricjam.records import (classes_for_packing, classes_record, dynmat_record, modes_record, parse_bins,
+from fricjam.store.records import (classes_for_packing, classes_record, dynmat_record, modes_record, parse_bins,
                              read_dynmat, read_packing, require_history, unconverged_reason)
 
 
@@ -65,7 +65,7 @@ def run_classify(a):
 
 # ------------------------------------------------------------------------------ dynmat
 def run_dynmat(a):
-    from fricjam.dynmat import dynamical_matrix
+    from fricjam.spectrum.dynmat import dynamical_matrix
 
     _check_eps(a.eps_m, a.eps_f, a.rattler_rule)
     if not a.soft_scale > 0:
@@ -102,7 +102,7 @@ def run_dynmat(a):
 
 # ------------------------------------------------------------------------------ dos
 def run_dos(a):
-    from fricjam.dos import count_grid, default_bandwidth
+    from fricjam.spectrum.dos import count_grid, default_bandwidth
 
     if a.vectors < 0:
         raise ValueError(f"parameter 'vectors' = {a.vectors!r} must be >= 0")
@@ -131,9 +131,9 @@ def run_dos(a):
 
 
 def w_star_line(out, h: float, n: int, given: bool) -> str:
-    """One line: the packing's w* from its own DOS (fricjam.dos.packing_w_star, as the
+    """One line: the packing's w* from its own DOS (fricjam.spectrum.dos.packing_w_star, as the
     dataset computes it), whether it is resolved, and the bandwidth h it took."""
-    from fricjam.dos import H_REF, N_REF, lowest_w, packing_w_star
+    from fricjam.spectrum.dos import H_REF, N_REF, lowest_w, packing_w_star
 
     at = out.attrs
     w_grid, counts = out.variables["w_grid"].values, out.variables["count_below"].values
@@ -154,9 +154,9 @@ def w_star_line(out, h: float, n: int, given: bool) -> str:
 def modes_of(dm, source: str, w_grid, bandwidth: float, method: str = "auto",
              zero_tol: float = 1e-9, lowest: int = 10, vectors: int = 0, driver=None):
     """The modes record of the dos stage for the dynmat record dm (read from source), timed:
-    fricjam.eigen.analyse on the count grid w_grid (driver: the dense method's LAPACK
+    fricjam.spectrum.eigen.analyse on the count grid w_grid (driver: the dense method's LAPACK
     driver, None for scipy's default; the golden tests vary it)."""
-    from fricjam.eigen import analyse
+    from fricjam.spectrum.eigen import analyse
 
     t0 = time.perf_counter()
     r = analyse(dm.D, float(dm.attrs["p_target"]), w_grid, method, zero_tol, lowest, vectors, driver,

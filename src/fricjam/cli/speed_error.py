@@ -1,5 +1,5 @@
 """Subcommand ``speed-error``: the measurements of the speed-against-error report
-(:mod:`fricjam.speed_error`), one action each, so that the workflow runs them as rules.
+(:mod:`fricjam.studies.speed_error`), one action each, so that the workflow runs them as rules.
 
     fricjam speed-error packer --packings FILES --settings JSON --reference NAME --out packer.json
     fricjam speed-error spectrum MATRIX --method M --setting S --bins ... --bandwidth H --out row.json
@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import os
 
-from fricjam.ncio import check_writable
+from fricjam.store.ncio import check_writable
 
 
 def method_of(path: str) -> str:
@@ -25,7 +25,7 @@ def method_of(path: str) -> str:
 
 
 def run_packer(a):
-    from fricjam.speed_error import dump_json, packer_rows, packer_summary
+    from fricjam.studies.speed_error import dump_json, packer_rows, packer_summary
 
     settings = json.loads(a.settings)
     groups = {}
@@ -40,8 +40,8 @@ def run_packer(a):
 
 
 def run_spectrum(a):
-    from fricjam.records import parse_bins, read_dynmat
-    from fricjam.speed_error import dump_json, spectrum_measure
+    from fricjam.store.records import parse_bins, read_dynmat
+    from fricjam.studies.speed_error import dump_json, spectrum_measure
 
     check_writable(a.out, suffix=".json")
     dm = read_dynmat(a.matrix)
@@ -56,10 +56,10 @@ def run_spectrum(a):
 def run_bootstrap(a):
     import numpy as np
 
-    from fricjam.records import parse_bins
-    from fricjam.dos import count_grid
-    from fricjam.records import read_modes
-    from fricjam.speed_error import bootstrap_vs_seeds, dump_json
+    from fricjam.store.records import parse_bins
+    from fricjam.spectrum.dos import count_grid
+    from fricjam.store.records import read_modes
+    from fricjam.studies.speed_error import bootstrap_vs_seeds, dump_json
 
     grid = count_grid(parse_bins(a.bins), a.bandwidth)
     by = {}
@@ -79,8 +79,8 @@ def run_bootstrap(a):
 def run_lammps(a):
     import tempfile
 
-    from fricjam.lammps_peer import benchmark
-    from fricjam.speed_error import dump_json
+    from fricjam.peers.lammps_peer import benchmark
+    from fricjam.studies.speed_error import dump_json
 
     check_writable(a.out, suffix=".json")
     with tempfile.TemporaryDirectory() as tmp:
@@ -91,8 +91,8 @@ def run_lammps(a):
 def run_report(a):
     import numpy as np
 
-    from fricjam import speed_error as se
-    from fricjam.records import parse_bins
+    from fricjam.studies import speed_error as se
+    from fricjam.store.records import parse_bins
 
     os.makedirs(os.path.join(a.outdir, "figures"), exist_ok=True)
     packer = json.load(open(a.packer))

@@ -10,14 +10,14 @@ import sys
 import numpy as np
 
 from fricjam.cli import write_text
-from fricjam.ncio import check_writable, open_dataset_checked, write_atomic
-from fricjam.records import read_classes, read_modes, read_packing
+from fricjam.store.ncio import check_writable, open_dataset_checked, write_atomic
+from fricjam.store.records import read_classes, read_modes, read_packing
 from fricjam.params import SOFT_SCALE
-from fricjam.paths import FIGURES
+from fricjam.store.paths import FIGURES
 
 
 def run_dataset(a):
-    from fricjam.dataset import build_dataset
+    from fricjam.studies.dataset import build_dataset
 
     s = json.loads(a.settings)
     for key in ("mu", "p", "seeds", "dos_bins", "omega_star_bandwidth"):
@@ -34,7 +34,7 @@ def run_dataset(a):
 
 
 def run_approach(a):
-    from fricjam.approach import build_approach
+    from fricjam.studies.approach import build_approach
 
     if not a.classes:
         raise ValueError("approach needs --classes (the classes files of the grid)")
@@ -44,7 +44,7 @@ def run_approach(a):
 
 
 def run_preparation(a):
-    from fricjam.preparation import build_preparation
+    from fricjam.studies.preparation import build_preparation
 
     s = json.loads(a.settings)
     for key in ("base", "protocols", "n_discs", "mu", "pressures", "seeds"):
@@ -57,7 +57,7 @@ def run_preparation(a):
 
 
 def run_report(a):
-    from fricjam.report import page
+    from fricjam.pages.report import page
 
     if a.readme and a.study != "claims":
         raise ValueError("parameter 'readme' is for the claims page (its ledger goes into README)")
@@ -69,15 +69,15 @@ def run_report(a):
         raise ValueError(f"parameter 'beside' = {a.beside!r}: no such file")
     text = page(a.study, a.file, out=None if a.out == "-" else a.out)
     if a.study == "claims" and a.out != "-" and os.path.isfile(a.out):
-        from fricjam.claims import with_changes
+        from fricjam.pages.claims import with_changes
 
         text = with_changes(text, open(a.out).read(), f"the {a.out} this command replaced")
     if a.beside:
-        from fricjam.claims import with_comparison
+        from fricjam.pages.claims import with_comparison
 
         text = with_comparison(text, open(a.beside).read(), f"`{a.beside}`")
     if a.readme:
-        from fricjam.claims import ledger_of_page, with_ledger
+        from fricjam.pages.claims import ledger_of_page, with_ledger
 
         write_text(a.readme, with_ledger(open(a.readme).read(), ledger_of_page(text)))
     if a.out == "-":
@@ -88,7 +88,7 @@ def run_report(a):
 
 
 def run_figure(a):
-    from fricjam import figures
+    from fricjam.pages import figures
 
     outs = a.out
     for o in outs:
@@ -109,7 +109,7 @@ def run_figure(a):
     if a.name == "fig1_sizes":
         if not a.datasets:
             raise ValueError("fig1_sizes needs --datasets (one study dataset per N)")
-        from fricjam.finite_size import classes_samples
+        from fricjam.studies.finite_size import classes_samples
 
         extra = classes_samples(a.extra_classes)
         r = figures.fig1_sizes([open_dataset_checked(d, "dataset") for d in a.datasets], outs, extra=extra)
@@ -174,12 +174,12 @@ def add_commands(sub):
     p = sub.add_parser("preparation", help="the preparation study's table (protocol, N, mu, p, seed)")
     p.add_argument("--settings", required=True,
                    help="JSON: base (protocol), protocols {name: overrides}, n_discs, mu, pressures, "
-                        "seeds, pressures_of, large, bootstrap (fricjam.preparation.study_points)")
+                        "seeds, pressures_of, large, bootstrap (fricjam.studies.preparation.study_points)")
     p.add_argument("--root", default="results/preparation", help="folder of the study's own packings")
     p.add_argument("--out", required=True, help="output preparation table (.nc)")
     p.set_defaults(run=run_preparation)
 
-    p = sub.add_parser("report", help="a study's results page in Markdown (fricjam.report)")
+    p = sub.add_parser("report", help="a study's results page in Markdown (fricjam.pages.report)")
     p.add_argument("study", choices=("paper", "approach", "preparation", "finite_size", "claims", "intensive"))
     p.add_argument("--file", default=None, help="the study's result file (default: its path under results/; "
                    "finite_size and claims: the results folder, default results)")

@@ -1,7 +1,7 @@
 """The laws' scalar kernels compiled (numba), and the dispatch by a law's CODE.
 
 Contract: :func:`normal` (f_n, k_n) and :func:`tangential` (k_t) of the law whose ``CODE`` is
-``code`` (``Law.code`` of :mod:`fricjam.contacts`), each inlined into the pair loop; every
+``code`` (``Law.code`` of :mod:`fricjam.packer.contacts`), each inlined into the pair loop; every
 branch is the very operations of the law module's kernel, so the Hertz branch gives the bits
 of the kernel it replaced. A law module is compiled here by one line per kernel and one
 branch per dispatch. Units: those of the law modules.

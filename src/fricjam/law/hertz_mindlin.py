@@ -77,7 +77,7 @@ def dashpot_unit(p: float, kn0: float, m: float) -> float:
 
 def overlap_per_log_pressure(p: float, kn0: float = 1.0) -> float:
     """d delta_p / d ln p = (2/3) delta_p: the box strain that moves ln p by one (the
-    barostat's gain, fricjam.pack)."""
+    barostat's gain, fricjam.packer.pack)."""
     return (2.0 / 3.0) * overlap_scale(p, kn0)
 
 
