@@ -28,7 +28,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
-from fricjam.studies.creep import creep_record, read_records
+from fricjam.studies.creep import creep_record, read_records, results
 from fricjam.packer.pack import prepare
 from fricjam.params import ContactParams, ProtocolParams
 from fricjam.pages.report import creep_section
@@ -54,7 +54,7 @@ def main():
     ap.add_argument("--from", dest="source", default=None, help="print the tables of a stored JSON-lines file, run nothing")
     a = ap.parse_args()
     if a.source:
-        print("\n".join(creep_section(read_records([a.source]))))
+        print("\n".join(creep_section(results(read_records([a.source])))))
         return
     todo = [(n, s, a.mu, a.p, a.check_every) for n in a.n for s in range(a.seeds)]
     t0 = time.perf_counter()
@@ -66,7 +66,7 @@ def main():
     print(f"mu = {a.mu:g}, p = {a.p:g}, check_every = {a.check_every}: {len(rows)} packings, "
           f"{sum(r['wall_s'] for r in rows):.0f} job-seconds, {time.perf_counter() - t0:.0f} s wall; "
           f"converged {sum(r['converged'] for r in rows)}")
-    print("\n".join(creep_section(rows)))
+    print("\n".join(creep_section(results(rows))))
 
 
 if __name__ == "__main__":

@@ -30,7 +30,8 @@ import yaml
 
 from fricjam.studies.dataset import build_dataset
 from fricjam.spectrum.dos import bandwidth_at
-from fricjam.studies.finite_size import datasets, line_at, point_text, resolved_points
+from fricjam.pages.report import point_text
+from fricjam.studies.finite_size import datasets, line_at, resolved_points
 from fricjam.store.paths import fnum
 
 

@@ -130,10 +130,11 @@ def test_mechanism_says_the_creep_makes_the_n_dependence_only_when_the_numbers_d
 
 def test_the_page_section_tables_the_records_and_says_when_there_are_none():
     from fricjam.pages.report import creep_section
+    from fricjam.studies.creep import results
 
-    assert creep_section([])[0].startswith("No creep records")
+    assert creep_section(results([]))[0].startswith("No creep records")
     recs = [_record(256, s, 20 + s, -0.1) for s in range(3)] + [_record(4000, s, 60 + s, -0.2) for s in range(3)]
-    text = "\n".join(creep_section(recs))
+    text = "\n".join(creep_section(results(recs)))
     assert "| 0.3 | 1e-05 | 256 | 3 |" in text and "| 0.3 | 1e-05 | 4000 |" in text
     assert "**mu = 0.3, p = 1e-05** (N = 256, 4000)" in text
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.studies.finite_size import (line_at, point_rows, point_text, read_beyond, resolved_points,
-                                 unresolved_near_line)
+from fricjam.pages.report import point_text
+from fricjam.studies.finite_size import line_at, point_rows, read_beyond, resolved_points, unresolved_near_line
 
 
 def fake(n, dz, w, resolved):
@@ -87,7 +87,8 @@ def logarithmic(n, q):
 def test_size_laws_give_a_limit_for_a_power_law_and_none_for_a_log_law(law, limit):
     """A quantity converging as N^(-1/2) to a limit gets q_inf with an interval that holds the
     limit; one falling as log10 N does not (the log law is preferred, no limit within N)."""
-    from fricjam.studies.finite_size import limit_text, size_laws
+    from fricjam.pages.report import limit_text
+    from fricjam.studies.finite_size import size_laws
 
     rng = np.random.default_rng(1)
     dss = {n: per_seed(n, law, 16, rng) for n in (256, 1000, 4000, 16000)}
@@ -129,10 +130,12 @@ def test_the_page_prints_precision_laws_and_the_smallest_pressure():
     """The page's new sections from synthetic datasets (the rest of the page needs the full
     dataset variables, so those sections are checked through their writers)."""
     from fricjam.pages import report
+    from fricjam.studies.finite_size import precision_rows, size_laws, smallest_p_trend
 
     rng = np.random.default_rng(4)
     dss = {n: per_seed(n, power, 8, rng) for n in (256, 1000, 4000, 16000)}
-    text = "\n".join(report._fs_precision(dss, {}) + report._fs_laws(dss, {}, n_boot=40) + report._fs_smallest_p(dss))
+    text = "\n".join(report._fs_precision(precision_rows(dss, {})) + report._fs_laws(size_laws(dss, {}, n_boot=40))
+                     + report._fs_smallest_p(smallest_p_trend(dss)))
     assert "SE(n_m) <= 0.01" in text and "points are within them" in text
     assert "q_inf = " in text and "| 0.3 | 1e-05 | n_m | 256, 1000, 4000, 16000 |" in text
 
@@ -181,15 +184,16 @@ def test_page_header_names_the_planned_points_it_has_not_got():
     """A point beyond the grid without its dataset and a classify-only point short of its seeds
     are named in the header; with everything in, nothing is."""
     from fricjam.pages.report import _fs_points_pending
+    from fricjam.studies.finite_size import pending_points
 
     cfg = dict(finite_size=dict(beyond_grid=[dict(n_discs=16000, mu=1000, p=1.41e-6, seeds=2)],
                                 classify_only=[dict(n_discs=64000, mu=0.3, p=1e-5, seeds=2)]))
     one = {(64000, 0.3, 1e-5): dict(z=np.array([3.446]))}
-    text = _fs_points_pending(cfg, [], one)
+    text = _fs_points_pending(pending_points(cfg, [], one))
     assert "N = 16000, mu = 1000, p = 1.41e-06 beyond the grid" in text and "1 of 2 seeds" in text
     import json
 
     import xarray as xr
     b = xr.Dataset(coords=dict(mu=[1000.0], p=[1.41e-6]), attrs=dict(config=json.dumps(dict(N=16000))))
     two = {(64000, 0.3, 1e-5): dict(z=np.array([3.446, 3.446]))}
-    assert _fs_points_pending(cfg, [b], two) == ""
+    assert pending_points(cfg, [b], two) == [] and _fs_points_pending([]) == ""

@@ -36,11 +36,8 @@ import numpy as np
 
 from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table  # the pages' one spelling
 from fricjam.pages.claims import claims_page
-from fricjam.studies.creep import EVENTS, SPLIT, files, mechanism, read_records, summary
-from fricjam.spectrum.dos import linear_fit
-from fricjam.studies.finite_size import (SE_BOUNDS, approach_by_n, beyond_datasets, censored_fits,
-    classes_only_files, classes_samples, datasets, fit_and_beyond, limit_text, line_at, point_text,
-    precision_rows, resolved_points, samples_at, size_laws, smallest_p_trend, unresolved_near_line, w_text)
+from fricjam.studies.creep import EVENTS, SPLIT
+from fricjam.studies.finite_size import SE_BOUNDS, FiniteSizeStudy, compute as finite_size_study
 from fricjam.studies.intensive import intensive_page
 from fricjam.studies.linearity import across_populations
 from fricjam.store.ncio import open_dataset_checked
@@ -340,6 +337,38 @@ def preparation_page(ds) -> str:
 
 
 # ------------------------------------------------------------------------------ finite size
+def point_text(ds, i: int, j: int) -> str:
+    """Point (mu index i, p index j) of a dataset as text: "dz ± SE, w* [lo, hi]", or "< limit"
+    for an unresolved w*."""
+    t = list(ds["treatment"].values).index("slip")
+    dz, sd, nc = (float(ds[k].values[i, j]) for k in ("dz_mean", "dz_std", "n_converged"))
+    if not np.isfinite(dz):
+        return "-"
+    s = f"{dz:.3f} ± {sd / np.sqrt(max(nc, 1)):.3f}, "
+    flag = int(ds["omega_star_resolved"].values[t, i, j])
+    if flag == 1:
+        w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
+        return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
+    return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
+
+
+def w_text(r: dict) -> str:
+    """A point_rows row's w* as text: "w [lo, hi]", or "< limit" when unresolved."""
+    return f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
+
+
+def limit_text(law: dict) -> str:
+    """A size law's answer: its limit q_inf [95 %], or no limit within the sizes and why."""
+    top = max(law["sizes"]) if law.get("sizes") else 0
+    if law["winner"] == "power" and np.isfinite(law["q_inf_low"]):
+        return f"q_inf = {law['q_inf']:.3f} [{law['q_inf_low']:.3f}, {law['q_inf_high']:.3f}]"
+    if law["winner"] == "power":
+        return "power law preferred, but q_inf not bounded (the exponent reaches its bound in resamples)"
+    if law["winner"] == "log":
+        return f"no limit within N <= {top} (the log law is preferred)"
+    return f"no limit within N <= {top} (neither law preferred by AIC >= 2)" if top else law["winner"]
+
+
 def _fs_packings(dss) -> list[str]:
     rows = []
     for n, ds in dss.items():
@@ -391,30 +420,23 @@ def _fs_fit_row(label, f) -> list:
             iv("intrinsic_scatter", 4), f"{f['chi2_reduced']:.1f}", f"{f['r2']:.2f}"]
 
 
-def _fs_lines(dss) -> list[str]:
-    """Least squares through the pooled resolved points (all N, N >= 1000), and each upper limit
-    with dz <= 0.1 at N >= 1000 against the all-N line's band there."""
-    pts = resolved_points(dss)
+def _fs_lines(pooled: dict) -> list[str]:
+    """The least-squares lines through the pooled resolved points and the upper limits near the
+    line (fricjam.studies.finite_size.pooled_lines)."""
     out = []
-    big = [q for q in pts if q[0] >= 1000]
-    for label, sel in [("all N", pts)] + ([("N >= 1000", big)] if 0 < len(big) < len(pts) else []):
-        f, dz = linear_fit([q[1] for q in sel], [q[2] for q in sel]), [q[1] for q in sel]
-        out.append(f"- {label}: {f['n_points']} resolved points (dz {min(dz, default=np.nan):.3f}-"
-                   f"{max(dz, default=np.nan):.3f}): a = {f['slope']:.3f} [{f['slope_low']:.3f}, "
+    for label, f, (lo, hi) in pooled["fits"]:
+        out.append(f"- {label}: {f['n_points']} resolved points (dz {lo:.3f}-"
+                   f"{hi:.3f}): a = {f['slope']:.3f} [{f['slope_low']:.3f}, "
                    f"{f['slope_high']:.3f}], b = {f['intercept']:.4f} [{f['intercept_low']:.4f}, "
                    f"{f['intercept_high']:.4f}], R^2 = {f['r2']:.2f}")
-    out.append(f"- resolved points with dz <= 0.1: {sum(1 for q in pts if q[1] <= 0.1)}; with dz <= 0.2: "
-               f"{sum(1 for q in pts if q[1] <= 0.2)}")
-    x, y = [q[1] for q in pts], [q[2] for q in pts]
-    for n, mu, p, dz, lim in [q for q in unresolved_near_line(dss) if q[0] >= 1000]:
-        r = line_at(x, y, dz, lim)
+    out.append(f"- resolved points with dz <= 0.1: {pooled['below'][0]}; with dz <= 0.2: {pooled['below'][1]}")
+    for n, mu, p, dz, lim, r in pooled["near"]:
         out.append(f"- unresolved, N = {n}, mu = {mu:g}, p = {p:.3g}, dz = {dz:.3f}: w* < {lim:.4f}; the all-N "
                    f"line there {r['line']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]: the limit is {r['where']} the band")
     return out
 
 
-def _fs_precision(dss, extra) -> list[str]:
-    prows = precision_rows(dss, extra)
+def _fs_precision(prows) -> list[str]:
     rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", r["seeds"]) + tuple(_pm(*r[q][:2]) for q in ("z", "n_m", "dz"))
             + ("yes" if r["within"] else "no", r["seeds_needed"]) for r in prows]
     bounds = ", ".join(f"SE({q}) <= {b:g}" for q, b in SE_BOUNDS.items())
@@ -423,9 +445,9 @@ def _fs_precision(dss, extra) -> list[str]:
         ("N", "mu", "p", "seeds", "z", "n_m", "dz", "within the bounds", "seeds for the bounds"), rows)
 
 
-def _fs_laws(dss, extra, n_boot: int = 400) -> list[str]:
+def _fs_laws(laws) -> list[str]:
     rows = []
-    for r in size_laws(dss, extra, n_boot):
+    for r in laws:
         law, q = r["law"], r["q"]
         if "power" not in law:
             continue
@@ -444,9 +466,9 @@ def _fs_laws(dss, extra, n_boot: int = 400) -> list[str]:
         rows)
 
 
-def _fs_smallest_p(dss) -> list[str]:
+def _fs_smallest_p(trend) -> list[str]:
     rows = []
-    for r in smallest_p_trend(dss):
+    for r in trend:
         b, e = r["slope"]
         way = "grows" if _beyond(b, e) else "falls" if _beyond(-b, e) else "stays within 2 SE"
         rows.append((f"{r['mu']:g}", f"{r['p']:.3g}", "; ".join(f"{n}: {_pm(m, s)} ({k})" for n, m, s, k in r["per_n"]),
@@ -477,12 +499,12 @@ def _fs_approach(rows) -> list[str]:
         ["N", "pressures", "seeds"] + [f"dz0 at mu = {mu:g} [95 %]" for mu in mus], out)
 
 
-def creep_section(records) -> list[str]:
-    """What moves n_m during the creep: fricjam.studies.creep's summary of the records, and its mechanism."""
-    rows = summary(list(records))
+def creep_section(creep: dict) -> list[str]:
+    """What moves n_m during the creep: fricjam.studies.creep.results (its rows, check intervals
+    and mechanism)."""
+    rows, every = creep["rows"], creep["every"]
     if not rows:
         return ["No creep records under this results folder (finite_size.creep; `fricjam creep`)."]
-    every = sorted({r["check_every"] for r in records})
     ev = [(r["mu"], r["p"], r["N"], r["seeds"], f"{r['steps']:.0f}",
            f"{_pm(*r['n_m_start'])} -> {_pm(*r['n_m_end'])}") + tuple(_pm(*r[e]) for e in EVENTS) + (_pm(*r["rate"]),)
           for r in rows]
@@ -504,45 +526,27 @@ def creep_section(records) -> list[str]:
             + _table(("mu", "p", "N", "dn_m", "onto cap / N'", "off cap, kept / N'", "off cap, broken / N'",
                       "dn_m per 10^4 creep steps"),
                      [fmt(t) for t in split])
-            + ["", "The mechanism, as far as these numbers go (generated from the tables above):", ""] + mechanism(rows))
+            + ["", "The mechanism, as far as these numbers go (generated from the tables above):", ""] + creep["mechanism"])
 
 
-def _fs_points_pending(cfg: dict, beyond, extra: dict) -> str:
-    """The header's note on the single points the config plans and the page has not (all) got:
-    a point beyond the grid without its dataset, a classify-only point short of its seeds."""
-    fs = cfg.get("finite_size", {})
-    have = {(int(json.loads(ds.attrs["config"])["N"]), float(ds["mu"].values[0]), float(ds["p"].values[0]))
-            for ds in beyond}
-    out = [f"N = {b['n_discs']}, mu = {b['mu']:g}, p = {b['p']:.3g} beyond the grid" for b in fs.get("beyond_grid", [])
-           if not any(k[0] == int(b["n_discs"]) and np.isclose(k[1], b["mu"]) and np.isclose(k[2], b["p"]) for k in have)]
-    for c in fs.get("classify_only", []):
-        got = samples_at({}, c["mu"], c["p"], "z", extra).get(int(c["n_discs"]), np.zeros(0)).size
-        if got < int(c["seeds"]):
-            out.append(f"N = {c['n_discs']}, mu = {c['mu']:g}, p = {c['p']:.3g}: {got} of {c['seeds']} seeds")
-    return f" **Not yet on this page: {'; '.join(out)}** (planned by the study's config);" if out else ""
+def _fs_points_pending(pending: list[str]) -> str:
+    """The header's note on the single points the config plans and the page has not (all) got
+    (fricjam.studies.finite_size.pending_points)."""
+    return f" **Not yet on this page: {'; '.join(pending)}** (planned by the study's config);" if pending else ""
 
 
-def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) -> str:
-    """The finite-size study's page (module contract): dss = {N: study dataset}, beyond = the
-    one-point datasets beyond the grid, extra = the points packed without spectra
-    (fricjam.studies.finite_size.classes_samples: {(N, mu, p): {q: per-seed values}}), approach = the
-    fits of dz = dz0 + A p^alpha per N (fricjam.studies.finite_size.approach_by_n), creep = the creep
-    records (fricjam.studies.creep.read_records)."""
-    first = next(iter(dss.values()))
-    version = first.attrs.get("fricjam_version", "?")
-    cfg = json.loads(first.attrs["config"]).get("config", {})
-    tree = protocol_tree(cfg.get("protocol", {}))
+def finite_size_page(st: FiniteSizeStudy) -> str:
+    """The finite-size study's page (module contract) from its numbers, computed in one pass by
+    fricjam.studies.finite_size.study (or .compute, from a results folder)."""
+    dss = st.sizes
+    tree = protocol_tree(st.config.get("protocol", {}))
     protocol = "the default's, the fixed damping" if tree == "results" else f"`{tree}`"
-    planned = cfg.get("finite_size", {}).get("n_discs", [])
-    missing = [n for n in planned if n not in dss]
-    pending = (f" **Not yet run: N = {', '.join(map(str, missing))}** (planned by the study's config); "
-               "every section below is the sizes above only;" if missing else "") + _fs_points_pending(cfg, beyond, extra or {})
-    fb = fit_and_beyond(dss.values(), beyond)
-    fits = [("all N (fig5)", fb["fit"])] + censored_fits(dss, all_n=False)
+    pending = (f" **Not yet run: N = {', '.join(map(str, st.missing))}** (planned by the study's config); "
+               "every section below is the sizes above only;" if st.missing else "") + _fs_points_pending(st.pending)
     lines = ["# Results: the finite_size study", "",
              "Generated by `python -m fricjam report finite_size --out docs/results/finite_size.md` from "
              f"`results/finite_size/N*/dataset.nc` (N = {', '.join(map(str, dss))}) and "
-             f"{len(beyond)} point(s) beyond the grid (`results/finite_size/beyond/`), fricjam {version}; "
+             f"{len(st.beyond)} point(s) beyond the grid (`results/finite_size/beyond/`), fricjam {st.version}; "
              f"protocol: {protocol} (per-packing tree `{tree}`);{pending} "
              "regenerate after the study reruns. dz: mean ± standard error over converged seeds; w*: slip, "
              "pooled, with its 95 % bootstrap interval, or \"< x\" (the resolution limit) where unresolved; "
@@ -550,15 +554,15 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) ->
              "## The law w* = a dz + b (censored per-packing fit, 95 % bootstrap intervals)", ""]
     lines += _table(("N fitted", "resolved + upper limits", "slope a", "intercept b", "p(b = 0)", "quadratic c",
                      "per decade of mu", "per decade of p", "intrinsic scatter", "chi^2/dof", "R^2"),
-                    [_fs_fit_row(label, f) for label, f in fits]) + [""]
-    if fb["beyond"]:
+                    [_fs_fit_row(label, f) for label, f in st.fits]) + [""]
+    if st.beyond_rows:
         lines += ["## Points beyond the grid (not fitted; read against the 95 % bands of the all-N fit, as on "
                   "fig5, and of the fit at the point's own N, whose smoothing width h is the point's)", ""]
         rows = [(r["N"], f"{r['mu']:g}", f"{r['p']:.3g}", f"{r['h']:.3g}", f"{r['dz']:.4f} ± {r['dz_se']:.4f}",
                  w_text(r),
                  f"{r['line']:.4f} [{r['band_low']:.4f}, {r['band_high']:.4f}]", r["where"],
                  f"{r['own_line']:.4f} [{r['own_band_low']:.4f}, {r['own_band_high']:.4f}]", r["own_where"])
-                for r in fb["beyond"]]
+                for r in st.beyond_rows]
         lines += _table(("N", "mu", "p", "h", "dz", "w*", "all-N fit there [band]", "w* against it",
                          "own-N fit there [band]", "w* against it"), rows) + [""]
     lines += ["## dz and w* per (mu, p) and N", ""]
@@ -568,26 +572,16 @@ def finite_size_page(dss: dict, beyond=(), extra=None, approach=(), creep=()) ->
                                             f"{float(ds['n_m_mean'].values[i, j]):.3f}",
                       lambda n, ds: f"z, n_m at N = {n}")
     lines += ["", "## Seeds and precision per (N, mu, p) (means ± SE over converged seeds)", ""]
-    lines += _fs_precision(dss, extra or {})
-    lines += ["", "## The finite-size law of each quantity", ""] + _fs_laws(dss, extra or {})
-    lines += ["", "## dz at the smallest pressure against N", ""] + _fs_smallest_p(dss)
-    lines += ["", "## The approach as N grows: dz0 per N", ""] + _fs_approach(list(approach))
-    lines += ["", "## What moves n_m during the creep", ""] + creep_section(list(creep))
+    lines += _fs_precision(st.precision)
+    lines += ["", "## The finite-size law of each quantity", ""] + _fs_laws(st.laws)
+    lines += ["", "## dz at the smallest pressure against N", ""] + _fs_smallest_p(st.smallest_p)
+    lines += ["", "## The approach as N grows: dz0 per N", ""] + _fs_approach(st.approach)
+    lines += ["", "## What moves n_m during the creep", ""] + creep_section(st.creep)
     lines += ["", "## w* at half, once and twice the bandwidth h (the smoothing's bias)", ""] + _fs_bandwidths(dss)
     lines += ["", "## Straight lines through the pooled resolved points (least squares, a description)", ""]
-    lines += _fs_lines(dss)
+    lines += _fs_lines(st.pooled)
     lines += ["", "## Packings: steps and wall time (on the machine that ran them)", ""] + _fs_packings(dss)
     return "\n".join(lines) + "\n"
-
-
-def _finite_size_from(results: str) -> str:
-    dss = datasets(results)
-    if not dss:
-        raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
-                                "snakemake -j2 --configfile configs/finite_size.yaml first")
-
-    return finite_size_page(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)),
-                            approach_by_n(dss, results), read_records(files(results)))
 
 
 def _claims_from(results: str, out: str | None = None) -> str:
@@ -609,12 +603,12 @@ def page(study: str, path: str | None = None, out: str | None = None) -> str:
     finite_size, the results folder); out: claims only, the page's path named on it."""
     if study not in PAGES:
         raise ValueError(f"report: unknown study {study!r} (one of {', '.join(PAGES)})")
-    if study == "finite_size":  # a folder of datasets, not one file
-        return _finite_size_from(path or FILES[study])
+    if study == "finite_size":  # a folder of datasets, not one file: one call for the numbers, one for the page
+        return finite_size_page(finite_size_study(path or FILES[study]))
     if study == "claims":  # every study's files under the results folder (fricjam.pages.claims)
         return _claims_from(path or FILES[study], out)
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 
 __all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page", "finite_size_page",
-           "creep_section"]
+           "creep_section", "point_text", "w_text", "limit_text"]

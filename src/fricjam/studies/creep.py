@@ -214,5 +214,13 @@ def _mechanism_at(mu: float, p: float, at: list[dict]) -> str:
             f"with the onto-cap events per non-rattler (r = {at[0]['r_events']:+.2f})."]
     return " ".join(t for t in text if t)
 
-__all__ = ["CREEP_BAND", "EVENTS", "KEYS", "RECORD_KEYS", "SPLIT", "creep_stage", "creep_record",
+
+def results(records: list[dict]) -> dict:
+    """The creep section's numbers in one pass: rows (:func:`summary`), every (the records'
+    check intervals, in steps) and mechanism (:func:`mechanism`'s sentences from those rows)."""
+    rows = summary(records)
+    return dict(rows=rows, every=sorted({r["check_every"] for r in records}), mechanism=mechanism(rows) if rows else [])
+
+
+__all__ = ["results", "CREEP_BAND", "EVENTS", "KEYS", "RECORD_KEYS", "SPLIT", "creep_stage", "creep_record",
            "check_record", "read_records", "summary", "files", "strength", "mechanism"]

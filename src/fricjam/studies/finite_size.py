@@ -13,7 +13,6 @@ prints them.
   error (what fig5 (a) and (b) draw).
 * :func:`resolved_points` and :func:`unresolved_near_line` select rows: the resolved ones, and
   the unresolved ones (upper limits) with dz <= max_dz.
-* :func:`point_text` writes one point of a dataset as text, :func:`w_text` one row's w*.
 * :func:`line_at` fits a line to points and reads it, with its 95 % bootstrap band, at one dz;
   :func:`against_band` says where a value lies against such a band.
 * :func:`censored_fits` is the censored per-packing fit (:mod:`fricjam.studies.linearity`, as the
@@ -25,12 +24,15 @@ prints them.
 * :func:`precision_rows`: seeds, mean, SE and spread of z, n_m, dz per (N, mu, p), against the
   study's bounds SE_BOUNDS (SE(n_m) <= 0.01, SE(dz) <= 0.02) with the seeds that would meet them.
 * :func:`size_laws`: per (mu, p) with >= 4 sizes the finite-size law of z, n_m, dz and w*
-  (fricjam.studies.intensive.size_law), :func:`limit_text` its answer (q_inf, or no limit within N);
+  (fricjam.studies.intensive.size_law: q_inf where the power law wins, or no limit within N);
   the points packed without spectra (finite_size.classify_only, N = 64000) enter through
   :func:`classes_samples`.
 * :func:`smallest_p_trend`: dz at each mu's smallest pressure against N, and its slope in log10 N.
 * :func:`approach_by_n`: per N, dz = dz0 + A p^alpha over p <= 1e-4 (the grid's pressures and the
   approach pressures, classified without spectra; fricjam.studies.approach): is dz0 N-independent?
+* :func:`compute` (a results folder) and :func:`study` (the files already read) give every
+  number of the study's page in one :class:`FiniteSizeStudy`, in one pass; the page
+  (:func:`fricjam.pages.report.finite_size_page`) only writes it.
 
 w* and its limits are dimensionless (w = omega / p^(1/6)); dz = z - 3 - n_m.
 """
@@ -39,6 +41,7 @@ from __future__ import annotations
 import glob
 import json
 import os
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -79,26 +82,6 @@ def point_rows(dss) -> list[dict]:
                 rows.append(dict(N=n, mu=float(mu), p=float(p), flag=flag, dz=float(ds["dz_mean"].values[i, j]),
                                  dz_se=se, **w))
     return rows
-
-
-def point_text(ds, i: int, j: int) -> str:
-    """Point (mu index i, p index j) of a dataset as text: "dz ± SE, w* [lo, hi]", or "< limit"
-    for an unresolved w*."""
-    t = list(ds["treatment"].values).index("slip")
-    dz, sd, nc = (float(ds[k].values[i, j]) for k in ("dz_mean", "dz_std", "n_converged"))
-    if not np.isfinite(dz):
-        return "-"
-    s = f"{dz:.3f} ± {sd / np.sqrt(max(nc, 1)):.3f}, "
-    flag = int(ds["omega_star_resolved"].values[t, i, j])
-    if flag == 1:
-        w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
-        return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
-    return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
-
-
-def w_text(r: dict) -> str:
-    """A point_rows row's w* as text: "w [lo, hi]", or "< limit" when unresolved."""
-    return f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
 
 
 def resolved_points(dss) -> list[tuple]:
@@ -296,18 +279,6 @@ def size_laws(dss: dict, extra=None, n_boot: int = 400, quantities=LAW_QUANTITIE
     return out
 
 
-def limit_text(law: dict) -> str:
-    """A size law's answer: its limit q_inf [95 %], or no limit within the sizes and why."""
-    top = max(law["sizes"]) if law.get("sizes") else 0
-    if law["winner"] == "power" and np.isfinite(law["q_inf_low"]):
-        return f"q_inf = {law['q_inf']:.3f} [{law['q_inf_low']:.3f}, {law['q_inf_high']:.3f}]"
-    if law["winner"] == "power":
-        return "power law preferred, but q_inf not bounded (the exponent reaches its bound in resamples)"
-    if law["winner"] == "log":
-        return f"no limit within N <= {top} (the log law is preferred)"
-    return f"no limit within N <= {top} (neither law preferred by AIC >= 2)" if top else law["winner"]
-
-
 def approach_files(ds, results: str = "results") -> list[str]:
     """The classes files at one N that the approach fit reads: the dataset's grid at p <=
     APPROACH_P_MAX and the study's approach pressures (finite_size.approach_pressures, at N <=
@@ -365,8 +336,97 @@ def smallest_p_trend(dss: dict) -> list[dict]:
     return out
 
 
+# ------------------------------------------------------------------ the study in one pass
+def pending_points(cfg: dict, beyond, extra: dict) -> list[str]:
+    """The single points the config plans that the files have not (all) got: a point beyond the
+    grid without its dataset, a classify-only point short of its seeds (with how many it has)."""
+    fs = cfg.get("finite_size", {})
+    have = {(int(json.loads(ds.attrs["config"])["N"]), float(ds["mu"].values[0]), float(ds["p"].values[0]))
+            for ds in beyond}
+    out = [f"N = {b['n_discs']}, mu = {b['mu']:g}, p = {b['p']:.3g} beyond the grid" for b in fs.get("beyond_grid", [])
+           if not any(k[0] == int(b["n_discs"]) and np.isclose(k[1], b["mu"]) and np.isclose(k[2], b["p"]) for k in have)]
+    for c in fs.get("classify_only", []):
+        got = samples_at({}, c["mu"], c["p"], "z", extra).get(int(c["n_discs"]), np.zeros(0)).size
+        if got < int(c["seeds"]):
+            out.append(f"N = {c['n_discs']}, mu = {c['mu']:g}, p = {c['p']:.3g}: {got} of {c['seeds']} seeds")
+    return out
+
+
+def pooled_lines(dss: dict) -> dict:
+    """Least squares through the pooled resolved points (all N, and N >= 1000 where that
+    differs): [(label, fit, dz range)]; the counts of resolved points with dz <= 0.1 and <= 0.2;
+    and each upper limit with dz <= 0.1 at N >= 1000 against the all-N line's band there
+    (:func:`line_at`)."""
+    from fricjam.spectrum.dos import linear_fit
+
+    pts = resolved_points(dss)
+    big = [q for q in pts if q[0] >= 1000]
+    fits = []
+    for label, sel in [("all N", pts)] + ([("N >= 1000", big)] if 0 < len(big) < len(pts) else []):
+        dz = [q[1] for q in sel]
+        fits.append((label, linear_fit(dz, [q[2] for q in sel]), (min(dz, default=np.nan), max(dz, default=np.nan))))
+    x, y = [q[1] for q in pts], [q[2] for q in pts]
+    near = [(n, mu, p, dz, lim, line_at(x, y, dz, lim)) for n, mu, p, dz, lim in unresolved_near_line(dss) if n >= 1000]
+    return dict(fits=fits, below=(sum(1 for q in pts if q[1] <= 0.1), sum(1 for q in pts if q[1] <= 0.2)), near=near)
+
+
+@dataclass(frozen=True)
+class FiniteSizeStudy:
+    """Every number of the finite-size study's page (:func:`study`). sizes: {N: study dataset}
+    (the per-(N, mu, p) tables read them as they are); the rest as this module's functions
+    return them."""
+    sizes: dict
+    beyond: tuple
+    config: dict
+    version: str
+    missing: list             # planned N without a dataset
+    pending: list             # pending_points
+    fits: list                # [(label, censored fit)]: all N (fig5's), then each N
+    beyond_rows: list         # fit_and_beyond's rows
+    precision: list           # precision_rows
+    laws: list                # size_laws
+    smallest_p: list          # smallest_p_trend
+    approach: list            # approach_by_n
+    creep: dict               # fricjam.studies.creep.results
+    pooled: dict              # pooled_lines
+    extra_sizes: list = field(default_factory=list)  # N of the points packed without spectra
+
+
+def study(dss: dict, beyond=(), extra=None, approach=(), creep=(), n_boot: int = 400) -> FiniteSizeStudy:
+    """The study's numbers from its files already read: dss = {N: study dataset}, beyond = the
+    one-point datasets beyond the grid, extra = the points packed without spectra
+    (:func:`classes_samples`), approach = :func:`approach_by_n`'s rows, creep = the creep records
+    (fricjam.studies.creep.read_records)."""
+    from fricjam.studies.creep import results as creep_results
+
+    extra = extra or {}
+    first = next(iter(dss.values()))
+    cfg = json.loads(first.attrs["config"]).get("config", {})
+    fb = fit_and_beyond(dss.values(), beyond)
+    return FiniteSizeStudy(
+        sizes=dss, beyond=tuple(beyond), config=cfg, version=first.attrs.get("fricjam_version", "?"),
+        missing=[n for n in cfg.get("finite_size", {}).get("n_discs", []) if n not in dss],
+        pending=pending_points(cfg, beyond, extra), fits=[("all N (fig5)", fb["fit"])] + censored_fits(dss, all_n=False),
+        beyond_rows=fb["beyond"], precision=precision_rows(dss, extra), laws=size_laws(dss, extra, n_boot),
+        smallest_p=smallest_p_trend(dss), approach=list(approach), creep=creep_results(list(creep)),
+        pooled=pooled_lines(dss), extra_sizes=sorted({k[0] for k in extra}))
+
+
+def compute(results: str = "results") -> FiniteSizeStudy:
+    """The study's numbers from a results folder: its per-N datasets, the points beyond the grid,
+    the classify-only points, the approach fits and the creep records (one pass)."""
+    from fricjam.studies.creep import files, read_records
+
+    dss = datasets(results)
+    if not dss:
+        raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
+                                "snakemake -j2 --configfile configs/finite_size.yaml first")
+    return study(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)),
+                 approach_by_n(dss, results), read_records(files(results)))
+
+
 __all__ = ["datasets", "beyond_datasets", "point_rows", "resolved_points", "unresolved_near_line",
            "line_at", "against_band", "censored_fits", "fit_and_beyond", "read_beyond", "n_of",
-           "point_text", "w_text", "seed_values", "classes_samples", "classes_only_files", "samples_at",
-           "precision_rows", "size_laws", "limit_text", "smallest_p_trend", "SE_BOUNDS", "approach_files",
-           "approach_by_n"]
+           "seed_values", "classes_samples", "classes_only_files", "samples_at",
+           "precision_rows", "size_laws", "smallest_p_trend", "SE_BOUNDS", "approach_files",
+           "approach_by_n", "pending_points", "pooled_lines", "FiniteSizeStudy", "study", "compute"]
