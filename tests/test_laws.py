@@ -1,6 +1,7 @@
 """The laws page (fricjam.studies.laws): the tests of the paper's law, each by its interval, written
 first with the inputs that must fail them; the page from a comparison alone."""
-from fricjam.studies.laws import TESTS, LawComparison, LawStudy, holds, page
+from fricjam.pages.laws import page
+from fricjam.studies.laws import TESTS, LawComparison, LawStudy, holds
 
 GOOD = dict(slope=(0.2, 0.18, 0.22), intercept=(0.001, -0.002, 0.004), quadratic=(0.0, -0.01, 0.01),
             mu_slope=(0.0, -0.001, 0.001), p_slope=(0.0, -0.001, 0.001), n_packings=100, n_resolved=80,

@@ -151,14 +151,15 @@ def test_added_seed_runs_only_new_points(study):
 
 def test_reruns_follow_stage_versions_not_source_text(study):
     """A comment in the integrator reruns nothing; a stage's version bump reruns that stage
-    and what depends on it (fricjam.versions); a figure edit only that figure."""
+    and what depends on it (fricjam.versions); a figure edit only that figure; the layer in a
+    module's path (fricjam.studies.X against fricjam.X) nothing."""
     src = study / "src" / "fricjam"
-    original = (src / "integrate.py").read_text()
+    original = (src / "packer" / "integrate.py").read_text()
     try:
-        (src / "integrate.py").write_text(original + "\n# a comment: no number changes\n")
+        (src / "packer" / "integrate.py").write_text(original + "\n# a comment: no number changes\n")
         assert planned(study) == {}
     finally:
-        (src / "integrate.py").write_text(original)
+        (src / "packer" / "integrate.py").write_text(original)
     original = (src / "versions.py").read_text()
     try:
         (src / "versions.py").write_text(original.replace("PACK_VERSION = 1", "PACK_VERSION = 99"))
@@ -168,18 +169,22 @@ def test_reruns_follow_stage_versions_not_source_text(study):
         assert "pack" not in jobs and "classify" not in jobs and jobs["dynmat"] == jobs["dos"] > 0
     finally:
         (src / "versions.py").write_text(original)
-    original = (src / "figures.py").read_text()
-    try:  # an edit inside fig1's function reruns fig1 and nothing else
-        (src / "figures.py").write_text(original.replace('    """z against n_m for every converged',
+    original = (src / "pages" / "figures.py").read_text()
+    try:  # a module's layer is not hashed: naming it without its sub-package (as before the move) reruns nothing
+        assert "fricjam.studies.linearity" in original
+        (src / "pages" / "figures.py").write_text(original.replace("fricjam.studies.linearity", "fricjam.linearity"))
+        assert planned(study) == {}
+        # an edit inside fig1's function reruns fig1 and nothing else
+        (src / "pages" / "figures.py").write_text(original.replace('    """z against n_m for every converged',
                                                          '    # edited\n    """z against n_m for every converged'))
         assert planned(study) == {"figure_from_dataset": 1, "all": 1}
         # an edit of a helper every figure shares reruns every figure, still nothing upstream
-        (src / "figures.py").write_text(original.replace("def _save(fig, outs):",
+        (src / "pages" / "figures.py").write_text(original.replace("def _save(fig, outs):",
                                                          "def _save(fig, outs):\n    # edited"))
         assert planned(study) == {"figure_from_dataset": 6, "figure_sketch": 1, "figure_mode": 1,
                                   "all": 1}
     finally:
-        (src / "figures.py").write_text(original)
+        (src / "pages" / "figures.py").write_text(original)
 
 
 @pytest.mark.parametrize("override,key", [

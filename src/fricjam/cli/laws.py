@@ -16,7 +16,8 @@ from fricjam.cli import write_text
 
 def run_laws(a):
     from fricjam.pages import figures
-    from fricjam.studies.laws import compare, page
+    from fricjam.pages.laws import page
+    from fricjam.studies.laws import compare
     from fricjam.store.ncio import check_writable, open_dataset_checked
 
     studies = a.study
