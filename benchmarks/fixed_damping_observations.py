@@ -15,6 +15,7 @@ from pathlib import Path
 
 from fricjam.studies.scans import scan_table
 from fricjam.pages.report import observations_section
+from fricjam.studies.preparation_findings import observation_numbers
 
 
 def main():
@@ -24,7 +25,7 @@ def main():
     ap.add_argument("--out", default=None, help="also write the section here (markdown)")
     a = ap.parse_args()
     ds = scan_table(a.records, a.eps_f)
-    text = "\n".join(observations_section(ds)) + "\n"
+    text = "\n".join(observations_section(observation_numbers(ds))) + "\n"
     print(text)
     if a.out:
         Path(a.out).write_text(text)

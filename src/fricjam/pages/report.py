@@ -29,7 +29,6 @@ that ran the study, so a page's times are that machine's).
 """
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
@@ -39,14 +38,10 @@ from fricjam.pages.claims import claims_page
 from fricjam.studies.creep import EVENTS, SPLIT
 from fricjam.studies.finite_size import SE_BOUNDS, FiniteSizeStudy, compute as finite_size_study
 from fricjam.studies.intensive import K_SE, IntensiveStudy, study as intensive_study
-from fricjam.studies.linearity import across_populations
+from fricjam.studies.paper import PaperStudy, study as paper_study
+from fricjam.studies.preparation_findings import PreparationStudy, study as preparation_study
 from fricjam.store.ncio import open_dataset_checked
-from fricjam.params import PROTOCOL_DEFAULTS
 from fricjam.store.paths import protocol_tree
-from fricjam.studies.preparation import preparation_table
-from fricjam.studies.preparation_findings import (closest_protocol, damping_families, difference, family_slopes,
-    high_p_drop, intermediate_mu, observations, smallest_n)
-from fricjam.stats import two_populations
 
 FILES = dict(paper="results/dataset.nc", approach="results/approach/approach.nc",
              preparation="results/preparation/preparation.nc", finite_size="results", claims="results",
@@ -75,8 +70,9 @@ def _w_star(ds, i, j):
     return f"< {r:.4f}" if np.isfinite(r) else "-"
 
 
-def paper_page(ds) -> str:
-    """The default study's page (module contract)."""
+def paper_page(st: PaperStudy) -> str:
+    """The default study's page (module contract) from its numbers (fricjam.studies.paper.study)."""
+    ds = st.dataset
     lines = _head("paper", ds)
     lines += ["## The law w* = a dz + b (censored per-packing fit, 95 % bootstrap intervals)", ""]
     rows = [("slope a", _ci(ds, "fit_slope")), ("intercept b", _ci(ds, "fit_intercept")),
@@ -99,35 +95,21 @@ def paper_page(ds) -> str:
             cells = [_pm(*_mean_se(ds[q].values[i, j][ok[i, j]])) for q in ("z", "n_m", "dz")]
             rows.append((f"{mu:g}", f"{p:.3g}", int(ok[i, j].sum()), *cells, _w_star(ds, i, j)))
     lines += _table(("mu", "p", "seeds", "z", "n_m", "dz", "w* (slip)"), rows)
-    lines += [""] + _paper_observations(ds) + [""] + _across_populations(ds)
+    lines += [""] + _paper_observations(st) + [""] + _across_populations(st.across)
     return "\n".join(lines) + "\n"
 
 
-def _paper_observations(ds) -> list[str]:
+def _paper_observations(st: PaperStudy) -> list[str]:
     """The three observations of fig 1 for the study's own packings (one protocol: the
     damping's observation is the preparation study's)."""
-    settings = json.loads(ds.attrs.get("config", "{}"))
-    proto = {**PROTOCOL_DEFAULTS, **settings.get("config", {}).get("protocol", {})}
-    n = int(settings.get("N", 0))
-    rows = []
-    for i, mu in enumerate(ds["mu"].values):
-        for j, p in enumerate(ds["p"].values):
-            for s in range(ds.sizes["seed"]):
-                g = lambda q: float(ds[q].values[i, j, s])  # noqa: E731
-                rows.append(dict(protocol="this study", N=n, mu=float(mu), p=float(p), seed=s,
-                                 converged=int(g("converged")), z=g("z"), n_m=g("n_m"), dz=g("dz"),
-                                 steps=g("steps"), wall_time_s=g("wall_time_s"),
-                                 n_nonrattlers=g("n_nonrattlers"), eps_f=ds.attrs.get("eps_f"),
-                                 rule=ds.attrs.get("rattler_rule")))
-    table = preparation_table(rows, {"this study": {}}, proto)
+    proto = st.protocol
     text = (f"Protocol: {', '.join(f'{k} = {proto[k]}' for k in ('gamma_g', 'damping_p_ref'))} "
             "(model §3); the damping's observation (3) needs protocols that differ in the drag: "
             "`python -m fricjam report preparation` and benchmarks/RESULTS.md §26.")
-    return observations_section(table, " (fig 1)") + [text]
+    return observations_section(st.observations, " (fig 1)") + [text]
 
 
-def _across_populations(ds) -> list[str]:
-    rows = across_populations(ds)
+def _across_populations(rows) -> list[str]:
     out = ["## The law across the change of n_m (fricjam.studies.linearity.across_populations)", "",
            "Where n_m has two populations at one (mu, p) (dBIC > 0 and p < 0.05), nearly one z "
            "but dz apart: the law "
@@ -195,10 +177,11 @@ def _approach_cell(a, p_min) -> str:
     return f"{_pm(a[0], a[1])}{at}; {_pm(a[2], a[3])}"
 
 
-def observations_section(ds, title: str = ", per protocol") -> list[str]:
-    """The paper's three observations of fig 1, per protocol and N (fricjam.studies.preparation.
-    observations, damping_families and family_slopes), as the preparation page, the paper page
-    (title ' (fig 1)', what follows the heading's words) and the scans print them."""
+def observations_section(num: dict, title: str = ", per protocol") -> list[str]:
+    """The paper's three observations of fig 1, per protocol and N, from their numbers
+    (fricjam.studies.preparation_findings.observation_numbers), as the preparation page, the
+    paper page (title ' (fig 1)', what follows the heading's words) and the scans print them."""
+    ds = num["table"]
     lines = [f"## The paper's three observations{title} (means ± SE over seeds)", "",
              "1. *approach*: dz at the smallest p, and its slope d dz / d log10 p over the "
              "pressures (> 0: dz falls as p -> 0); 2. *the n_m change*: n_m at the largest p minus "
@@ -208,8 +191,7 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
              "dashpots (gamma_n = gamma_t).", ""]
     mus = [float(m) for m in ds["mu"].values]
     for n in (int(v) for v in ds["N"].values):
-        obs = {str(k): observations(ds, str(k), n) for k in ds["protocol"].values}
-        obs = {k: o for k, o in obs.items() if o["approach"]}
+        obs = num["per_n"][n]["obs"]
         lines += [f"### N = {n}", "", "Observation 1: dz at the smallest p; slope d dz / d log10 p", ""]
         rows = [[k] + [_approach_cell(o["approach"][m], float(ds["p"].values[0]))
                        if m in o["approach"] else "-" for m in mus] for k, o in obs.items()]
@@ -222,9 +204,9 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
         lines += ["", "Observation 2: points with two modes in n_m (dBIC > 0)", ""]
         lines += _table(("protocol", "mu", "p", "dBIC", "p-value", "low: mean (seeds)",
                          "high: mean (seeds)"), rows) if rows else ["none"]
-        slopes = {(r[0], r[1], r[2]): r[3:] for r in family_slopes(ds, n)}
+        slopes = {(r[0], r[1], r[2]): r[3:] for r in num["per_n"][n]["slopes"]}
         rows = []
-        for label, (key, names) in damping_families(ds).items():
+        for label, (key, names) in num["families"].items():
             run = [k for k in names if np.isfinite(ds["n_m_mean"].sel(N=n, protocol=k).values).any()]
             g = sorted(float(ds[key].sel(protocol=k)) for k in run)
             for m in mus:
@@ -240,45 +222,32 @@ def observations_section(ds, title: str = ", per protocol") -> list[str]:
     return lines
 
 
-def _glance_rows(ds, n: int) -> list[list]:
-    """One row per protocol run at N = n: observations 1 and 2 (see glance_section)."""
-    mid, p0 = intermediate_mu(ds), float(ds["p"].values[0])
-    ex = [(i, j) for i, m in enumerate(ds["mu"].values) for j, p in enumerate(ds["p"].values)
-          if np.isclose(m, 0.001) and np.isclose(p, 2.4e-4)]
-    rows = []
-    for name in (str(k) for k in ds["protocol"].values):
-        o = observations(ds, name, n)
-        if not o["approach"]:
-            continue
-        low = {m: a for m, a in o["approach"].items() if np.isclose(a[4], p0)}
-        at = [low[m] for m in mid if m in low]
-        dz0 = ((np.mean([a[0] for a in at]), np.sqrt(sum(a[1] ** 2 for a in at)) / len(at))
-               if len(at) == len(mid) else (np.nan, np.nan))
-        t, bi = ds.sel(N=n, protocol=name), "-"
-        if ex and np.isfinite(t["n_m_mean"].values[ex[0]]):
-            _, k_lo, _, k_hi = two_populations(t["n_m"].values[ex[0]])
-            bi = f"{float(t['n_m_bimodal_dbic'].values[ex[0]]):.1f}; {k_lo} / {k_hi}"
-        falls = sum(_beyond(a[2], a[3]) for a in low.values())
-        rows.append([name, f"{falls} of {len(low)}" if low else "-", _pm(*dz0),
-                     _pm(*high_p_drop(ds, name, 0.001, n)), bi])
-    return rows
+def _glance_rows(rows: list[dict]) -> list[list]:
+    """One row per protocol run at N = n: observations 1 and 2 (fricjam.studies.preparation_findings.glance_numbers)."""
+    out = []
+    for r in rows:
+        bi = "-" if r["bimodal"] is None else f"{r['bimodal'][0]:.1f}; {r['bimodal'][1]} / {r['bimodal'][2]}"
+        out.append([r["name"], f"{r['falls']} of {r['n_low']}" if r["n_low"] else "-", _pm(*r["dz0"]),
+                    _pm(*r["drop"]), bi])
+    return out
 
 
-def glance_section(ds, n: int) -> list[str]:
+def glance_section(st: PreparationStudy, n: int) -> list[str]:
     """The three observations at N = n in one row per protocol (_glance_rows) and one per
     damping family (fricjam.studies.preparation_findings.family_slopes): what answers "does this protocol show
     fig 1?" at a glance, before the full tables."""
+    ds = st.table
     lines = [f"## The three observations at a glance (N = {n})", "",
              f"1: of the mu run down to p = {float(ds['p'].values[0]):.3g}, those where dz falls as p -> 0 "
-             f"(slope > 2 SE), and mean dz at that p over {', '.join(f'{m:g}' for m in intermediate_mu(ds))} "
+             f"(slope > 2 SE), and mean dz at that p over {', '.join(f'{m:g}' for m in st.intermediate)} "
              "(the line is dz = 0); 2: n_m at the largest p minus the largest n_m below it at mu = 0.001 "
              "(< 0: the drop), and the paper's bimodal example (mu = 0.001, p = 2.4e-4): dBIC and seeds "
              "below / above the largest gap; 3: per damping family, the (mu, p) where more damping gives "
              "more n_m by 2 SE, and fewer by 2 SE.", ""]
     lines += _table(("protocol", "1: dz falls", "1: mean dz at the smallest p", "2: drop at mu = 0.001",
-                     "2: (0.001, 2.4e-4) dBIC; seeds low / high"), _glance_rows(ds, n))
-    slopes, rows = family_slopes(ds, n), []
-    for label, (_, names) in damping_families(ds).items():
+                     "2: (0.001, 2.4e-4) dBIC; seeds low / high"), _glance_rows(st.glance[n]))
+    slopes, rows = st.slopes[n], []
+    for label, (_, names) in st.observations["families"].items():
         sl = [r for r in slopes if r[0] == label]
         if sl:
             down = [r for r in sl if _beyond(-r[3], r[4])]
@@ -290,19 +259,20 @@ def glance_section(ds, n: int) -> list[str]:
     return lines + [""]
 
 
-def preparation_page(ds) -> str:
-    """The preparation study's page (module contract)."""
-    n = smallest_n(ds)
+def preparation_page(st: PreparationStudy) -> str:
+    """The preparation study's page (module contract) from its numbers
+    (fricjam.studies.preparation_findings.study)."""
+    ds, n = st.table, st.n
     s = ds.sel(N=n)
     lines = _head("preparation", ds)
     lines += [f"N = {n}, {ds.sizes['seed']} seeds per point; contact rule eps_f = {ds.attrs.get('eps_f')}; "
               f"{int(ds.attrs.get('n_unconverged', 0))} unconverged packing(s) left out; "
               f"protocols (overrides of the base): {ds.attrs.get('overrides')}.", ""]
-    name, score = closest_protocol(ds, n)
+    name, score = st.closest
     lines += [f"Closest to the line (mean dz at p = {float(ds['p'].values[0]):.3g} over 0.01 <= mu <= 0.3): "
               f"**{name}**; scores: " + ", ".join(f"{k} {v:.3f}" for k, v in score.items() if np.isfinite(v)) + ".", ""]
     for n_ in (int(v) for v in ds["N"].values):
-        lines += glance_section(ds, n_)
+        lines += glance_section(st, n_)
     lines += ["## n_m", ""] + _protocol_table(s, "n_m") + ["", "## dz = z - 3 - n_m", ""] + _protocol_table(s, "dz")
     lines += ["", "## Two modes in n_m? (dBIC > 0 favours two; p-value of the likelihood ratio)", ""]
     rows = []
@@ -318,7 +288,7 @@ def preparation_page(ds) -> str:
               f"{n_tests} points tested, about {n_tests / 20:.1f} would fall below 0.05 by chance alone.", ""]
     lines += _table(("protocol", "mu", "p", "dBIC", "p-value"), rows)
     lines += ["", "## Does n_m drop at the largest p? (n_m at the largest p minus the largest n_m below it)", ""]
-    rows = [[str(nm)] + [_pm(*high_p_drop(ds, str(nm), float(mu), n)) for mu in s["mu"].values]
+    rows = [[str(nm)] + [_pm(*st.drops[(str(nm), float(mu))]) for mu in s["mu"].values]
             for nm in s["protocol"].values]
     lines += _table(["protocol"] + [f"mu = {mu:g}" for mu in s["mu"].values], rows)
     lines += ["", "## The damping's effect on n_m: each protocol minus the base, per (mu, p)", ""]
@@ -326,13 +296,13 @@ def preparation_page(ds) -> str:
     for nm in s["protocol"].values:
         if str(nm) == "base":
             continue
-        d, e = difference(ds, str(nm), "base", "n_m", n)
+        d, e = st.differences[str(nm)]
         for i, mu in enumerate(s["mu"].values):
             rows.append([str(nm), f"{mu:g}"] + [_pm(float(d.values[i, j]), float(e.values[i, j]))
                                                 for j in range(s.sizes["p"])])
     lines += _table(["protocol", "mu"] + [f"p = {p:.3g}" for p in s["p"].values], rows)
     lines += ["", "## Cost: median steps / wall time per packing (median over mu)", ""] + _cost_table(s)
-    lines += [""] + observations_section(ds)
+    lines += [""] + observations_section(st.observations)
     return "\n".join(lines) + "\n"
 
 
@@ -676,7 +646,8 @@ def _intensive_page(ds) -> str:
     return intensive_page(intensive_study(ds))
 
 
-PAGES = dict(paper=paper_page, approach=approach_page, preparation=preparation_page,
+PAGES = dict(paper=lambda ds: paper_page(paper_study(ds)), approach=approach_page,
+             preparation=lambda ds: preparation_page(preparation_study(ds)),
              finite_size=finite_size_page, claims=_claims_from, intensive=_intensive_page)
 
 

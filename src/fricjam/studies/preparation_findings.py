@@ -11,14 +11,22 @@ protocols run at the grid's smallest p ranked by the paper's first observation: 
 there over the intermediate mu, 0.01 <= mu <= 0.3), :func:`difference`, :func:`high_p_drop`,
 :func:`smallest_n`, :func:`intermediate_mu`. No file is read here.
 
+In one pass, for the pages: :func:`observation_numbers` (the three observations per N and
+protocol, with the damping families' slopes), :func:`glance_numbers` (the observations at a
+glance, one row per protocol) and :func:`study` (every number of the preparation page, one
+:class:`PreparationStudy`); fricjam.pages.report writes them.
+
 n_m, z and dz are dimensionless (per non-rattler).
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from fricjam.params import PROTOCOL_DEFAULTS
 from fricjam.stats import ols_slope, two_populations, weighted_slope
+from fricjam.text import beyond
 
 DAMPINGS = {"gamma_g": ("drag", ("gamma_g",)), "gamma_n": ("dashpots", ("gamma_n", "gamma_t"))}
 """The dampings a family varies (key -> its word and the protocol keys it sets): the drag on
@@ -175,5 +183,77 @@ def high_p_drop(ds, protocol: str, mu: float, n: int | None = None):
     return float(m[top] - m[k]), float(np.hypot(e[top], e[k]))
 
 
+
+# ------------------------------------------------------------------ the page's numbers, in one pass
+def observation_numbers(ds) -> dict:
+    """The three observations of a preparation table, every number its section prints: per N,
+    obs = {protocol: :func:`observations`} of the protocols run (with an approach) and slopes =
+    :func:`family_slopes`; families = :func:`damping_families`; table = ds (the protocols' values)."""
+    per_n = {}
+    for n in (int(v) for v in ds["N"].values):
+        obs = {str(k): observations(ds, str(k), n) for k in ds["protocol"].values}
+        per_n[n] = dict(obs={k: o for k, o in obs.items() if o["approach"]}, slopes=family_slopes(ds, n))
+    return dict(table=ds, per_n=per_n, families=damping_families(ds))
+
+
+def glance_numbers(ds, n: int) -> list[dict]:
+    """One row per protocol run at N = n: observation 1 (of the mu run down to the grid's
+    smallest p, how many have dz falling as p -> 0 by 2 SE, of how many; mean dz there over the
+    intermediate mu with its SE, NaN unless every one is run), observation 2 (high_p_drop at
+    mu = 0.001; at the paper's example mu = 0.001, p = 2.4e-4: (dBIC, seeds below, seeds above
+    the largest gap), None where not run)."""
+    mid, p0 = intermediate_mu(ds), float(ds["p"].values[0])
+    ex = [(i, j) for i, m in enumerate(ds["mu"].values) for j, p in enumerate(ds["p"].values)
+          if np.isclose(m, 0.001) and np.isclose(p, 2.4e-4)]
+    rows = []
+    for name in (str(k) for k in ds["protocol"].values):
+        o = observations(ds, name, n)
+        if not o["approach"]:
+            continue
+        low = {m: a for m, a in o["approach"].items() if np.isclose(a[4], p0)}
+        at = [low[m] for m in mid if m in low]
+        dz0 = ((np.mean([a[0] for a in at]), np.sqrt(sum(a[1] ** 2 for a in at)) / len(at))
+               if len(at) == len(mid) else (np.nan, np.nan))
+        t, bi = ds.sel(N=n, protocol=name), None
+        if ex and np.isfinite(t["n_m_mean"].values[ex[0]]):
+            _, k_lo, _, k_hi = two_populations(t["n_m"].values[ex[0]])
+            bi = (float(t["n_m_bimodal_dbic"].values[ex[0]]), k_lo, k_hi)
+        rows.append(dict(name=name, falls=sum(beyond(a[2], a[3]) for a in low.values()), n_low=len(low), dz0=dz0,
+                         drop=high_p_drop(ds, name, 0.001, n), bimodal=bi))
+    return rows
+
+
+@dataclass(frozen=True)
+class PreparationStudy:
+    """Every number of the preparation page (:func:`study`): the table itself (its per-cell
+    means are printed as they are), n = the N shown, closest = :func:`closest_protocol` at n,
+    glance = {N: :func:`glance_numbers`}, slopes = {N: :func:`family_slopes`}, drops = {(protocol,
+    mu): :func:`high_p_drop`}, differences = {protocol: :func:`difference` against the base},
+    observations = :func:`observation_numbers`, intermediate = :func:`intermediate_mu`."""
+    table: object
+    n: int
+    closest: tuple
+    glance: dict
+    slopes: dict
+    drops: dict
+    differences: dict
+    observations: dict
+    intermediate: list
+
+
+def study(ds) -> PreparationStudy:
+    """The preparation page's numbers from its table, in one pass."""
+    n = smallest_n(ds)
+    names = [str(k) for k in ds["protocol"].values]
+    ns = [int(v) for v in ds["N"].values]
+    return PreparationStudy(
+        table=ds, n=n, closest=closest_protocol(ds, n), glance={m: glance_numbers(ds, m) for m in ns},
+        slopes={m: family_slopes(ds, m) for m in ns},
+        drops={(k, float(mu)): high_p_drop(ds, k, float(mu), n) for k in names for mu in ds["mu"].values},
+        differences={k: difference(ds, k, "base", "n_m", n) for k in names if k != "base"},
+        observations=observation_numbers(ds), intermediate=intermediate_mu(ds))
+
+
 __all__ = ["DAMPINGS", "observations", "damping_families", "family_slopes", "damping_slope", "damping_switch",
-           "difference", "high_p_drop", "closest_protocol", "intermediate_mu", "smallest_n"]
+           "difference", "high_p_drop", "closest_protocol", "intermediate_mu", "smallest_n",
+           "observation_numbers", "glance_numbers", "PreparationStudy", "study"]
