@@ -35,10 +35,10 @@ from fricjam.stats import bimodality, mean_se
 from fricjam.store.ncio import var
 from fricjam.store.records import packing_attrs, read_classes
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_LEGACY, has_dashpots
-from fricjam.studies.preparation_design import BASE, protocol_values, study_files, study_points  # noqa: F401  (BASE: as below)
-# kept importable from here for the modules whose source names the figures' rule params
-# (rules/common.smk figure_hash: fricjam.pages.figures, fricjam.studies.intensive; moving their import reruns
-# every figure): their home is fricjam.studies.preparation_findings
+from fricjam.studies.preparation_design import protocol_values, study_files, study_points  # noqa: F401
+# kept importable from here for fricjam.pages.figures, whose source the figures' rule params hash
+# (rules/common.smk figure_hash: editing its imports reruns every figure): their home is
+# fricjam.studies.preparation_findings
 from fricjam.studies.preparation_findings import closest_protocol, smallest_n  # noqa: F401
 
 M_NEAR = 0.9  # mobilization from which a contact counts as near the Coulomb threshold (n_near)
