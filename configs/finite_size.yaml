@@ -25,11 +25,30 @@ finite_size:
   # N = 16000 only at mu = 1000, the cheapest resolved w* below dz = 0.1 (RESULTS 21.5, 22.6)
   beyond_grid:
     - {n_discs: 16000, mu: 1000, p: 1.41e-6, seeds: 2}
-  # N = 64000 where n_m fell fastest with N (mu = 0.3, p = 1e-5): packed and classified, no
-  # spectrum (slicing it would take hours); the page's finite-size laws read its classes files
+  # Points packed and classified without spectra; the page's tables and finite-size laws read
+  # their classes files. N = 64000 where n_m fell fastest with N (mu = 0.3, p = 1e-5; slicing its
+  # spectrum would take hours). At a size of the grid an entry gives that (N, mu, p) seeds
+  # 0 ... seeds-1 in all (the spectra's seeds are the first of them), so that SE(n_m) <= 0.01 and
+  # SE(dz) <= 0.02 (issue #40): seeds = 1.1-1.5 x the page's "seeds for the bounds" at the grid's
+  # seeds (63, 16, 8, 8), the margin for the spread's own error (N = 16000, mu = 0.001, p = 1e-4
+  # took two rounds, 24 then 64: its spread grew with the seeds); mu = 0.001 at p = 1e-4 and
+  # 1e-5 is bimodal in n_m at N <= 1000 (seed-to-seed SD 0.2-0.5), hence its hundreds of seeds.
+  # Thousands of small packings: benchmarks/seeds_in_one_process.py (RESULTS §44.2).
   classify_only:
     - {n_discs: 64000, mu: 0.3, p: 1.0e-5, seeds: 2}
-  # step 6: what moves n_m during the creep (fricjam.creep). Each preparation rerun with its
+    - {n_discs: 256, mu: 0.001, p: 1.41e-6, seeds: 200}
+    - {n_discs: 256, mu: 0.001, p: 1.0e-5, seeds: 720}
+    - {n_discs: 256, mu: 0.001, p: 1.0e-4, seeds: 2400}
+    - {n_discs: 256, mu: 0.3, p: 1.0e-4, seeds: 126}
+    - {n_discs: 1000, mu: 0.001, p: 1.0e-5, seeds: 24}
+    - {n_discs: 1000, mu: 0.001, p: 1.0e-4, seeds: 640}
+    - {n_discs: 1000, mu: 0.3, p: 1.0e-4, seeds: 76}
+    - {n_discs: 4000, mu: 0.001, p: 1.0e-4, seeds: 70}
+    - {n_discs: 4000, mu: 0.3, p: 1.41e-6, seeds: 12}
+    - {n_discs: 4000, mu: 0.3, p: 1.0e-5, seeds: 12}
+    - {n_discs: 4000, mu: 0.3, p: 1.0e-4, seeds: 24}
+    - {n_discs: 16000, mu: 0.001, p: 1.0e-4, seeds: 64}
+  # step 6: what moves n_m during the creep (fricjam.studies.creep). Each preparation rerun with its
   # trace (the same packing), counting the contact events onto and off the Coulomb cap at the
   # target pressure, at the protocol's check_every; mu = 1000 left out (n_m ~ 0 there).
   creep:

@@ -536,6 +536,9 @@ def finite_size_page(st: FiniteSizeStudy) -> str:
         lines += _table(("N", "mu", "p", "h", "dz", "w*", "all-N fit there [band]", "w* against it",
                          "own-N fit there [band]", "w* against it"), rows) + [""]
     lines += ["## dz and w* per (mu, p) and N", ""]
+    if set(st.extra_sizes) & set(dss):
+        lines += ["dz here and z, n_m below over the seeds with spectra (each N's dataset); the precision "
+                  "table and the finite-size laws take every seed, those classified without spectra too.", ""]
     lines += _fs_grid(dss, point_text, lambda n, ds: f"N = {n} (h = {float(ds.attrs['omega_star_bandwidth']):.3g})")
     lines += ["", "## z and n_m (means over converged seeds)", ""]
     lines += _fs_grid(dss, lambda ds, i, j: f"{float(ds['z_mean'].values[i, j]):.3f}, "

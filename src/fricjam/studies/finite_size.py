@@ -316,17 +316,18 @@ def approach_by_n(dss: dict, results: str = "results", n_boot: int = 2000) -> li
     return out
 
 
-def smallest_p_trend(dss: dict) -> list[dict]:
+def smallest_p_trend(dss: dict, extra=None) -> list[dict]:
     """Per mu: the smallest pressure present at two or more N, dz there per N (mean, SE,
-    seeds) and d dz / d log10 N with its SE (weighted least squares): does dz at the smallest p
-    fall, stay or grow with N?"""
+    seeds; every seed, the points packed without spectra (:func:`classes_samples`) too) and
+    d dz / d log10 N with its SE (weighted least squares): does dz at the smallest p fall, stay
+    or grow with N?"""
     from fricjam.studies.intensive import weighted_log_slope
 
     out = []
     for mu in sorted({float(m) for ds in dss.values() for m in ds["mu"].values}):
         ps = [p for m, p in _cells(dss, {}) if np.isclose(m, mu)]
         for p in ps:
-            v = {n: x for n, x in samples_at(dss, mu, p, "dz").items() if x.size >= 2}
+            v = {n: x for n, x in samples_at(dss, mu, p, "dz", extra).items() if x.size >= 2}
             if len(v) >= 2:
                 m, e = zip(*(seed_mean_se(x) for x in v.values()))
                 slope = weighted_log_slope(list(v), m, e)
@@ -408,7 +409,7 @@ def study(dss: dict, beyond=(), extra=None, approach=(), creep=(), n_boot: int =
         missing=[n for n in cfg.get("finite_size", {}).get("n_discs", []) if n not in dss],
         pending=pending_points(cfg, beyond, extra), fits=[("all N (fig5)", fb["fit"])] + censored_fits(dss, all_n=False),
         beyond_rows=fb["beyond"], precision=precision_rows(dss, extra), laws=size_laws(dss, extra, n_boot),
-        smallest_p=smallest_p_trend(dss), approach=list(approach), creep=creep_results(list(creep)),
+        smallest_p=smallest_p_trend(dss, extra), approach=list(approach), creep=creep_results(list(creep)),
         pooled=pooled_lines(dss), extra_sizes=sorted({k[0] for k in extra}))
 
 
