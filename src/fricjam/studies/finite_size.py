@@ -47,6 +47,13 @@ import numpy as np
 
 from fricjam.store.ncio import open_dataset_checked
 from fricjam.text import seed_mean_se
+from fricjam.spectrum.dos import fit_band, linear_fit
+from fricjam.store.paths import point, protocol_tree
+from fricjam.store.records import classes_attrs
+from fricjam.studies.approach import APPROACH_P_MAX, build_approach
+from fricjam.studies.creep import files as creep_files, read_records, results as creep_results
+from fricjam.studies.dataset import fit_points, packing_points
+from fricjam.studies.intensive import size_law, weighted_log_slope
 
 FS_DIR = "finite_size"
 
@@ -98,8 +105,6 @@ def unresolved_near_line(dss, max_dz: float = 0.1) -> list[tuple]:
 def line_at(x, y, dz: float, value: float) -> dict:
     """The least-squares line through (x, y) at dz: its fit, value there, 95 % bootstrap band
     (lo, hi), and where ``value`` lies against the band ("below", "inside", "above")."""
-    from fricjam.spectrum.dos import fit_band, linear_fit
-
     f = linear_fit(x, y)
     lo, hi = (float(b[0]) for b in fit_band(x, y, [dz]))
     return dict(fit=f, line=f["slope"] * dz + f["intercept"], lo=lo, hi=hi, where=against_band(value, lo, hi))
@@ -116,8 +121,6 @@ def against_band(value: float, lo: float, hi: float) -> str:
 def censored_fits(dss: dict, all_n: bool = True) -> list[tuple[str, dict]]:
     """(label, fit) of the censored per-packing fit over all N (unless not all_n), N >= 1000
     and each N."""
-    from fricjam.studies.dataset import fit_points, packing_points
-
     groups = [("all N", list(dss.values()))] if all_n else []
     big = [ds for n, ds in dss.items() if n >= 1000]
     groups += [("N >= 1000", big)] if big and len(big) < len(dss) else []  # only where it differs
@@ -145,8 +148,6 @@ def fit_and_beyond(datasets, beyond=(), band_dz=()) -> dict:
     (NaN and "no fit" where the grid has no dataset at that N).
     The bootstrap is seeded and its resamples do not depend on band_dz, so the band at a point's
     dz is the same whatever else is asked."""
-    from fricjam.studies.dataset import fit_points, packing_points
-
     extra = [dict(r, h=float(ds.attrs["omega_star_bandwidth"])) for ds in beyond for r in point_rows([ds])]
     xx = np.asarray(band_dz, float)
     pts = packing_points(list(datasets))
@@ -198,8 +199,6 @@ def seed_values(ds, q: str, i: int, j: int) -> np.ndarray:
 def classes_samples(paths) -> dict:
     """{(N, mu, p): {q: per-seed values}} of classes files (finite_size.classify_only: points
     packed and classified without spectra); converged packings only, q in QUANTITIES."""
-    from fricjam.store.records import classes_attrs
-
     out = {}
     for f in paths:
         a = classes_attrs(f)
@@ -214,8 +213,6 @@ def classes_samples(paths) -> dict:
 def classes_only_files(dss: dict, results: str = "results") -> list[str]:
     """The classes files of the points packed without spectra (finite_size.classify_only of the
     datasets' config) under a results folder, those that exist."""
-    from fricjam.store.paths import point, protocol_tree
-
     if not dss:
         return []
     cfg = json.loads(next(iter(dss.values())).attrs["config"]).get("config", {})
@@ -268,8 +265,6 @@ def size_laws(dss: dict, extra=None, n_boot: int = 400, quantities=LAW_QUANTITIE
     """Per (mu, p) with 4 or more sizes and per q in quantities: dict(mu, p, q, law), law the
     finite-size law of the per-seed values (fricjam.studies.intensive.size_law: q_inf + c N^(-x)
     against a + b log10 N by AIC, q_inf's 95 % interval where the power law wins)."""
-    from fricjam.studies.intensive import size_law
-
     out = []
     for mu, p in _cells(dss, extra or {}):
         for q in quantities:
@@ -283,9 +278,6 @@ def approach_files(ds, results: str = "results") -> list[str]:
     """The classes files at one N that the approach fit reads: the dataset's grid at p <=
     APPROACH_P_MAX and the study's approach pressures (finite_size.approach_pressures, at N <=
     low_pressure_max_n), its seeds, those that exist."""
-    from fricjam.studies.approach import APPROACH_P_MAX
-    from fricjam.store.paths import point, protocol_tree
-
     st = json.loads(ds.attrs["config"])
     cfg, n = st.get("config", {}), int(st["N"])
     fs = cfg.get("finite_size", {})
@@ -301,8 +293,6 @@ def approach_files(ds, results: str = "results") -> list[str]:
 def approach_by_n(dss: dict, results: str = "results", n_boot: int = 2000) -> list[dict]:
     """Per N: the pressures and, per mu, dz = dz0 + A p^alpha with dz0's 95 % bootstrap interval
     (fricjam.studies.approach.build_approach over approach_files); dz0 NaN where fewer than 4 pressures."""
-    from fricjam.studies.approach import build_approach
-
     out = []
     for n, ds in dss.items():
         files = approach_files(ds, results)
@@ -321,8 +311,6 @@ def smallest_p_trend(dss: dict, extra=None) -> list[dict]:
     seeds; every seed, the points packed without spectra (:func:`classes_samples`) too) and
     d dz / d log10 N with its SE (weighted least squares): does dz at the smallest p fall, stay
     or grow with N?"""
-    from fricjam.studies.intensive import weighted_log_slope
-
     out = []
     for mu in sorted({float(m) for ds in dss.values() for m in ds["mu"].values}):
         ps = [p for m, p in _cells(dss, {}) if np.isclose(m, mu)]
@@ -358,8 +346,6 @@ def pooled_lines(dss: dict) -> dict:
     differs): [(label, fit, dz range)]; the counts of resolved points with dz <= 0.1 and <= 0.2;
     and each upper limit with dz <= 0.1 at N >= 1000 against the all-N line's band there
     (:func:`line_at`)."""
-    from fricjam.spectrum.dos import linear_fit
-
     pts = resolved_points(dss)
     big = [q for q in pts if q[0] >= 1000]
     fits = []
@@ -398,8 +384,6 @@ def study(dss: dict, beyond=(), extra=None, approach=(), creep=(), n_boot: int =
     one-point datasets beyond the grid, extra = the points packed without spectra
     (:func:`classes_samples`), approach = :func:`approach_by_n`'s rows, creep = the creep records
     (fricjam.studies.creep.read_records)."""
-    from fricjam.studies.creep import results as creep_results
-
     extra = extra or {}
     first = next(iter(dss.values()))
     cfg = json.loads(first.attrs["config"]).get("config", {})
@@ -416,14 +400,12 @@ def study(dss: dict, beyond=(), extra=None, approach=(), creep=(), n_boot: int =
 def compute(results: str = "results") -> FiniteSizeStudy:
     """The study's numbers from a results folder: its per-N datasets, the points beyond the grid,
     the classify-only points, the approach fits and the creep records (one pass)."""
-    from fricjam.studies.creep import files, read_records
-
     dss = datasets(results)
     if not dss:
         raise FileNotFoundError(f"report finite_size: no {results}/finite_size/N*/dataset.nc; run "
                                 "snakemake -j2 --configfile configs/finite_size.yaml first")
     return study(dss, beyond_datasets(results), classes_samples(classes_only_files(dss, results)),
-                 approach_by_n(dss, results), read_records(files(results)))
+                 approach_by_n(dss, results), read_records(creep_files(results)))
 
 
 __all__ = ["datasets", "beyond_datasets", "point_rows", "resolved_points", "unresolved_near_line",
