@@ -9,6 +9,8 @@ Contract
   (:func:`fricjam.stats.mean_se`) as plain floats.
 * :func:`beyond` is the pages' one test of "d > 0 beyond its error": more than
   :data:`SE_LEVEL` (2) standard errors.
+* :func:`w_text` writes one w* (a row of :func:`fricjam.studies.finite_size.point_rows`) as
+  "w [lo, hi]", or "< limit" where unresolved: the finite-size page and fig5 both print it.
 
 No units of its own: the numbers are the callers'. It imports nothing of the pages, so that
 :mod:`fricjam.pages.report` (which dispatches to the pages) and the pages (:mod:`fricjam.pages.claims`,
@@ -45,4 +47,9 @@ def table(header, rows) -> list[str]:
     return out + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
 
 
-__all__ = ["SE_LEVEL", "beyond", "pm", "seed_mean_se", "table"]
+def w_text(r: dict) -> str:
+    """A point_rows row's w* as text: "w [lo, hi]", or "< limit" when unresolved."""
+    return f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
+
+
+__all__ = ["SE_LEVEL", "beyond", "pm", "seed_mean_se", "table", "w_text"]

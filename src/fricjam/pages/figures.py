@@ -559,7 +559,7 @@ def _beyond_marker(ax, x, r, col, xerr=None):
 def _draw_beyond(bx, tested, ns):
     """Each point beyond the grid on panel (b), with its reading against the fit's band
     (:func:`fricjam.studies.finite_size.fit_and_beyond`) in the legend."""
-    from fricjam.pages.report import w_text
+    from fricjam.studies.finite_size import w_text
 
     for r in tested:
         col = f"C{ns.index(r['N'])}"

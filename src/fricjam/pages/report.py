@@ -33,7 +33,7 @@ import os
 
 import numpy as np
 
-from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table  # the pages' one spelling
+from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se, table as _table, w_text  # the pages' one spelling
 from fricjam.pages.claims import claims_page
 from fricjam.studies.creep import EVENTS, SPLIT
 from fricjam.studies.finite_size import SE_BOUNDS, FiniteSizeStudy, compute as finite_size_study
@@ -320,11 +320,6 @@ def point_text(ds, i: int, j: int) -> str:
         w, lo, hi = (float(ds[k].values[t, i, j]) for k in ("omega_star", "omega_star_low", "omega_star_high"))
         return s + f"{w:.4f} [{lo:.4f}, {hi:.4f}]"
     return s + f"< {float(ds['omega_star_resolution'].values[t, i, j]):.4f}"
-
-
-def w_text(r: dict) -> str:
-    """A point_rows row's w* as text: "w [lo, hi]", or "< limit" when unresolved."""
-    return f"{r['w']:.4f} [{r['lo']:.4f}, {r['hi']:.4f}]" if r["flag"] == 1 else f"< {r['res']:.4f}"
 
 
 def limit_text(law: dict) -> str:
@@ -667,4 +662,4 @@ def page(study: str, path: str | None = None, out: str | None = None) -> str:
 
 
 __all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page", "finite_size_page",
-           "creep_section", "point_text", "w_text", "limit_text", "intensive_page"]
+           "creep_section", "point_text", "limit_text", "intensive_page"]

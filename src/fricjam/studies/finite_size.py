@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fricjam.store.ncio import open_dataset_checked
-from fricjam.text import seed_mean_se
+from fricjam.text import seed_mean_se, w_text  # noqa: F401  (w_text: fig5's legend imports it from here)
 from fricjam.spectrum.dos import fit_band, linear_fit
 from fricjam.store.paths import point, protocol_tree
 from fricjam.store.records import classes_attrs
