@@ -73,16 +73,22 @@ def chains(cmds) -> list[list[tuple[list[str], str]]]:
     return [[c[s] for s in ("pack", "classify") if s in c] for c in by_pack.values()]
 
 
-def run_chain(chain) -> list[tuple[str, float, int]]:
-    """Run one packing's jobs in this process: (stage, seconds, exit code) each."""
+def run_chain(chain, in_process: bool = True) -> list[tuple[str, float, int]]:
+    """Run one packing's jobs, stderr to each job's log, in this process (fricjam.cli.main) or
+    as Snakemake runs them (a new `python -m fricjam` per job): (stage, seconds, exit code)
+    each, up to the first that fails."""
     from fricjam.cli import main
 
     res = []
     for argv, log in chain:
         os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
         t0 = time.perf_counter()
-        with open(log, "w") as f, contextlib.redirect_stderr(f):
-            rc = main(argv)
+        with open(log, "w") as f:
+            if in_process:
+                with contextlib.redirect_stderr(f):
+                    rc = main(argv)
+            else:
+                rc = subprocess.run([sys.executable, "-m", "fricjam", *argv], stderr=f).returncode
         res.append((argv[0], time.perf_counter() - t0, rc))
         if rc:
             break
@@ -98,18 +104,6 @@ def _redirect(chain, scratch: str):
     return out
 
 
-def run_chain_subprocess(chain) -> list[tuple[str, float, int]]:
-    """The same jobs as Snakemake runs them: a new `python -m fricjam` per job (stderr to its log)."""
-    res = []
-    for argv, log in chain:
-        os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
-        t0 = time.perf_counter()
-        with open(log, "w") as f:
-            rc = subprocess.run([sys.executable, "-m", "fricjam", *argv], stderr=f).returncode
-        res.append((argv[0], time.perf_counter() - t0, rc))
-    return res
-
-
 def verify(existing: list[str], config_args: list[str], k: int) -> dict:
     """Remake k existing classes files' packings and classes from their command lines in a scratch
     folder, alternately as Snakemake runs them (a new interpreter per job) and in this process;
@@ -120,10 +114,10 @@ def verify(existing: list[str], config_args: list[str], k: int) -> dict:
     cmds = planned_commands([*existing[:k], "--forcerun", "pack", "classify", *config_args])
     times = {}
     for chain in chains(cmds):
-        for how, runner in (("new interpreter", run_chain_subprocess), ("in process", run_chain)):
+        for how, in_process in (("new interpreter", False), ("in process", True)):
             with tempfile.TemporaryDirectory() as scratch:
                 red = _redirect(chain, scratch)
-                for (stage, sec, rc), (argv, _) in zip(runner(red), chain):
+                for (stage, sec, rc), (argv, _) in zip(run_chain(red, in_process), chain):
                     if rc:
                         sys.exit(f"verify: {argv[0]} exit {rc} ({how})")
                     times.setdefault((stage, how), []).append(sec)
@@ -137,9 +131,10 @@ def verify(existing: list[str], config_args: list[str], k: int) -> dict:
     return med
 
 
-def snakemake_median(stage: str, out_path: str) -> float:
-    """Median seconds of the Snakemake jobs of this stage at this point (logs/timings/), NaN if none."""
-    point = os.path.dirname(out_path).split("results/", 1)[1].split("/", 1)[1]  # N.../mu.../p...
+def snakemake_median(stage: str, folder: str) -> float:
+    """Median seconds of the Snakemake jobs of this stage at one point, its results folder
+    (results/<kind>/N.../mu.../p...), from logs/timings/; NaN if none."""
+    point = folder.split("results/", 1)[1].split("/", 1)[1]  # N.../mu.../p...
     files = list((ROOT / "logs" / "timings" / stage).glob(f"{point}/seed*.tsv"))
     s = []
     for f in files:
@@ -181,7 +176,7 @@ def main() -> int:
     table = []
     print(f"{'stage':9s} {'point':38s} {'calls':>6s} {'in process s':>12s} {'snakemake job s':>15s}")
     for (stage, point), secs in sorted(rows.items()):
-        sm_med = snakemake_median(stage, point + "/x")
+        sm_med = snakemake_median(stage, point)
         table.append(dict(stage=stage, point=point, calls=len(secs), in_process_median_s=statistics.median(secs),
                           snakemake_job_median_s=sm_med))
         print(f"{stage:9s} {point:38s} {len(secs):6d} {statistics.median(secs):12.3f} {sm_med:15.2f}")

@@ -27,9 +27,8 @@ def imports(path: Path) -> set[str]:
         if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("fricjam"):
             for a in node.names:
                 sub = f"{node.module}.{a.name}"
-                is_mod = (SRC.parent / Path(*sub.split("."))).with_suffix(".py").exists() or \
-                    (SRC.parent / Path(*sub.split("."))).is_dir()
-                out.add(sub if is_mod else node.module)
+                where = SRC.parent / Path(*sub.split("."))
+                out.add(sub if where.with_suffix(".py").exists() or where.is_dir() else node.module)
         elif isinstance(node, ast.Import):
             out |= {a.name for a in node.names if a.name.startswith("fricjam")}
     return out

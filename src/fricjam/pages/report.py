@@ -246,7 +246,7 @@ def glance_section(st: PreparationStudy, n: int) -> list[str]:
              "more n_m by 2 SE, and fewer by 2 SE.", ""]
     lines += _table(("protocol", "1: dz falls", "1: mean dz at the smallest p", "2: drop at mu = 0.001",
                      "2: (0.001, 2.4e-4) dBIC; seeds low / high"), _glance_rows(st.glance[n]))
-    slopes, rows = st.slopes[n], []
+    slopes, rows = st.observations["per_n"][n]["slopes"], []
     for label, (_, names) in st.observations["families"].items():
         sl = [r for r in slopes if r[0] == label]
         if sl:
@@ -553,25 +553,22 @@ def finite_size_page(st: FiniteSizeStudy) -> str:
 
 
 # ------------------------------------------------------------------------------ intensive
-def _points(ds):
-    return [(float(mu), float(p)) for mu in ds["mu"].values for p in ds["p"].values]
-
-
-def _quantity_table(ds, q, fmt=".3f"):
+def _quantity_table(st: IntensiveStudy, q, fmt=".3f"):
+    ds = st.table
     ns = [int(n) for n in ds["N"].values]
     rows = []
     for name in ds["protocol"].values:
-        for mu, p in _points(ds):
+        for mu, p in st.points:
             s = ds.sel(protocol=name, mu=mu, p=p)
             cells = [_pm(float(s[f"{q}_mean"].sel(N=n)), float(s[f"{q}_se"].sel(N=n)), fmt) for n in ns]
             rows.append((str(name), f"{mu:g}", f"{p:.3g}", *cells))
     return _table(("protocol", "mu", "p", *[f"N = {n}" for n in ns]), rows)
 
 
-def _test_rows(ds, verdicts):
+def _test_rows(st: IntensiveStudy):
     rows = []
-    for name, res in verdicts.items():
-        for k, (mu, p) in enumerate(_points(ds)):
+    for name, res in st.verdicts.items():
+        for k, (mu, p) in enumerate(st.points):
             cells = []
             for q in ("z", "n_m", "n_high"):
                 if q not in res:
@@ -599,7 +596,7 @@ def intensive_page(st: IntensiveStudy, source: str = "results/intensive/intensiv
     lines += ["## N-independence: the largest difference between two sizes, in standard errors", "",
               f"A protocol's z and n_m are N-independent at a point when no two sizes differ by more than {K_SE:g} SE.", ""]
     lines += _table(("protocol", "mu", "p", "z: max |diff| / SE (sizes: diff)", "n_m: the same",
-                     "n_high (m >= 0.9): the same", f"z and n_m within {K_SE:g} SE"), _test_rows(ds, st.verdicts))
+                     "n_high (m >= 0.9): the same", f"z and n_m within {K_SE:g} SE"), _test_rows(st))
     good, high = st.intensive, st.intensive_high
     lines += ["", "Protocols whose z and n_m are N-independent within 2 SE at every point: "
               + (", ".join(good) if good else "none") + ". Protocols whose z and n_high (the contacts at "
@@ -626,7 +623,7 @@ def intensive_page(st: IntensiveStudy, source: str = "results/intensive/intensiv
                      ("n_near", "n_near: contacts per non-rattler near the threshold (0.9 <= m < 1)"),
                      ("n_high", "n_high = n_m + n_near: contacts per non-rattler with m >= 0.9"),
                      ("m_mean", "mean mobilization m of the backbone contacts")):
-        lines += ["", f"## {title}", ""] + _quantity_table(ds, q)
+        lines += ["", f"## {title}", ""] + _quantity_table(st, q)
     rows = [(str(name), *[f"{float(ds['steps_median'].sel(protocol=name, N=n).median()):.0f}" for n in ns])
             for name in ds["protocol"].values]
     lines += ["", "## Cost: median steps per packing (median over the points)", ""]
@@ -640,13 +637,12 @@ def _claims_from(results: str, out: str | None = None) -> str:
     return claims_page(results, out=out)
 
 
-def _intensive_page(ds) -> str:
-    return intensive_page(intensive_study(ds))
-
-
+# Each study's page from its result file: one call for the numbers, one for the page (finite_size
+# and claims read a results folder, page() below).
 PAGES = dict(paper=lambda ds: paper_page(paper_study(ds)), approach=approach_page,
              preparation=lambda ds: preparation_page(preparation_study(ds)),
-             finite_size=finite_size_page, claims=_claims_from, intensive=_intensive_page)
+             finite_size=finite_size_page, claims=_claims_from,
+             intensive=lambda ds: intensive_page(intensive_study(ds)))
 
 
 def page(study: str, path: str | None = None, out: str | None = None) -> str:

@@ -148,8 +148,7 @@ def protocol_verdicts(ds) -> dict:
     out = {}
     qs = [q for q in ("z", "n_m", "dz", "n_high") if f"{q}_mean" in ds]
     for name in ds["protocol"].values:
-        out[str(name)] = {q: [(float(mu), float(p), *size_test(ds, str(name), q, float(mu), float(p)))
-                              for mu in ds["mu"].values for p in ds["p"].values] for q in qs}
+        out[str(name)] = {q: [(mu, p, *size_test(ds, str(name), q, mu, p)) for mu, p in points(ds)] for q in qs}
     return out
 
 
@@ -192,7 +191,8 @@ def intensive_protocols(ds, q=("z", "n_m")) -> list[str]:
     return good
 
 
-def _points(ds):
+def points(ds) -> list[tuple]:
+    """The table's (mu, p), mu outer: the order of protocol_verdicts' rows."""
     return [(float(mu), float(p)) for mu in ds["mu"].values for p in ds["p"].values]
 
 
@@ -205,7 +205,7 @@ def cause_rows(ds, base: str = BASE) -> list[tuple]:
     for name in (str(n) for n in ds["protocol"].values):
         if name == base:
             continue
-        for mu, p in _points(ds):
+        for mu, p in points(ds):
             sb, eb = log_slope(ds, base, "n_m", mu, p)
             sc, ec = log_slope(ds, name, "n_m", mu, p)
             d, e = sc - sb, float(np.hypot(ec, eb))
@@ -220,7 +220,7 @@ def correction_rows(ds, base: str = BASE) -> list[tuple]:
     N = 1000 and a larger N."""
     ns = [int(n) for n in ds["N"].values]
     big, rows = max(ns), []
-    for mu, p in _points(ds):
+    for mu, p in points(ds):
         for q in ("dz", "n_m", "z"):
             s = ds.sel(protocol=base, mu=mu, p=p)
             if 1000 in ns and big > 1000:
@@ -236,7 +236,7 @@ class IntensiveStudy:
     (fricjam.studies.preparation.preparation_table over sizes; its per-cell means are printed as
     they are), verdicts = :func:`protocol_verdicts`, intensive / intensive_high = the protocols
     N-independent in (z, n_m) / (z, n_high), causes = :func:`cause_rows`, steps = {(q, mu, p):
-    :func:`size_steps`}, corrections = :func:`correction_rows`."""
+    :func:`size_steps`}, corrections = :func:`correction_rows`, points = :func:`points`."""
     table: object
     verdicts: dict
     intensive: list
@@ -244,16 +244,17 @@ class IntensiveStudy:
     causes: list
     steps: dict
     corrections: list
+    points: list
 
 
 def study(ds) -> IntensiveStudy:
     """The intensive study's numbers from its table, in one pass."""
-    steps = {(q, mu, p): size_steps(ds, q, mu, p) for q in ("z", "n_m", "n_high") for mu, p in _points(ds)
+    steps = {(q, mu, p): size_steps(ds, q, mu, p) for q in ("z", "n_m", "n_high") for mu, p in points(ds)
              if f"{q}_mean" in ds}
     return IntensiveStudy(table=ds, verdicts=protocol_verdicts(ds), intensive=intensive_protocols(ds),
                           intensive_high=intensive_protocols(ds, ("z", "n_high")) if "n_high_mean" in ds else [],
-                          causes=cause_rows(ds), steps=steps, corrections=correction_rows(ds))
+                          causes=cause_rows(ds), steps=steps, corrections=correction_rows(ds), points=points(ds))
 
 
 __all__ = ["size_law", "size_test", "log_slope", "weighted_log_slope", "protocol_verdicts", "size_steps",
-           "intensive_protocols", "K_SE", "cause_rows", "correction_rows", "IntensiveStudy", "study"]
+           "intensive_protocols", "K_SE", "cause_rows", "correction_rows", "points", "IntensiveStudy", "study"]

@@ -23,7 +23,6 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 
-
 from fricjam.law import of_attrs
 from fricjam.text import seed_mean_se
 

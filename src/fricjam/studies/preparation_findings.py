@@ -196,20 +196,18 @@ def observation_numbers(ds) -> dict:
     return dict(table=ds, per_n=per_n, families=damping_families(ds))
 
 
-def glance_numbers(ds, n: int) -> list[dict]:
-    """One row per protocol run at N = n: observation 1 (of the mu run down to the grid's
-    smallest p, how many have dz falling as p -> 0 by 2 SE, of how many; mean dz there over the
-    intermediate mu with its SE, NaN unless every one is run), observation 2 (high_p_drop at
-    mu = 0.001; at the paper's example mu = 0.001, p = 2.4e-4: (dBIC, seeds below, seeds above
-    the largest gap), None where not run)."""
+def glance_numbers(ds, n: int, obs: dict) -> list[dict]:
+    """One row per protocol run at N = n, from its :func:`observations` obs (observation_numbers'
+    per-N obs): observation 1 (of the mu run down to the grid's smallest p, how many have dz
+    falling as p -> 0 by 2 SE, of how many; mean dz there over the intermediate mu with its SE,
+    NaN unless every one is run), observation 2 (high_p_drop at mu = 0.001; at the paper's
+    example mu = 0.001, p = 2.4e-4: (dBIC, seeds below, seeds above the largest gap), None where
+    not run)."""
     mid, p0 = intermediate_mu(ds), float(ds["p"].values[0])
     ex = [(i, j) for i, m in enumerate(ds["mu"].values) for j, p in enumerate(ds["p"].values)
           if np.isclose(m, 0.001) and np.isclose(p, 2.4e-4)]
     rows = []
-    for name in (str(k) for k in ds["protocol"].values):
-        o = observations(ds, name, n)
-        if not o["approach"]:
-            continue
+    for name, o in obs.items():
         low = {m: a for m, a in o["approach"].items() if np.isclose(a[4], p0)}
         at = [low[m] for m in mid if m in low]
         dz0 = ((np.mean([a[0] for a in at]), np.sqrt(sum(a[1] ** 2 for a in at)) / len(at))
@@ -227,14 +225,13 @@ def glance_numbers(ds, n: int) -> list[dict]:
 class PreparationStudy:
     """Every number of the preparation page (:func:`study`): the table itself (its per-cell
     means are printed as they are), n = the N shown, closest = :func:`closest_protocol` at n,
-    glance = {N: :func:`glance_numbers`}, slopes = {N: :func:`family_slopes`}, drops = {(protocol,
-    mu): :func:`high_p_drop`}, differences = {protocol: :func:`difference` against the base},
-    observations = :func:`observation_numbers`, intermediate = :func:`intermediate_mu`."""
+    glance = {N: :func:`glance_numbers`}, drops = {(protocol, mu): :func:`high_p_drop`},
+    differences = {protocol: :func:`difference` against the base}, observations =
+    :func:`observation_numbers` (with each N's family slopes), intermediate = :func:`intermediate_mu`."""
     table: object
     n: int
     closest: tuple
     glance: dict
-    slopes: dict
     drops: dict
     differences: dict
     observations: dict
@@ -245,13 +242,13 @@ def study(ds) -> PreparationStudy:
     """The preparation page's numbers from its table, in one pass."""
     n = smallest_n(ds)
     names = [str(k) for k in ds["protocol"].values]
-    ns = [int(v) for v in ds["N"].values]
+    num = observation_numbers(ds)
     return PreparationStudy(
-        table=ds, n=n, closest=closest_protocol(ds, n), glance={m: glance_numbers(ds, m) for m in ns},
-        slopes={m: family_slopes(ds, m) for m in ns},
+        table=ds, n=n, closest=closest_protocol(ds, n),
+        glance={m: glance_numbers(ds, m, per["obs"]) for m, per in num["per_n"].items()},
         drops={(k, float(mu)): high_p_drop(ds, k, float(mu), n) for k in names for mu in ds["mu"].values},
         differences={k: difference(ds, k, "base", "n_m", n) for k in names if k != "base"},
-        observations=observation_numbers(ds), intermediate=intermediate_mu(ds))
+        observations=num, intermediate=intermediate_mu(ds))
 
 
 __all__ = ["DAMPINGS", "observations", "damping_families", "family_slopes", "damping_slope", "damping_switch",
