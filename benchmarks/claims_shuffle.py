@@ -3,8 +3,8 @@
 The ledger's claim 8 (w* = a dz + b, fricjam.studies.verdicts.rule_law) must be able to fail: with the
 per-packing dz permuted across packings (w* kept), no law links the two, and the rule must say
 "fails". This script reads a results folder (the default study and its slip spectra), builds the
-claim's per-packing table (fricjam.pages.claims.packing_w_stars), fits it as the claim does
-(fricjam.pages.claims.estimator_fits) and prints the primary estimator's fit and the verdict, for the
+claim's per-packing table (fricjam.studies.ledger.packing_w_stars), fits it as the claim does
+(fricjam.studies.ledger.estimator_fits) and prints the primary estimator's fit and the verdict, for the
 packings as they are and for --shuffles permutations of dz (with its error).
 
     python benchmarks/claims_shuffle.py --root results --shuffles 3
@@ -15,7 +15,7 @@ import argparse
 
 import numpy as np
 
-from fricjam.pages import claims as C
+from fricjam.studies import ledger as C
 from fricjam.studies import verdicts as V
 
 

@@ -1,4 +1,4 @@
-# The ledger of the paper's claims (fricjam.pages.claims): the default study's dataset and per-packing
+# The ledger of the paper's claims (fricjam.studies.ledger, its page fricjam.pages.claims): the default study's dataset and per-packing
 # files, plus what the claims measure beyond the figures, at the smallest p only: the
 # frictionless treatment's spectra (claims 6, 7, 10) and the lowest eigenvectors of every
 # packing (claims 9, 11). Other studies' result files are read where they exist (the page

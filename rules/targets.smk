@@ -198,7 +198,7 @@ def preparation_targets():
 # --- claims (rules/claims.smk) -----
 def claims_inputs():
     """What the ledger reads beyond the default target, at the smallest p: the frictionless
-    treatment's spectra and the lowest eigenvectors of every packing (fricjam.pages.claims), and the
+    treatment's spectra and the lowest eigenvectors of every packing (fricjam.studies.ledger), and the
     packings and classes files whose slip matrices claim 10 doctors (fricjam.studies.counting)."""
     return dict(dataset="results/dataset.nc",
                 frictionless=[point("modes", mu, P_MIN, s, "frictionless") for mu in MUS for s in SEEDS],

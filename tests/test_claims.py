@@ -1,11 +1,12 @@
-"""fricjam.pages.claims: the ledger's pieces on known inputs (the mu -> 0 limit of an exact power
+"""fricjam.studies.ledger and its page fricjam.pages.claims: the ledger's pieces on known inputs (the mu -> 0 limit of an exact power
 law, the estimators' per-packing sets, the verdict vocabulary) and a results folder where no
 study has run (every claim that needs one says so). The ledger of a real study is built by
 the workflow test (tests/test_workflow.py::test_claims_target_builds_the_ledger)."""
 import numpy as np
 import pytest
 
-from fricjam.pages import claims as C
+from fricjam.pages import claims as P
+from fricjam.studies import ledger as C
 
 
 def test_mu_limit_of_an_exact_power_law():
@@ -151,7 +152,7 @@ def test_claim_17_measure_on_spectra_with_and_without_the_hertz_softening(soften
 
 
 def _law_inputs(rng, shuffle: bool):
-    """A per-packing table as fricjam.pages.claims.packing_w_stars gives it: w* = 0.2 dz exactly (plus
+    """A per-packing table as fricjam.studies.ledger.packing_w_stars gives it: w* = 0.2 dz exactly (plus
     a counting error), every packing resolved at h and h/2; dz shuffled across packings if asked."""
     n = 60
     mu = np.repeat([0.001, 0.01, 0.1, 0.3, 1.0, 1000.0], n // 6)
@@ -171,7 +172,7 @@ def _law_inputs(rng, shuffle: bool):
 @pytest.mark.slow
 @pytest.mark.parametrize("shuffle,verdict", [(False, "holds"), (True, "fails")])
 def test_claim_8_rule_on_a_law_and_on_its_dz_shuffled(shuffle, verdict):
-    """The claim's own fits (fricjam.pages.claims.estimator_fits) on a table where w* = a dz holds, and
+    """The claim's own fits (fricjam.studies.ledger.estimator_fits) on a table where w* = a dz holds, and
     on the same table with dz shuffled across packings (no law): holds, then fails. The law's
     scatter is made free of trends in log mu and log p: the rule tests four 95 % intervals on
     the primary estimator, so a noisy exact law would fail it by chance in about 1 - 0.95^4 =
@@ -205,9 +206,9 @@ def test_readme_ledger_is_the_page_ledger():
 
     root = Path(__file__).resolve().parents[1]
     readme = (root / "README.md").read_text()
-    block = readme.split(C.LEDGER_BEGIN, 1)[1].split(C.LEDGER_END, 1)[0].strip().splitlines()
-    assert block == C.ledger_of_page((root / "docs" / "results" / "claims.md").read_text())
-    assert C.with_ledger(readme, block) == readme
+    block = readme.split(P.LEDGER_BEGIN, 1)[1].split(P.LEDGER_END, 1)[0].strip().splitlines()
+    assert block == P.ledger_of_page((root / "docs" / "results" / "claims.md").read_text())
+    assert P.with_ledger(readme, block) == readme
 
 
 CAVEATS = {
@@ -246,21 +247,21 @@ def test_the_page_lists_the_verdicts_that_changed():
     head = "# x\n\n## The ledger\n\n| # | claim | verdict | key number |\n|---|---|---|---|\n"
     old = head + "| 1 | A | holds | 1 |\n| 2 | B | holds | 2 |\n\nText.\n\n## 1. A\n"
     new = head + "| 1 | A | holds | 1 |\n| 2 | B | fails | 2 |\n| 3 | C | holds | 3 |\n\nText.\n\n## 1. A\n"
-    out = C.with_changes(new, old, "before")
+    out = P.with_changes(new, old, "before")
     assert "- 2. B: holds -> **fails**" in out and "3. C (holds)" in out and "A: holds" not in out
-    assert out.index("Verdicts changed") < out.index("## 1. A") and C.with_changes(new, None, "x") == new
+    assert out.index("Verdicts changed") < out.index("## 1. A") and P.with_changes(new, None, "x") == new
 
 
 def test_the_page_beside_another_lists_each_verdict_that_differs_with_both_numbers():
     head = "# x\n\n## The ledger\n\n| # | claim | verdict | key number |\n|---|---|---|---|\n"
     small = head + "| 1 | A | holds | 1.0 |\n| 2 | B | holds | 2.0 |\n\nText.\n\n## 1. A\n"
     large = head + "| 1 | A | holds | 1.1 |\n| 2 | B | fails | 2.5 |\n\nText.\n\n## 1. A\n"
-    out = C.with_comparison(large, small, "`small.md`")
+    out = P.with_comparison(large, small, "`small.md`")
     assert "- 2. B: **fails** here (2.5); holds there (2.0)" in out and "- 1. A" not in out
     assert "1 of 2 claims have the same verdict" in out and out.index("beside `small.md`") < out.index("## 1. A")
-    assert "no verdict differs" in C.with_comparison(small, small, "itself")
+    assert "no verdict differs" in P.with_comparison(small, small, "itself")
     with pytest.raises(ValueError, match="small.md has no"):
-        C.with_comparison(large, "# no ledger\n", "small.md")
+        P.with_comparison(large, "# no ledger\n", "small.md")
 
 
 def test_a_verdict_as_n_grows_fails_to_hold_where_the_largest_n_differs():

@@ -194,8 +194,6 @@ def test_soft_tends_to_frictionless(packings_module):
 def test_disc_sliding_at_all_contacts_is_one_extra_zero_mode(packings_module):
     """Make every contact of one well-connected disc fully mobilized: in the slip treatment it
     spins freely, exactly one more zero mode, and free_rotations counts it."""
-    from fricjam.spectrum.dynmat import free_rotations
-
     mu = 0.3
     pk = packings_module[mu]
     cs = contact_set(pk, mu)

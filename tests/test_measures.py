@@ -1,6 +1,8 @@
 """fricjam.spectrum.measures on cases whose answer is known: a flat and a Debye DOS, identical and
 disjoint spectra, pure rolling and pure spins, Maxwell's count on a real packing, and the w*
 estimator's bias on spectra with a known onset."""
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from scipy.stats import norm
@@ -58,6 +60,60 @@ def test_contact_sliding_rolling_and_uniform():
     r = M.contact_sliding(np.ones(4), mob)  # slip that does not care about mobilization
     assert r["share"] == pytest.approx(r["mobilized_share"]) and r["rms_ratio"] == pytest.approx(1)
     assert np.isnan(M.contact_sliding(np.zeros(4), mob)["share"])
+
+
+def _two_discs(R_i=0.5, R_j=0.4):
+    """Discs 0 and 1 touching along +x (n = (1, 0), t = (0, 1)), both non-rattlers."""
+    R = np.array([R_i, R_j])
+    x, y = np.array([0.0, R_i + R_j - 0.01]), np.zeros(2)
+    cs = build_contact_set(x, y, R, 10.0, [0], [1], [0.0], 0.3, f_n=[1e-3])
+    return cs, R, SimpleNamespace(dof_particle=np.repeat([0, 1], 3), dof_mass=np.ones(6))
+
+
+def test_mode_contact_motion_known_answers():
+    """Paper eq. 2 on two discs: j moving along t slips by 1, j moving along n opens by 1, a
+    spin of i slips its contact point by -R_i, a rigid translation moves nothing, a rigid
+    rotation slips by -delta (nothing at touching); a contact with a rattler is refused."""
+    cs, R, modes = _two_discs()
+    u = np.zeros((6, 5))
+    u[4, 0] = 1.0  # y_j: along t
+    u[3, 1] = 1.0  # x_j: along n
+    u[2, 2] = 1.0  # th_i
+    u[[0, 3], 3] = 1.0  # rigid translation along x
+    u[[2, 5], 4], u[4, 4] = 1.0, cs.r[0]  # rigid rotation about disc 0's centre
+    modes.vectors = u
+    dn, dt = M.mode_contact_motion(cs, R, modes)
+    assert dn.shape == dt.shape == (1, 5)
+    assert np.allclose(dt[0], [1.0, 0.0, -R[0], 0.0, cs.r[0] - R[0] - R[1]])
+    assert np.allclose(dn[0], [0.0, 1.0, 0.0, 0.0, 0.0])
+    assert dt[0, 4] == pytest.approx(-cs.delta[0])
+    lone = SimpleNamespace(dof_particle=np.repeat([0], 3), dof_mass=np.ones(3), vectors=np.ones((3, 1)))
+    with pytest.raises(ValueError, match="rattler"):  # disc 1 has no dofs
+        M.mode_contact_motion(cs, R, lone)
+
+
+def test_mode_contact_motion_is_the_figures_slip(packings, rng):
+    """The ledger's slip (through the dynamical matrix's constraint vectors) is the slip fig4
+    draws (fricjam.pages.figures.contact_slip), mode by mode, on a real packing."""
+    from fricjam.pages.figures import _mode_displacement, contact_slip
+    from fricjam.store.contactset import separations
+
+    pk = packings(n=48, mu=0.3, p=1e-4, seed=1)
+    cs = build_contact_set(pk.x, pk.y, pk.radius, pk.box_length, pk.contact_i, pk.contact_j,
+                           pk.f_t, 0.3, kappa=2 / 3, f_n=pk.f_n)
+    c = classify(cs, pk.x.size, 0.3)
+    keep = ~c["rattler"]
+    back = cs.subset(keep[cs.i] & keep[cs.j])
+    n_dof = 3 * int(keep.sum())
+    modes = SimpleNamespace(vectors=rng.normal(size=(n_dof, 4)), dof_mass=rng.uniform(0.5, 2, n_dof),
+                            dof_particle=np.repeat(np.flatnonzero(keep), 3))
+    dn, dt = M.mode_contact_motion(back, pk.radius, modes)
+    dx, dy, r = separations(pk.x, pk.y, back.i, back.j, pk.box_length)
+    for k in range(4):
+        u = _mode_displacement(modes, k, pk.x.size)
+        assert np.allclose(dt[:, k], contact_slip(u, pk.radius, back.i, back.j, dx / r, dy / r), atol=1e-12)
+        du = u[back.j, :2] - u[back.i, :2]
+        assert np.allclose(dn[:, k], du[:, 0] * dx / r + du[:, 1] * dy / r, atol=1e-12)
 
 
 def test_rotational_share():

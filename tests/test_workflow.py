@@ -296,8 +296,8 @@ def test_bad_command_line_config_refused_before_any_job(study, entry, key):
 def test_claims_target_builds_the_ledger(study):
     """`snakemake claims` computes only what the ledger adds to the default study (the
     frictionless spectra and the eigenvectors at the smallest p) and writes a page with every
-    claim, its test and a verdict from fricjam.pages.claims.VERDICTS."""
-    from fricjam.pages.claims import CLAIMS, VERDICTS
+    claim, its test and a verdict from fricjam.studies.ledger.VERDICTS."""
+    from fricjam.studies.ledger import CLAIMS, VERDICTS
 
     jobs = planned(study, "claims")
     n = 2 * 2  # mu x seeds at the smallest p

@@ -57,6 +57,24 @@ def constraint_vectors(cs: ContactSet, R_i, R_j):
     return g
 
 
+def local_dofs(cs: ContactSet, dof_of_particle):
+    """(C, 6) dof indices (x_i, y_i, th_i, x_j, y_j, th_j) of each contact; ValueError if a
+    contact touches a rattler (dof_of_particle -1)."""
+    ki, kj = dof_of_particle[cs.i], dof_of_particle[cs.j]
+    if cs.size and (np.any(ki < 0) or np.any(kj < 0)):
+        raise ValueError("a contact touches a rattler; pass backbone contacts only")
+    return np.column_stack([3 * ki, 3 * ki + 1, 3 * ki + 2, 3 * kj, 3 * kj + 1, 3 * kj + 2])
+
+
+def contact_motion(cs: ContactSet, radius, dof_of_particle, u):
+    """Relative motion at each backbone contact of physical displacements u (n_dof, K) (not
+    mass-weighted; dofs as :func:`hessian`'s): (C, 3, K) g_a . u over the constraint vectors of
+    :func:`constraint_vectors`, a = 0 normal du.n, 1 du.t, 2 the slip of the contact point
+    delta t = du.t - R_i dth_i - R_j dth_j (paper eq. 2). Units: those of u."""
+    g = constraint_vectors(cs, radius[cs.i], radius[cs.j])
+    return np.einsum("cak,ckm->cam", g, u[local_dofs(cs, dof_of_particle)])
+
+
 def hessian(cs: ContactSet, radius, dof_of_particle, k_t):
     """H = d^2 V / dq dq over the dofs (sparse, symmetric). Contacts must be backbone contacts.
 
@@ -65,14 +83,11 @@ def hessian(cs: ContactSet, radius, dof_of_particle, k_t):
     """
     import scipy.sparse as sp
 
-    ki, kj = dof_of_particle[cs.i], dof_of_particle[cs.j]
-    if cs.size and (np.any(ki < 0) or np.any(kj < 0)):
-        raise ValueError("hessian: a contact touches a rattler; pass backbone contacts only")
+    local = local_dofs(cs, dof_of_particle)
     n_dof = 3 * int((dof_of_particle >= 0).sum())
     g = constraint_vectors(cs, radius[cs.i], radius[cs.j])
     s = np.column_stack([cs.k_n, -cs.f_n / cs.r, k_t])  # (C, 3)
     block = np.einsum("ca,cak,cal->ckl", s, g, g)  # (C, 6, 6)
-    local = np.column_stack([3 * ki, 3 * ki + 1, 3 * ki + 2, 3 * kj, 3 * kj + 1, 3 * kj + 2])
     rows = np.repeat(local[:, :, None], 6, axis=2).ravel()
     cols = np.repeat(local[:, None, :], 6, axis=1).ravel()
     H = sp.coo_matrix((block.ravel(), (rows, cols)), shape=(n_dof, n_dof)).tocsr()

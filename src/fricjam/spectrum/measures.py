@@ -18,6 +18,9 @@ case (tests/test_measures.py):
   tangential slip delta t (paper eq. 2) at fully mobilized contacts, the mobilized share of
   the contacts, and the ratio of rms slip at non-mobilized to mobilized contacts ("rolling
   without sliding for contacts with m != 1, and tangential sliding at contacts with m = 1").
+* :func:`mode_contact_motion`: the normal and tangential relative motion (delta t, paper eq.
+  2) of every backbone contact in each stored eigenvector, through the constraint vectors of
+  the dynamical matrix (:func:`fricjam.spectrum.dynmat.contact_motion`).
 * :func:`rotational_share`: the share of a mass-weighted eigenvector's norm in the rotations
   (its kinetic energy in spins): 0 for a pure translation, 1 for a pure spin.
 * :func:`floppy_bound`: Maxwell's count of the zero modes a network must have, dofs minus
@@ -35,6 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from fricjam.spectrum.dos import histogram_from_counts
+from fricjam.spectrum.dynmat import contact_motion
 
 
 def _grid_points(w_grid, targets):
@@ -102,7 +106,7 @@ def seed_bootstrap(stat, per_seed, n_boot: int = 200, seed: int = 0) -> tuple[fl
 
 def contact_sliding(dt, mobilized) -> dict:
     """One mode's slip at its contacts: dt (C,) tangential slip delta t of the contact point
-    (paper eq. 2, :func:`fricjam.pages.figures.contact_slip`), mobilized (C,) bool. Returns
+    (paper eq. 2, :func:`mode_contact_motion`), mobilized (C,) bool. Returns
     ``share`` = sum_mob dt^2 / sum dt^2, ``mobilized_share`` = mobilized contacts / contacts
     (the share if slip did not care about mobilization) and ``rms_ratio`` = rms dt at
     non-mobilized / rms dt at mobilized contacts (0 for pure rolling there); NaN where a
@@ -116,6 +120,18 @@ def contact_sliding(dt, mobilized) -> dict:
         rm = np.sqrt(np.mean(dt[mob] ** 2))
         out["rms_ratio"] = float(np.sqrt(np.mean(dt[~mob] ** 2)) / rm) if rm > 0 else np.nan
     return out
+
+
+def mode_contact_motion(cs, radius, modes):
+    """(dn, dt), each (C, K): the normal relative displacement du.n and the slip of the contact
+    point delta t (paper eq. 2) at the contacts cs (a backbone
+    :class:`fricjam.store.contactset.ContactSet`) in the physical displacements
+    vectors / sqrt(dof_mass) of the K stored eigenvectors of modes
+    (:class:`fricjam.store.records.Modes`, read with vectors). radius: (N,) radii."""
+    dof_of_particle = np.full(radius.shape[0], -1, np.int64)
+    dof_of_particle[modes.dof_particle[0::3]] = np.arange(modes.dof_particle.shape[0] // 3)
+    g = contact_motion(cs, radius, dof_of_particle, modes.vectors / np.sqrt(modes.dof_mass)[:, None])
+    return g[:, 0], g[:, 2]
 
 
 def rotational_share(vectors) -> np.ndarray:
