@@ -49,6 +49,24 @@ def test_no_study_run_every_claim_says_so(tmp_path):
         assert "`" in claim.lines[0] or "What it would take" in claim.lines[0]  # how it would be tested
 
 
+def test_the_page_writes_a_constructed_ledger_and_is_one_call_into_the_numbers(tmp_path, monkeypatch):
+    """pages/claims writes whatever Ledger it is given, reading no file: the table row, the
+    section with its test, verdict, reason, lines and sources; claims_page is that writer on
+    ledger.study."""
+    from types import SimpleNamespace
+
+    src = SimpleNamespace(root="nowhere", default=None, approach=None, preparation=None, finite_size={},
+                          speed_error=None, scans=[])
+    claim = C.Claim(7, "A made-up claim", "words", "Sec. 1", "a test", verdict="fails", reason="why",
+                    key="k = 1", lines=["a line"], sources=["`x.nc`"])
+    page = P.render_page(C.Ledger(src, [claim]), out="o.md")
+    assert "| 7 | A made-up claim | fails | k = 1 |" in page and "`nowhere/dataset.nc` (not run here)" in page
+    assert "## 7. A made-up claim" in page and "**Verdict: fails** (why)." in page and "a line" in page
+    assert "from `x.nc`." in page and "--out o.md" in page
+    monkeypatch.chdir(tmp_path)  # no stored scans here: nothing for the ledger to read
+    assert P.claims_page("results", n_boot=10, out="o.md") == P.render_page(C.study("results", n_boot=10), out="o.md")
+
+
 def test_report_claims_needs_the_dataset(tmp_path):
     from fricjam.pages.report import page
 
