@@ -57,6 +57,14 @@ def constraint_vectors(cs: ContactSet, R_i, R_j):
     return g
 
 
+def dof_index(n_particles: int, particles):
+    """(n_particles,) index k of each disc's dofs 3k + {0, 1, 2}, where particles[k] is the k-th
+    non-rattler (in particle order); -1 for a rattler."""
+    out = np.full(n_particles, -1, np.int64)
+    out[particles] = np.arange(len(particles))
+    return out
+
+
 def local_dofs(cs: ContactSet, dof_of_particle):
     """(C, 6) dof indices (x_i, y_i, th_i, x_j, y_j, th_j) of each contact; ValueError if a
     contact touches a rattler (dof_of_particle -1)."""
@@ -122,8 +130,7 @@ def dynamical_matrix(cs: ContactSet, radius, rattler, treatment: str, kappa: flo
 
     keep = ~rattler
     back = cs.subset(~(rattler[cs.i] | rattler[cs.j]))
-    dof_of_particle = np.full(radius.shape[0], -1, np.int64)
-    dof_of_particle[keep] = np.arange(int(keep.sum()))
+    dof_of_particle = dof_index(radius.shape[0], np.flatnonzero(keep))
     k_t = tangential_stiffness(back, treatment, kappa, soft_scale)
     H = hessian(back, radius, dof_of_particle, k_t)
     mass = dof_masses(radius, keep)

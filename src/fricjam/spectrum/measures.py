@@ -38,7 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from fricjam.spectrum.dos import histogram_from_counts
-from fricjam.spectrum.dynmat import contact_motion
+from fricjam.spectrum.dynmat import contact_motion, dof_index
 
 
 def _grid_points(w_grid, targets):
@@ -128,8 +128,7 @@ def mode_contact_motion(cs, radius, modes):
     :class:`fricjam.store.contactset.ContactSet`) in the physical displacements
     vectors / sqrt(dof_mass) of the K stored eigenvectors of modes
     (:class:`fricjam.store.records.Modes`, read with vectors). radius: (N,) radii."""
-    dof_of_particle = np.full(radius.shape[0], -1, np.int64)
-    dof_of_particle[modes.dof_particle[0::3]] = np.arange(modes.dof_particle.shape[0] // 3)
+    dof_of_particle = dof_index(radius.shape[0], modes.dof_particle[0::3])
     g = contact_motion(cs, radius, dof_of_particle, modes.vectors / np.sqrt(modes.dof_mass)[:, None])
     return g[:, 0], g[:, 2]
 
