@@ -8,6 +8,8 @@ alternated with it: the same pair forces in plain NumPy (`pair_forces_numpy`), a
 modules loaded from git into a private package), started from the same state, whose
 trajectory is checked to be bit-identical.
 
+    python benchmarks/bench_kernel.py --n 1000                      # prints; writes nothing
+    python benchmarks/bench_kernel.py --n 1000 --out benchmarks/results/kernel.json   # the record
     python benchmarks/bench_kernel.py --n 1000 --repeats 7 --baseline c83acd2
     python benchmarks/bench_kernel.py --n 1000 --integrator fire --baseline cb1a1a9
 """
@@ -116,7 +118,9 @@ def main():
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--baseline", default=None, help="git revision whose kernel to time alongside")
-    ap.add_argument("--out", default="benchmarks/results/kernel.json")
+    ap.add_argument("--out", default=None,
+                    help="write the result as JSON here (the tracked record: benchmarks/results/kernel.json); "
+                         "default: print only, so a speed check beside a time changes no file")
     a = ap.parse_args()
     st0 = jammed_preparation(a.n, a.mu, a.p, 1, skin=a.skin, integrator=a.integrator)
     kernels = {"current": None}
@@ -158,9 +162,10 @@ def main():
                numpy_forces_only_us_per_particle_median=bmed, pairs_in_list=int(st0.pi.size),
                bit_identical_to_baseline=identical,
                baseline_subnormal_velocities_flushed=flushed, cpu=os.cpu_count())
-    os.makedirs(os.path.dirname(a.out), exist_ok=True)
-    with open(a.out, "w") as f:
-        json.dump(res, f, indent=1)
+    if a.out:
+        os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+        with open(a.out, "w") as f:
+            json.dump(res, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -54,9 +54,12 @@ def planned_commands(snakemake_args: list[str]) -> list[tuple[str, list[str], st
         sys.exit(f"snakemake -n failed:\n{out.stderr[-2000:]}")
     cmds = []
     for line in (out.stdout + out.stderr).splitlines():
-        m = re.match(r"\s*Shell command: (?:.*?; )?python -m fricjam (pack|classify) (.*) 2> (\S+)\s*$", line)
-        if m:
-            cmds.append((m.group(1), [m.group(1)] + shlex.split(m.group(2)), m.group(3)))
+        m = re.match(r"\s*Shell command: (?:.*?; )?(python -m fricjam .*?)\s*$", line)
+        # a rule that packs and classifies in one job (prep_pack): 'pack ... 2> LOG && classify ... 2>> LOG'
+        for part in (m.group(1).split(" && ") if m else []):
+            job = re.match(r"python -m fricjam (pack|classify) (.*) 2>>? (\S+)$", part)
+            if job:
+                cmds.append((job.group(1), [job.group(1)] + shlex.split(job.group(2)), job.group(3)))
     return cmds
 
 

@@ -2,6 +2,8 @@
 # 3 seeds (105 packings, 502 jobs). At this N the lowest mode of the box (w ~ 0.05) lies above most w*, so fig2a shows
 # upper limits and rarely a fit: the w*(dz) law needs N = 1000 (the default config.yaml).
 #   snakemake -j2 --configfile configs/quick.yaml
+# Its own tree (its bandwidth differs from the default's): results/quick/.
+results_root: results/quick
 n_discs: 128
 seeds: 3
 dos:

@@ -7,11 +7,11 @@ rule claims:
     input:
         **claims_inputs(),
     output:
-        "results/claims/claims.md",
+        f"{RESULTS}/claims/claims.md",
     log:
-        "logs/claims.log",
+        f"logs/{OUTRUN}claims.log",
     benchmark:
-        "logs/timings/claims.tsv"
+        f"logs/timings/{OUTRUN}claims.tsv"
     params:
         version=STAGES["claims"],
     threads: 1
@@ -21,4 +21,4 @@ rule claims:
     conda:
         "../envs/fricjam.yaml"
     shell:
-        "python -m fricjam report claims --file results --out {output} 2> {log}"
+        f"python -m fricjam report claims --file {RESULTS} --out {{output}} 2> {{log}}"

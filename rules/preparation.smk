@@ -74,7 +74,7 @@ rule prep_figure:
     benchmark:
         f"logs/timings/{PREP_STUDY}/{{fig}}.tsv"
     wildcard_constraints:
-        fig="|".join(PREP_FIGS),
+        fig="|".join(PREP_FIGS) or "(?!)",  # a study with no table figures (gentle) matches none
     params:
         code=lambda wc: figure_hash(wc.fig),
     threads: 1

@@ -11,14 +11,14 @@ def study_targets():
         return approach_targets()
     if STUDY == "speed_error":
         return se_targets()
-    if STUDY in ("preparation", "intensive"):
-        return preparation_targets()
+    if STUDY in ("preparation", "intensive", "gentle"):
+        return preparation_targets() + gentle_targets()
     return [f"{OUT}/dataset.nc"] + all_figures()
 
 
 # --- finite_size (rules/finite_size.smk) -----
 FS = config.get("finite_size", {})
-FS_DIR = "results/finite_size"
+FS_DIR = f"{RESULTS}/finite_size"
 
 
 def fs_seeds(n):
@@ -102,7 +102,7 @@ def finite_size_targets():
 
 
 # --- approach (rules/approach.smk) -----
-AP_DIR = "results/approach"
+AP_DIR = f"{RESULTS}/approach"
 
 
 def approach_targets():
@@ -111,7 +111,7 @@ def approach_targets():
 
 # --- speed_error (rules/speed_error.smk) -----
 SE = config.get("speed_error", {})
-SE_DIR = "results/speed_error"
+SE_DIR = f"{RESULTS}/speed_error"
 
 
 def _se_points(n, seeds):
@@ -165,14 +165,15 @@ def se_targets():
 
 
 # --- preparation (rules/preparation.smk) -----
-from fricjam.store.paths import INTENSIVE_FIGURES, PREPARATION_FIGURES
+from fricjam.store.paths import GENTLE_FIGURES, INTENSIVE_FIGURES, PREPARATION_FIGURES
 from fricjam.studies.preparation_design import protocol_design, protocol_values, study_files
 
-# The intensive study (configs/intensive.yaml) is a preparation study over box sizes: the same
-# rules, its own folder, table name and figure.
+# The intensive study (configs/intensive.yaml) is a preparation study over box sizes, and the
+# gentleness ladder (configs/gentle.yaml) one over protocol rungs down to the smallest p: the same
+# rules, each its own folder, table name and figures.
 PREP = config.get("preparation", {})
-PREP_STUDY = "intensive" if STUDY == "intensive" else "preparation"
-PREP_DIR = f"results/{PREP_STUDY}"
+PREP_STUDY = STUDY if STUDY in ("intensive", "gentle") else "preparation"
+PREP_DIR = f"{RESULTS}/{PREP_STUDY}"
 PREP_TABLE = f"{PREP_DIR}/{PREP_STUDY}.nc"
 # The axes' keys are checked here, before any job is planned (ValueError naming the key).
 PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("extra", {})) if PREP else {}
@@ -181,6 +182,7 @@ PROTOCOLS = protocol_design(config["protocol"], PREP.get("axes", {}), PREP.get("
 PREP_SETTINGS = dict(base=config["protocol"], tree=TREE, protocols=PROTOCOLS, n_discs=N, mu=config["mu"],
                      pressures=config["pressures"], seeds=config["seeds"],
                      pressures_of=PREP.get("pressures_of", {}), large=PREP.get("large"),
+                     **({"seeds_of": PREP["seeds_of"]} if PREP.get("seeds_of") else {}),
                      bootstrap=config["dos"]["bootstrap"], **({"sizes": PREP["sizes"]} if PREP.get("sizes") else {}))
 
 
@@ -188,11 +190,21 @@ def prep_files(kind):
     return study_files(PREP_SETTINGS, kind, PREP_DIR) if PREP else []
 
 
-PREP_FIGS = INTENSIVE_FIGURES if PREP_STUDY == "intensive" else PREPARATION_FIGURES
+# the gentleness ladder's figures read its fits, not the table (rules/gentle.smk)
+PREP_FIGS = {"intensive": INTENSIVE_FIGURES, "gentle": ()}.get(PREP_STUDY, PREPARATION_FIGURES)
 
 
 def preparation_targets():
     return [PREP_TABLE] + [f"{PREP_DIR}/figures/{f}.{e}" for f in PREP_FIGS for e in ("pdf", "png")]
+
+
+# --- gentle (rules/gentle.smk) -----
+def gentle_targets():
+    """The gentleness ladder's own table beyond the preparation table: the fits per rung with
+    their controls and the mobilization threshold (fricjam.studies.gentle)."""
+    if PREP_STUDY != "gentle":
+        return []
+    return [f"{PREP_DIR}/gentle_fits.nc"] + [f"{PREP_DIR}/figures/{f}.{e}" for f in GENTLE_FIGURES for e in ("pdf", "png")]
 
 
 # --- claims (rules/claims.smk) -----
@@ -200,7 +212,7 @@ def claims_inputs():
     """What the ledger reads beyond the default target, at the smallest p: the frictionless
     treatment's spectra and the lowest eigenvectors of every packing (fricjam.studies.ledger), and the
     packings and classes files whose slip matrices claim 10 doctors (fricjam.studies.counting)."""
-    return dict(dataset="results/dataset.nc",
+    return dict(dataset=f"{OUT}/dataset.nc",
                 frictionless=[point("modes", mu, P_MIN, s, "frictionless") for mu in MUS for s in SEEDS],
                 vectors=[point("vectors", mu, P_MIN, s, "slip") for mu in MUS for s in SEEDS],
                 doctored=[point(stage, mu, P_MIN, s) for stage in ("packings", "classes") for mu in MUS

@@ -4,9 +4,13 @@ type: object
 additionalProperties: false
 required: [n_discs, mu, pressures, seeds, contact, protocol, classify, dos]
 properties:
+  results_root:
+    type: string
+    pattern: "^results(/[A-Za-z0-9_.-]+)*$"
+    description: "the config's own results folder (default results, the default study's): a config whose files differ from the default's (tests/config.tiny.yaml, configs/quick.yaml, configs/paper.yaml) writes its per-packing tree, dataset, figures and claims page under its own results/NAME, so no two configs overwrite each other"
   study:
-    enum: [paper, finite_size, approach, speed_error, preparation, intensive]
-    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, the speed-against-error report, the preparation study, or the intensive study (z and n_m against N per protocol, configs/intensive.yaml)"
+    enum: [paper, finite_size, approach, speed_error, preparation, intensive, gentle]
+    description: "what snakemake builds: the paper's figures (default), the finite-size study (fig5), dz against p, the speed-against-error report, the preparation study, the intensive study (z and n_m against N per protocol, configs/intensive.yaml), or the gentleness ladder (dz against p per protocol rung with its controls, configs/gentle.yaml)"
   preparation:
     type: object
     additionalProperties: false
@@ -25,6 +29,10 @@ properties:
         type: object
         description: "protocol name: the pressures it is run at (default: the grid's), for protocols too costly at every p"
         additionalProperties: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      seeds_of:
+        type: object
+        description: "protocol name: its seeds at n_discs (default: the grid's seeds), for protocols too costly at every seed"
+        additionalProperties: {type: integer, minimum: 1}
       large:
         type: object
         additionalProperties: false

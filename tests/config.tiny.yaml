@@ -1,4 +1,7 @@
 # A tiny study that runs the whole DAG in well under 2 minutes (used by the tests).
+# Its own tree (results/tiny/: per-packing files, dataset, figures), so it never replaces the
+# default study's results/dataset.nc or figures.
+results_root: results/tiny
 n_discs: 24
 mu: [0.001, 0.3]
 pressures: [1.0e-4, 1.0e-3]

@@ -83,9 +83,11 @@ NAN = float("nan")
 FIT_OK = dict(slope=0.2, slope_low=0.18, slope_high=0.22, **{f"{k}_{e}": v for k in
               ("intercept", "quadratic", "mu_slope", "p_slope") for e, v in (("low", -0.01), ("high", 0.01))})
 CASES = {
-    "approach": (dict(alpha_low=[0.1, 0.2], dz0=[(0.0, 0.03), (0.0, 0.04)]),
-                 dict(alpha_low=[0.1, 0.2], dz0=[(0.05, 0.08), (0.0, 0.04)]),
-                 dict(alpha_low=[NAN, NAN], dz0=[])),
+    "approach": (dict(controls={"base": True}, gentlest="base",
+                      dz0={0.01: {256: (0.0, 0.03), 1000: (0.0, 0.02)}, 0.3: {256: (0.0, 0.04)}}),
+                 dict(controls={"base": True}, gentlest="base",
+                      dz0={0.01: {256: (0.05, 0.08), 1000: (0.04, 0.07)}, 0.3: {256: (0.0, 0.04)}}),
+                 dict(controls={}, gentlest=None, dz0={})),
     "pressure": (dict(z_rise=[(0.4, 0.02), (0.5, 0.02)], modes={0.001: [False, True, True], 0.3: [False, False]}),
                  dict(z_rise=[(0.4, 0.02), (0.5, 0.02)], modes={0.001: [False, False], 0.3: [False]}),
                  dict(z_rise=[(0.4, 0.02)], modes={})),
@@ -118,13 +120,17 @@ CASES = {
 }
 
 
+# claim 1 without its controls (the gentleness ladder not run) is measured but not decided
+LITTLE = {"approach": "not decided"}
+
+
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_rule_holds_fails_and_reads_too_little_data_as_not_tested(name):
     rule = getattr(V, f"rule_{name}")
     holds, fails, little = CASES[name]
     assert rule(**holds)[0] == "holds", rule(**holds)
     assert rule(**fails)[0] == "fails", rule(**fails)
-    assert rule(**little)[0] == "not tested here", rule(**little)
+    assert rule(**little)[0] == LITTLE.get(name, "not tested here"), rule(**little)
     assert name in V.RULES and all(isinstance(r, str) and r for r in rule(**holds))
 
 
@@ -230,7 +236,7 @@ def test_readme_ledger_is_the_page_ledger():
 
 
 CAVEATS = {
-    "approach": dict(alpha_low=[0.1], dz0=[]),
+    "approach": dict(controls={"base": True}, gentlest="base", dz0={0.1: {256: (0.0, 0.12)}}),
     "pressure": dict(z_rise=[(0.4, 0.02)], modes={0.001: [True, False]}),
     "damping": dict(slopes=[(0.5, 0.1), (-0.5, 0.1)]),
     "limits": dict(n0_interval=(0.85, 1.0), alpha_interval=(0.2, 0.3)),
@@ -355,3 +361,40 @@ def test_as_n_grows_reads_the_smallest_pressure_at_the_largest_n_that_has_it():
     c2.verdict, c2.reason, c2.key, c2.lines, c2.sources = "holds", "r", "k", [], []
     C._as_n_grows(c2, Src(), C._pressure_numbers)  # reads no beyond-grid row: not its source
     assert not any("beyond" in s for s in c2.sources)
+
+
+def test_claim_1_fails_only_where_its_controls_pass():
+    """Claim 1 (issue #50), in this order: the input that must fail (the gentlest rung's controls
+    pass, dz0's interval above 0 at N = 256 and at N = 1000), then the one that must hold, then
+    "not decided": a control fails (an exact limit the fit calls > 0), one N only, or the
+    finite-size study's dz0 reaching 0 where the ladder's does not."""
+    above = {0.1: {256: (0.05, 0.09), 1000: (0.04, 0.07)}}
+    assert V.rule_approach({"base": True, "gamma_g=0.5": True}, "gamma_g=0.5", above)[0] == "fails"
+    at_zero = {0.1: {256: (0.0, 0.03), 1000: (0.0, 0.02)}}
+    assert V.rule_approach({"base": True}, "base", at_zero)[0] == "holds"
+    verdict, reason = V.rule_approach({"base": False, "gamma_g=0.5": False}, None, above)
+    assert verdict == "not decided" and "2 of 2 rungs" in reason
+    assert V.rule_approach({"base": True}, "base", {0.1: {256: (0.05, 0.09)}})[0] == "not decided"
+    assert V.rule_approach({"base": True}, "base", above, {0.1: [(0.0, 0.05), (0.02, 0.06)]})[0] == "not decided"
+    assert V.rule_approach({"base": True}, "base", above, {0.1: [(0.01, 0.05)]})[0] == "fails"
+
+
+def test_one_claim_recomputed_alone_replaces_its_section_and_row_only():
+    """`fricjam claim N` (pages.claims.with_claim): the page with claim 2 replaced is the page
+    rendered with the new claim 2 (plus the note that says so); the other sections and rows stay."""
+    from types import SimpleNamespace
+
+    src = SimpleNamespace(root="nowhere", default=None, approach=None, preparation=None, finite_size={},
+                          speed_error=None, scans=[])
+    made = [C.Claim(k, f"claim {k}", "words", "Sec. 1", "a test", verdict="holds", reason="why", key=f"k = {k}",
+                    lines=[f"line {k}"], sources=["`x.nc`"]) for k in (1, 2, 3)]
+    page = P.render_page(C.Ledger(src, made), out="o.md")
+    new = C.Claim(2, "claim 2", "words", "Sec. 1", "a test", verdict="not decided", reason="no control",
+                  key="k = 2'", lines=["line 2'"], sources=["`y.nc`"])
+    got = P.with_claim(page, new, "recomputed alone")
+    want = P.render_page(C.Ledger(src, [made[0], new, made[2]]), out="o.md")
+    assert got == want.replace("**Verdict: not decided** (no control).\n", "**Verdict: not decided** (no control).\n\n"
+                               "recomputed alone\n")
+    assert P.with_claim(got, made[1], "") .count("## 3. claim 3") == 1
+    with pytest.raises(ValueError, match="no section '## 4. '"):
+        P.with_claim(page, C.Claim(4, "x", "q", "s", "t"), "")

@@ -74,6 +74,43 @@ def dynmat_file(tmp_path, capsys):
     return d
 
 
+def classes_file(tmp_path, capsys):
+    cl = tmp_path / "cl.nc"
+    if not cl.exists():
+        assert run(["classify", PACKING, "--out", cl], capsys)[0] == 0
+    return cl
+
+
+def modes_file(tmp_path, capsys):
+    m = tmp_path / "modes.nc"
+    if not m.exists():
+        d = tmp_path / "D.nc"
+        assert run(["dynmat", PACKING, "--classes", classes_file(tmp_path, capsys), "--treatment", "slip",
+                    "--out", d], capsys)[0] == 0
+        assert run(["dos", d, "--vectors", "3", "--out", m], capsys)[0] == 0
+    return m
+
+
+def _other_packing(tmp_path, capsys):
+    pk = tmp_path / "other_pk.nc"
+    if not pk.exists():
+        assert run(["pack", "--n", "64", "--mu", "0.1", "--p", "1e-4", "--seed", "2", "--out", pk], capsys)[0] == 0
+    return pk
+
+
+def other_classes(tmp_path, capsys):
+    cl = tmp_path / "other.nc"
+    assert run(["classify", _other_packing(tmp_path, capsys), "--out", cl], capsys)[0] == 0
+    return cl
+
+
+def other_modes(tmp_path, capsys):
+    pk, d, m = _other_packing(tmp_path, capsys), tmp_path / "oD.nc", tmp_path / "other_modes.nc"
+    assert run(["dynmat", pk, "--treatment", "slip", "--out", d], capsys)[0] == 0
+    assert run(["dos", d, "--vectors", "3", "--out", m], capsys)[0] == 0
+    return m
+
+
 IMPORT = ["import", "--mu", "0.1"]
 CASES = {
     # case: (argv from tmp_path and capsys, exit code, regex the one error line must match)
@@ -118,6 +155,30 @@ CASES = {
     "dos --vectors 10000 at N = 64": (
         lambda t, c: ["dos", dynmat_file(t, c), "--vectors", "10000"],
         BAD_INPUT, r"parameter 'vectors' = 10000: \S*D\.nc has \d+ degrees of freedom, so at most \d+"),
+    # issue #51, the inputs that must be refused (each printed a traceback or went on before)
+    "pack --mu nan (a number that is not finite)": (
+        lambda t, c: ["pack", "--n", "24", "--mu", "nan", "--p", "1e-4", "--seed", "1"],
+        BAD_INPUT, r"parameter 'mu' = nan is not a finite number"),
+    "pack --p inf": (
+        lambda t, c: ["pack", "--n", "24", "--mu", "0.3", "--p", "inf", "--seed", "1"],
+        BAD_INPUT, r"parameter 'p' = inf is not a finite number"),
+    "pack --n 5, below the config's minimum 8": (
+        lambda t, c: ["pack", "--n", "5", "--mu", "0.3", "--p", "1e-4", "--seed", "1"],
+        BAD_INPUT, r"parameter 'n' = 5 must be an integer >= 8 \(the config's minimum"),
+    "figure fig_dos --out x.xyz (no such figure format)": (
+        lambda t, c: ["figure", "fig_dos", "--modes", modes_file(t, c), "--out", t / "x.xyz"],
+        BAD_INPUT, r"parameter 'out' = '\S*x\.xyz': a figure file ends in one of \.pdf, \.png"),
+    "figure fig4 with another packing's classes": (
+        lambda t, c: ["figure", "fig4", "--packing", PACKING, "--classes", other_classes(t, c),
+                      "--modes", modes_file(t, c), "--out", t / "f.png"],
+        BAD_INPUT, r"'classes' = '\S*other\.nc' and 'packing' = '\S*\.nc' come from different packings \(seed 2 against 1"),
+    "figure fig4 with another packing's modes": (
+        lambda t, c: ["figure", "fig4", "--packing", PACKING, "--classes", classes_file(t, c),
+                      "--modes", other_modes(t, c), "--out", t / "f.png"],
+        BAD_INPUT, r"'modes' = '\S*other_modes\.nc' and 'packing' = '\S*\.nc' come from different packings"),
+    "dynmat --eps-f against the classes file's": (
+        lambda t, c: ["dynmat", PACKING, "--classes", classes_file(t, c), "--eps-f", "0.001", "--treatment", "slip"],
+        BAD_INPUT, r"parameter 'eps_f' = 0\.001 differs from \S*cl\.nc's \(1e-05\)$"),
     "report claims --beside a page that is not there": (
         lambda t, c: ["report", "claims", "--file", t, "--beside", t / "nope.md", "--out", t / "out.md"],
         BAD_INPUT, r"parameter 'beside' = '\S*nope\.md': no such file"),
@@ -195,3 +256,104 @@ def test_progress_on_a_terminal_or_when_asked(tmp_path, capsys, monkeypatch):
     assert code == 0 and re.search(r"^step +\d+ +p/p_t ", err, re.M) and "converged: N=24" in err
     code, err = run(argv, capsys)
     assert code == 0 and not re.search(r"^step ", err, re.M) and "converged: N=24" in err
+
+
+# ------------------------------------------------------------------------------ issue #51
+@pytest.mark.parametrize("how", ["the same path", "a relative path", "a symbolic link", "a hard link"])
+def test_an_output_never_replaces_its_input(how, tmp_path, capsys, monkeypatch):
+    """classify pk.nc --out pk.nc (or the same file by another name) exits 2 before any work,
+    naming both, and pk.nc is unchanged to the byte."""
+    import os
+    import shutil
+
+    pk = tmp_path / "pk.nc"
+    shutil.copy(PACKING, pk)
+    before = pk.read_bytes()
+    monkeypatch.chdir(tmp_path)
+    out = {"the same path": pk, "a relative path": "./sub/../pk.nc", "a symbolic link": tmp_path / "link.nc",
+           "a hard link": tmp_path / "hard.nc"}[how]
+    (tmp_path / "sub").mkdir()
+    if how == "a symbolic link":
+        os.symlink(pk, out)
+    if how == "a hard link":
+        os.link(pk, out)
+    code, err = run(["classify", pk, "--out", out], capsys)
+    assert code == BAD_INPUT and "Traceback" not in err
+    assert re.search(r"^fricjam classify: error: parameter 'out' = .* is the input 'packing' = .*: an output "
+                     r"never replaces an input", err), err
+    assert pk.read_bytes() == before
+
+
+def test_dynmat_and_dos_refuse_their_inputs_as_outputs(tmp_path, capsys):
+    cl = classes_file(tmp_path, capsys)
+    before = cl.read_bytes()
+    code, err = run(["dynmat", PACKING, "--classes", cl, "--treatment", "slip", "--out", cl], capsys)
+    assert code == BAD_INPUT and "is the input 'classes'" in err and cl.read_bytes() == before
+    d = tmp_path / "D.nc"
+    assert run(["dynmat", PACKING, "--classes", cl, "--treatment", "slip", "--out", d], capsys)[0] == 0
+    before = d.read_bytes()
+    code, err = run(["dos", d, "--out", d], capsys)
+    assert code == BAD_INPUT and "is the input 'matrix'" in err and d.read_bytes() == before
+
+
+def test_a_failed_write_is_one_line_naming_the_file(tmp_path, capsys, monkeypatch):
+    """A disk that fills during the write (netCDF's "HDF error"): one error line naming the
+    output, exit 2, no file and no temporary left."""
+    import fricjam.store.ncio as ncio
+
+    def full(*_a, **_k):
+        raise RuntimeError("NetCDF: HDF error")
+
+    monkeypatch.setattr(ncio, "_write_nc4", full)
+    out = tmp_path / "cl.nc"
+    code, err = run(["classify", PACKING, "--out", out], capsys)
+    assert code == BAD_INPUT and "Traceback" not in err
+    (line,) = [l for l in err.splitlines() if "error:" in l]
+    assert re.search(r"^fricjam classify: error: cannot write '\S*cl\.nc' \(NetCDF: HDF error\)", line), line
+    assert not out.exists() and not list(tmp_path.glob(".*tmp-*"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig,code", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_an_interrupt_is_one_line_and_leaves_nothing(sig, code, tmp_path):
+    """A SIGINT (Ctrl-C) or SIGTERM 5 s into `fricjam pack --n 2000 --mu 0.3 --p 1e-6`: exit
+    128 + the signal, one line, no traceback, no pk.nc (the writes are atomic)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    pk = tmp_path / "pk.nc"
+    proc = subprocess.Popen([sys.executable, "-m", "fricjam", "pack", "--n", "2000", "--mu", "0.3", "--p", "1e-6",
+                             "--seed", "1", "--out", str(pk)], stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ, PYTHONPATH=str(ROOT / "src")))
+    time.sleep(5)
+    assert proc.poll() is None, "the packing finished within 5 s: nothing to interrupt"
+    proc.send_signal(getattr(signal, sig))
+    err = proc.communicate(timeout=20)[1]
+    assert proc.returncode == code, err
+    assert "Traceback" not in err and not pk.exists() and not list(tmp_path.glob(".*tmp-*"))
+    lines = [l for l in err.splitlines() if "interrupted" in l]
+    assert lines == [f"fricjam pack: interrupted ({sig}): nothing written"], err
+
+
+def test_a_large_box_says_what_it_does_and_its_kernel_calls_are_short(monkeypatch):
+    """The overlap removal and the steps between two checks run in short kernel calls (so a
+    Ctrl-C acts at once at any N), to the bit the same packing as in one call each."""
+    import fricjam.packer.pack as P
+    from fricjam.params import ContactParams
+
+    one = P.prepare(64, 3, ContactParams(mu=0.3), 1e-4, progress=None)
+    monkeypatch.setattr(P, "PARTICLE_STEPS_PER_CALL", 64 * 7)  # 7 steps a call
+    monkeypatch.setattr(P, "OVERLAP_PAIRS_PER_CALL", 64 * 2)  # 2 sweeps a call
+    split = P.prepare(64, 3, ContactParams(mu=0.3), 1e-4, progress=None)
+    np.testing.assert_array_equal(one.x, split.x)
+    np.testing.assert_array_equal(one.f_t, split.f_t)
+    assert one.attrs["steps"] == split.attrs["steps"]
+    import io
+
+    said = io.StringIO()
+    monkeypatch.setattr(P, "LARGE_N", 64)
+    P.prepare(64, 3, ContactParams(mu=0.3), 1e-4, progress=said)
+    assert said.getvalue().startswith("fricjam pack: N = 64: placing the discs and removing their initial overlaps")

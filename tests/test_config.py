@@ -1,4 +1,5 @@
 """The study configuration: numbers from the command line, figure choices in the grid."""
+import re
 from pathlib import Path
 
 import pytest
@@ -7,7 +8,8 @@ import yaml
 from fricjam.config import coerce_numbers, figure_choices, nearest_mu, resolve_preset
 from fricjam.params import PROTOCOL_DEFAULTS, PROTOCOL_PRESETS
 
-SCHEMA = yaml.safe_load((Path(__file__).resolve().parents[1] / "schemas" / "config.schema.yaml").read_text())
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = yaml.safe_load((ROOT / "schemas" / "config.schema.yaml").read_text())
 
 
 def test_strings_from_the_command_line_become_numbers():
@@ -51,3 +53,54 @@ def test_a_protocol_preset_replaces_its_keys_and_an_unknown_one_is_refused():
     assert resolve_preset(dict(protocol=dict(PROTOCOL_DEFAULTS)), PROTOCOL_PRESETS)["protocol"] == PROTOCOL_DEFAULTS
     with pytest.raises(ValueError, match="protocol.preset = 'gentlest' is not a preset"):
         resolve_preset(dict(protocol={"preset": "gentlest"}), PROTOCOL_PRESETS)
+
+
+# ------------------------------------------------------------------------------ issue #51
+@pytest.mark.parametrize("cfg,named", [({"pressures": [float("nan")]}, "pressures[0] = nan"),
+                                       ({"mu": [0.1, float("inf")]}, "mu[1] = inf"),
+                                       ({"protocol": {"gamma_g": float("-inf")}}, "protocol.gamma_g = -inf")])
+def test_non_finite_numbers_are_refused_naming_the_key(cfg, named):
+    from fricjam.config import check_finite
+
+    with pytest.raises(ValueError, match=named.replace("[", r"\[").replace("]", r"\]")):
+        check_finite(cfg)
+    check_finite({"pressures": [1e-4], "mu": [0.0, 1000.0]})
+
+
+def test_an_unknown_key_is_named_with_the_allowed_ones_in_one_line():
+    from fricjam.config import check_keys
+
+    schema = yaml.safe_load((ROOT / "schemas" / "config.schema.yaml").read_text())
+    with pytest.raises(ValueError) as e:
+        check_keys({"mu": [0.1], "dos": {"bins": {}, "smoothing": 1}}, schema)
+    assert str(e.value).startswith("config key 'dos.smoothing' is not a setting; allowed here: method,")
+    assert "\n" not in str(e.value)
+    check_keys(yaml.safe_load((ROOT / "config.yaml").read_text()), schema)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("text,key", [("pressures: [.nan]\n", "pressures"), ("mu: [.inf]\n", "mu"),
+                                      ("seeds: 2\nfoo: 1\n", "foo")])
+def test_snakemake_refuses_a_non_finite_setting_before_any_job(tmp_path, text, key):
+    """`snakemake -n --configfile <pressures: [.nan]>` (or mu: [.inf]) exits non-zero with a line
+    naming the key, before planning a job (the schema's bounds let NaN and inf through)."""
+    import subprocess
+    import sys
+
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(text)
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "--configfile", str(cfg)], cwd=ROOT,
+                       capture_output=True, text=True)
+    assert r.returncode != 0 and "Job stats" not in r.stdout
+    assert [l for l in (r.stdout + r.stderr).splitlines() if key in l and ("finite" in l or "not a setting" in l)], \
+        r.stderr[-1500:]
+
+
+def test_check_config_names_the_line_of_a_yaml_error(tmp_path, capsys):
+    from fricjam.cli import main
+
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("seeds: 2\nmu: [0.1\npressures: [1e-4]\n")
+    assert main(["check-config", str(bad)]) == 2
+    assert re.search(r"broken\.yaml, line 3, column \d+: not valid YAML", capsys.readouterr().err)
+    assert main(["check-config", str(ROOT / "tests" / "config.tiny.yaml")]) == 0

@@ -216,7 +216,7 @@ def test_frictionless_through_the_whole_workflow(tmp_path):
     r = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "--configfile", "tests/config.tiny.yaml",
                         "--config", "mu=[0,0.3]", "seeds=1"], cwd=d, capture_output=True, text=True, env=ENV)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    ds = xr.open_dataset(d / "results" / "dataset.nc")
+    ds = xr.open_dataset(d / "results" / "tiny" / "dataset.nc")
     assert ds.attrs["n_unconverged"] == 0
     for v in ("z", "n_m", "dz", "z_mean", "dz_mean"):
         assert np.all(np.isfinite(ds[v].values)), v
@@ -225,7 +225,7 @@ def test_frictionless_through_the_whole_workflow(tmp_path):
     w = ds["omega_star"].sel(treatment="slip").values
     flag = ds["omega_star_resolved"].sel(treatment="slip").values
     assert np.all(np.isfinite(w) == (flag == 1))
-    assert (d / "results" / "figures" / "fig4.png").stat().st_size > 1000
+    assert (d / "results" / "tiny" / "figures" / "fig4.png").stat().st_size > 1000
 
 
 def test_strong_tangential_dashpot_is_stable(monkeypatch):

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-SRC = Path(__file__).resolve().parents[1] / "src" / "fricjam"
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src" / "fricjam"
 SHARED = {"params", "stats", "text", "config", "versions", "kernel_cache", "law"}
 RANK = {"shared": 0, "store": 1, "spectrum": 2, "packer": 3, "studies": 4, "peers": 4, "pages": 5, "cli": 6}
 
@@ -81,3 +82,24 @@ def test_no_module_outside_a_layer():
     """Only the shared modules stand in src/fricjam itself: a new module goes into a layer."""
     loose = {p.stem for p in SRC.glob("*.py")} - SHARED - {"__init__", "__main__"}
     assert loose == set(), loose
+
+
+def test_the_old_module_names_map_to_modules_that_exist():
+    """docs/usage.md's map from the flat names before the layer move to today's: every name on
+    its right imports, no name on its left does (the map would mislead otherwise)."""
+    import importlib
+    import re
+
+    text = (ROOT / "docs" / "usage.md").read_text().split("## Module names before the layer move", 1)[1]
+    rows = [l.split("|")[1:3] for l in text.splitlines() if l.startswith("| `fricjam.")]
+    assert len(rows) >= 7
+    for before, now in rows:
+        olds = re.findall(r"`(fricjam\.[a-z_]+)`", before)
+        head = re.findall(r"`(fricjam\.[a-z_.]+)`", now)[0]
+        pkg = head.rsplit(".", 1)[0] if head.count(".") >= 2 else head
+        for old in olds:
+            with pytest.raises(ModuleNotFoundError):
+                importlib.import_module(old)
+            leaf = old.split(".")[1]
+            new = "fricjam.studies.ledger" if leaf == "claims" else f"{pkg}.{leaf}"
+            importlib.import_module(new)

@@ -49,4 +49,13 @@ def test_first_look_fricjam_lines_run(tmp_path):
     assert re.search(r"z=\d\.\d{4} n_m=\d\.\d{4} dz=-?\d\.\d{4}", classify)
     assert re.search(r"w\* = \d\.\d{4} \+- [\d.na]+ \(counting\), (resolved|an upper limit|no estimate)", dos)
     assert "the default for N = 32" in dos
-    assert {p.name for p in tmp_path.iterdir()} == {"pk.nc", "cl.nc", "D.nc", "modes.nc"}
+    assert {p.name for p in tmp_path.iterdir()} == {"scratch"}  # the first look writes into the folder it names
+    assert {p.name for p in (tmp_path / "scratch").iterdir()} == {"pk.nc", "cl.nc", "D.nc", "modes.nc"}
+
+
+def test_first_look_follows_the_install_alone():
+    """README's first look says how to install without running the study, and its times stand
+    beside the kernel speed they were measured at (benchmarks/first_look.py's record)."""
+    text = (ROOT / "README.md").read_text().split("## First look", 1)[1].split("<!-- first-look -->", 1)[0]
+    assert 'pip install -c requirements.lock -e ".[workflow]"' in text and "snakemake -j2\n" not in text
+    assert "bench_kernel" in text and "scratch/" in text

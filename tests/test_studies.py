@@ -194,3 +194,44 @@ def test_intensive_study(workdir):
     text = page("intensive", str(out / "intensive.nc"))
     assert "## N-independence" in text and "## Candidate causes" in text and "barostat_time_ref_n=16" in text
     assert not (workdir / "results" / "preparation").exists() and not (workdir / "results" / "dataset.nc").exists()
+
+
+GENTLE = """study: gentle
+n_discs: 24
+mu: [0.0, 0.3, 1000]
+pressures: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3]
+seeds: 3
+preparation:
+  axes:
+    tol_f: [1.0e-4]
+  seeds_of:
+    tol_f=0.0001: 2
+"""
+
+
+def test_gentle_study(workdir):
+    """The gentleness ladder end to end on 24 discs (`snakemake gentle`): the preparation table
+    over its rungs (seeds_of gives a rung fewer seeds), the fits with their controls at mu = 0
+    and 1000, the threshold, the figures, and the approach page's ladder sections from them."""
+    (workdir / "study.yaml").write_text(GENTLE)
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-j2", "gentle", "--configfile", "study.yaml"], cwd=workdir,
+                       capture_output=True, text=True, env=ENV)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    out = workdir / "results" / "gentle"
+    table = xr.open_dataset(out / "gentle.nc")
+    assert list(table["protocol"].values) == ["base", "tol_f=0.0001"]
+    assert int(np.isfinite(table["z"].sel(protocol="tol_f=0.0001").values).sum()) == 3 * 5 * 2
+    fits = xr.open_dataset(out / "gentle_fits.nc")
+    assert fits.attrs["fricjam_kind"] == "gentle" and list(fits["known_limit"].values[[0, 2]]) == [0.0, 0.0]
+    assert np.isnan(fits["known_limit"].values[1]) and np.isnan(fits["control_pass"].values[:, :, 1]).all()
+    assert set(np.unique(fits["control_pass"].values[0, :, [0, 2]])) <= {0.0, 1.0}  # the base rung's controls fitted
+    assert fits["dz_eps"].sizes["eps_m"] == 7 and np.all(np.isfinite(fits["dz_eps"].values[0, 0, 1:]))
+    for f in ("fig_gentle", "fig_threshold"):
+        assert (out / "figures" / f"{f}.png").stat().st_size > 1000
+    from fricjam.pages.report import gentle_sections
+
+    text = "\n".join(gentle_sections(fits))
+    for heading in ("## The gentleness ladder", "## Controls", "## The mobilization threshold"):
+        assert heading in text
+    assert "| 1000 | base (gamma_g = 0.05) | 24 | dz0 | 0 |" in text and "| 0 | base (gamma_g = 0.05) | 24 | z0 - 4 | 0 |" in text
+    assert not (workdir / "results" / "dataset.nc").exists()

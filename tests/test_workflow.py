@@ -16,6 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.workflow
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 # the rules call `python -m fricjam`: make that the interpreter running the tests, activated or not
+TINY = Path("results") / "tiny"  # tests/config.tiny.yaml's own tree (config results_root)
 ENV = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", ""))
 
 
@@ -47,14 +48,32 @@ def study(tmp_path_factory):
                  "src", "tests"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, d / name)
+    for f, data in EARLIER_DEFAULT.items():  # an earlier default run's files, which the tiny study must not touch
+        (d / f).parent.mkdir(parents=True, exist_ok=True)
+        (d / f).write_bytes(data)
     r = subprocess.run(SNAKEMAKE + first_look_study(), cwd=d, capture_output=True, text=True, env=ENV)
     if r.returncode != 0:
         raise AssertionError(r.stdout[-3000:] + r.stderr[-3000:])
     return d
 
 
+EARLIER_DEFAULT = {"results/dataset.nc": b"an earlier default run's dataset", "results/figures/fig1.png": b"its fig1",
+                   "results/packings/N24/mu0.3/p0.001/seed0.nc": b"a packing of another config at N = 24"}
+
+
+def test_the_tiny_study_leaves_the_default_tree_alone(study):
+    """tests/config.tiny.yaml writes under results/tiny/ (config results_root): the default
+    study's results/dataset.nc, figures and per-packing files are byte for byte as they were."""
+    for f, data in EARLIER_DEFAULT.items():
+        assert (study / f).read_bytes() == data, f
+    outside = {str(p.relative_to(study)) for p in (study / "results").rglob("*") if p.is_file()
+               and TINY not in p.parents and p.name != "report.html"}
+    assert outside == set(EARLIER_DEFAULT), sorted(outside - set(EARLIER_DEFAULT))[:5]
+    assert (study / TINY / "dataset.nc").exists()
+
+
 def test_dataset_and_figures(study):
-    ds = xr.open_dataset(study / "results" / "dataset.nc")
+    ds = xr.open_dataset(study / TINY / "dataset.nc")
     assert set(ds["z"].dims) == {"mu", "p", "seed"}
     assert ds.sizes["mu"] == 2 and ds.sizes["p"] == 2 and ds.sizes["seed"] == 2
     for v in ds.data_vars:
@@ -75,7 +94,7 @@ def test_dataset_and_figures(study):
     assert np.isfinite(el[:, pmin]).all() and np.isnan(np.delete(el, pmin, axis=1)).all()
     for f in ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "fig4"):
         for ext in ("pdf", "png"):
-            assert (study / "results" / "figures" / f"{f}.{ext}").stat().st_size > 1000
+            assert (study / TINY / "figures" / f"{f}.{ext}").stat().st_size > 1000
     # the contact rule and the per-packing fit (model §4, 6)
     assert ds.attrs["eps_f"] == 1e-5 and ds.attrs["rattler_rule"] == "degree"
     assert ds["dz_eps_f"].dims == ("mu", "p", "seed", "rattler_rule", "eps_f")
@@ -91,16 +110,16 @@ def test_dataset_and_figures(study):
     for v in ("fit_slope", "fit_chi2_reduced", "fit_quadratic_low", "fit_mu_slope_high",
               "fit_p_slope", "fit_intercept_zero_pvalue", "pooled_fit_slope"):
         assert v in ds, v
-    with open(study / "results" / "dataset.nc", "rb"):
+    with open(study / TINY / "dataset.nc", "rb"):
         import netCDF4
 
-        netCDF4.Dataset(study / "results" / "dataset.nc").close()
+        netCDF4.Dataset(study / TINY / "dataset.nc").close()
 
 
 def test_fig2a_draws_the_dataset_fit(study, tmp_path):
     from fricjam.pages import figures
 
-    ds = xr.open_dataset(study / "results" / "dataset.nc")
+    ds = xr.open_dataset(study / TINY / "dataset.nc")
     d = figures.fig2a(ds, [str(tmp_path / "f.png")])
     if int(ds["fit_n_resolved"]) >= 3:  # the drawn line is the dataset's censored fit
         assert d["slope"] == float(ds["fit_slope"]) and d["intercept"] == float(ds["fit_intercept"])
@@ -125,7 +144,7 @@ def test_results_page_is_read_from_the_dataset(study, tmp_path):
     # a copy: the other tests hold results/dataset.nc open lazily, and netCDF4 crashes when a
     # file open in xarray's cache is opened and closed again in the same process
     path = str(tmp_path / "dataset.nc")
-    shutil.copy(study / "results" / "dataset.nc", path)
+    shutil.copy(study / TINY / "dataset.nc", path)
     ds = open_dataset_checked(path, "dataset")
     text = page("paper", path)
     assert f"| slope a | {float(ds['fit_slope']):.4f}" in text
@@ -139,7 +158,7 @@ def test_nothing_to_do_after_full_run(study):
 
 
 def test_forcerun_one_packing_reruns_only_its_chain(study):
-    jobs = planned(study, "--forcerun", "results/packings/N24/mu0.3/p0.001/seed1.nc")
+    jobs = planned(study, "--forcerun", "results/tiny/packings/N24/mu0.3/p0.001/seed1.nc")
     assert jobs == {"pack": 1, "classify": 1, "dynmat": 1, "dos": 1, "dataset": 1,
                     "figure_from_dataset": 6, "all": 1}
 
@@ -202,7 +221,7 @@ def test_bad_config_stops_before_any_job(study, override, key):
 
 def test_truncated_packing_named(study, tmp_path):
     bad = tmp_path / "seed0.nc"
-    data = (study / "results/packings/N24/mu0.3/p0.001/seed0.nc").read_bytes()
+    data = (study / "results/tiny/packings/N24/mu0.3/p0.001/seed0.nc").read_bytes()
     bad.write_bytes(data[: len(data) // 3])
     r = subprocess.run([sys.executable, "-m", "fricjam", "classify", str(bad), "--out",
                         str(tmp_path / "c.nc")], capture_output=True, text=True)
@@ -229,7 +248,7 @@ def test_sigkill_midway_then_resume(tmp_path):
     proc = subprocess.Popen(SNAKEMAKE + ["-j2", "--configfile", "tests/config.tiny.yaml"], cwd=d,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True, env=ENV)
-    packs = d / "results" / "packings"
+    packs = d / TINY / "packings"
     deadline = time.time() + 120
     while time.time() < deadline and len(list(packs.rglob("seed*.nc"))) < 3:
         time.sleep(0.2)
@@ -257,7 +276,7 @@ def test_sigkill_midway_then_resume(tmp_path):
         assert p.stat().st_mtime_ns == before[p], f"{p} was finished but redone"
     for p in before:  # redone or not, the content is the same (the packer is deterministic)
         np.testing.assert_array_equal(xr.open_dataset(p)["x"].values, arrays[p])
-    assert (d / "results" / "dataset.nc").exists()
+    assert (d / TINY / "dataset.nc").exists()
     assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"
     for p in (d / "results").rglob("*.nc"):
         xr.open_dataset(p).close()  # every file complete and readable
@@ -279,7 +298,7 @@ def test_grid_from_the_command_line(study):
     assert jobs["dynmat"] == 5 and jobs["dos"] == 5 and jobs["vectors"] == 1
     out = smk(study, "-n", "-p", "--config", "n_discs=256", "mu=[0.1,1]", "pressures=[1e-4]",
               "seeds=1").stdout
-    assert "results/packings/N256/mu0.1/p0.0001/seed0.nc" in out
+    assert "results/tiny/packings/N256/mu0.1/p0.0001/seed0.nc" in out
     assert "--mu 0.1" in out  # fig3c and fig3d at the grid value nearest the paper's choices
 
 
@@ -303,7 +322,7 @@ def test_claims_target_builds_the_ledger(study):
     n = 2 * 2  # mu x seeds at the smallest p
     assert jobs == {"dynmat": n, "dos": n, "vectors": n - 1, "claims": 1}  # fig4's vectors exist
     smk(study, "-j2", "claims")
-    text = (study / "results" / "claims" / "claims.md").read_text()
+    text = (study / TINY / "claims" / "claims.md").read_text()
     ledger = [l for l in text.split("## The ledger")[1].split("\n## ")[0].splitlines() if l.startswith("| ") and l[2].isdigit()]
     assert len(ledger) == len(CLAIMS)
     assert all(l.split(" | ")[2] in VERDICTS for l in ledger)
@@ -316,7 +335,7 @@ def test_claims_target_builds_the_ledger(study):
 
 def test_a_second_contact_law_runs_the_study_beside_the_hertz_tree(study):
     """`--config 'contact={law: linear_spring}'` runs the whole paper study under
-    results/law-linear_spring/ (packings to figures, logs and timings beside): not one file of
+    results/tiny/law-linear_spring/ (packings to figures, logs and timings beside): not one file of
     the Hertz study changes, and the default study's dry run still plans nothing."""
     def files(root):
         return {p: p.stat().st_mtime_ns for p in root.rglob("*") if p.is_file()
@@ -326,7 +345,7 @@ def test_a_second_contact_law_runs_the_study_beside_the_hertz_tree(study):
     assert planned(study) == {}
     law = ["--config", "contact={law: linear_spring}"]
     smk(study, "-j2", *law)
-    root = study / "results" / "law-linear_spring"
+    root = study / TINY / "law-linear_spring"
     ds = xr.open_dataset(root / "dataset.nc")
     assert ds.attrs["contact_law"] == "linear_spring"
     assert ds["w"].attrs["long_name"] == "rescaled frequency omega"
@@ -334,7 +353,7 @@ def test_a_second_contact_law_runs_the_study_beside_the_hertz_tree(study):
     assert not [f for f in (root / "figures").iterdir() if not f.name.startswith("fig1.")]  # w's figures: Hertz's unit
     packing = next((root / "packings").rglob("seed0.nc"))
     assert xr.open_dataset(packing).attrs["contact_law"] == "linear_spring"
-    assert list((study / "logs" / "law-linear_spring" / "pack").rglob("*.log"))
-    assert list((study / "logs" / "timings" / "law-linear_spring" / "pack").rglob("*.tsv"))
+    assert list((study / "logs" / "tiny" / "law-linear_spring" / "pack").rglob("*.log"))
+    assert list((study / "logs" / "timings" / "tiny" / "law-linear_spring" / "pack").rglob("*.tsv"))
     assert {r: files(study / r) for r in ("results", "logs")} == before
     assert planned(study) == {} and planned(study, *law) == {}

@@ -7,6 +7,8 @@ Contract
   passes list elements, and anything YAML cannot type, as strings) is converted; a scalar
   given for an array key becomes a one-element list. A string that is not a number raises
   :class:`ValueError` naming the key and the value, before any job is planned.
+* :func:`check_finite` refuses a number that is not finite (YAML ``.nan``, ``.inf``) and
+  :func:`check_keys` a key the schema does not know, each naming the key in one line.
 * :func:`resolve_preset` replaces ``protocol.preset`` (``--config 'protocol={preset: NAME}'``)
   by the named protocol's values (:data:`fricjam.params.PROTOCOL_PRESETS`), before the schema
   is checked; an unknown name raises :class:`ValueError` naming it.
@@ -48,6 +50,35 @@ def _to_number(value, integer: bool, key: str):
             raise ValueError(f"config {key} = {value!r} is not an integer")
         return int(x)
     return x
+
+
+def check_finite(cfg, key: str = "config") -> None:
+    """Every number of the config (YAML .nan and .inf included, anywhere in it) is finite:
+    ValueError naming the key and the value, before the schema or any job."""
+    if isinstance(cfg, dict):
+        for k, v in cfg.items():
+            check_finite(v, str(k) if key == "config" else f"{key}.{k}")
+    elif isinstance(cfg, list):
+        for k, v in enumerate(cfg):
+            check_finite(v, f"{key}[{k}]")
+    elif isinstance(cfg, float) and not math.isfinite(cfg):
+        hint = " (mu -> infinity: a large finite mu, the study's 1000)" if key.split("[")[0] == "mu" else ""
+        raise ValueError(f"config {key} = {cfg!r} is not a finite number{hint}")
+
+
+def check_keys(cfg, schema: dict, key: str = "config") -> None:
+    """Every key of the config is a setting of the schema where the schema closes an object
+    (additionalProperties: false): ValueError naming the unknown key and the allowed ones in
+    one line (instead of the schema printed whole)."""
+    if not isinstance(cfg, dict) or "object" not in _types(schema):
+        return
+    props = schema.get("properties", {})
+    for k, v in cfg.items():
+        where = str(k) if key == "config" else f"{key}.{k}"
+        if k in props:
+            check_keys(v, props[k], where)
+        elif schema.get("additionalProperties", True) is False:
+            raise ValueError(f"config key {where!r} is not a setting; allowed here: {', '.join(props)}")
 
 
 def coerce_numbers(cfg, schema: dict, key: str = "config"):

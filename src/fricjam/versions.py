@@ -37,6 +37,8 @@ DASHPOT_VERSION = 2  # 2: dt capped by the dashpots' damping rate (fricjam.packe
 PAIRWISE_VERSION = 1  # the pairwise exact dashpot substep (fricjam.packer.integrate.dashpot_sweep)
 DEFAULT_LAW = "hertz_mindlin"  # fricjam.law.DEFAULT_LAW (this module imports nothing): no suffix
 
+GENTLE_VERSION = 1  # the gentleness ladder's fits (fricjam.studies.gentle)
+
 
 def pack_version(protocol: dict, law: str | None = None, law_version: int = 1):
     """The pack stage's version for a protocol and a contact law: a change that only touches
@@ -58,4 +60,5 @@ def pack_version(protocol: dict, law: str | None = None, law_version: int = 1):
 STAGES = dict(pack=PACK_VERSION, classify=CLASSIFY_VERSION, dynmat=DYNMAT_VERSION,
               dos=DOS_VERSION, dataset=DATASET_VERSION, approach=APPROACH_VERSION,
               speed_error=SPEED_ERROR_VERSION, lammps=LAMMPS_VERSION,
-              preparation=PREPARATION_VERSION, claims=CLAIMS_VERSION)
+              preparation=PREPARATION_VERSION, claims=CLAIMS_VERSION,
+              gentle=GENTLE_VERSION)

@@ -93,7 +93,7 @@ def test_slurm_dataset_equals_local(cluster, tmp_path):
     # 4 packings, 4 group jobs (classify + dynamical matrices + spectra of one point),
     # the dataset and the 8 figures
     assert len(jobs) == 17, len(jobs)
-    assert_same_dataset(local / "results" / "dataset.nc", remote / "results" / "dataset.nc")
+    assert_same_dataset(local / "results" / "tiny" / "dataset.nc", remote / "results" / "tiny" / "dataset.nc")
 
 
 def _wait_for_empty_queue(timeout=120):
@@ -134,7 +134,7 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     d = workdir(tmp_path, "resume")
     proc = subprocess.Popen(SNAKEMAKE + SLURM, cwd=d, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True, env=ENV)
-    packs = d / "results" / "packings"
+    packs = d / "results" / "tiny" / "packings"
     deadline, live = time.time() + 300, []
     while time.time() < deadline and proc.poll() is None:
         if len(_recorded_finished(d, packs.rglob("seed*.nc"))) >= 2:
@@ -148,13 +148,13 @@ def test_slurm_cancel_kill_and_resume(cluster, tmp_path):
     _wait_for_empty_queue()  # a cancelled job removes the output it had not reported yet
     before = {p: p.stat().st_mtime_ns for p in (d / "results").rglob("*.nc")}
     assert live, "the cancel should land mid-study: no job was queued when Snakemake was killed"
-    assert not (d / "results" / "dataset.nc").exists(), "the study had finished before the cancel"
+    assert not (d / "results" / "tiny" / "dataset.nc").exists(), "the study had finished before the cancel"
     finished = _recorded_finished(d, before)
     assert len(finished) >= 2, "the packings recorded as finished before the cancel are gone"
     run(d, ["--unlock"] + TINY)
     r = run(d, SLURM)
     for p in finished:
         assert p.stat().st_mtime_ns == before[p], f"{p} had finished but was redone"
-    assert (d / "results" / "dataset.nc").exists()
+    assert (d / "results" / "tiny" / "dataset.nc").exists()
     assert 0 < len(slurm_job_ids(r.stdout + r.stderr)) < 17
     assert not [p for p in (d / "results").rglob(".*tmp-*")], "a temporary file was left"

@@ -118,7 +118,7 @@ def warm_kernels(contact, p, protocol, threads) -> None:
 
 def _packing_args(p) -> None:
     """pack's and creep's arguments: the packing (N, mu, p, seed, nu) and the protocol."""
-    p.add_argument("--n", type=int, required=True, help="number of discs (>= 4)")
+    p.add_argument("--n", type=int, required=True, help="number of discs (>= 8)")
     p.add_argument("--mu", type=float, required=True, help="friction coefficient (>= 0)")
     p.add_argument("--p", type=float, required=True, help="target pressure (> 0)")
     p.add_argument("--seed", type=int, required=True, help="seed (>= 0)")

@@ -81,8 +81,9 @@ def run_dynmat(a):
         cs, c = classes_for_packing(a.classes, a.packing, pk, cs, a.eps_m)
         for k in ("eps_f", "rattler_rule"):
             if getattr(a, k) is not None and getattr(a, k) != c[k]:
+                theirs = c[k].item() if hasattr(c[k], "item") else c[k]  # 1e-05, not np.float64(1e-05)
                 raise ValueError(f"parameter '{k}' = {getattr(a, k)!r} differs from "
-                                 f"{a.classes}'s ({c[k]!r})")
+                                 f"{a.classes}'s ({theirs!r})")
     else:
         eps_f = CD["eps_f"] if a.eps_f is None else a.eps_f
         rule = a.rattler_rule or CD["rattler_rule"]

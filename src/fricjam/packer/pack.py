@@ -65,6 +65,8 @@ FIRE_DT_MAX = 0.75  # FIRE's largest adaptive time step [tau_c]
 # 16000 run so far), and at c_dt = 0.5 the Verlet step is unstable for contacts stiffer than
 # those at about 5 p_t (k_n ~ p^(1/3)); a run that crossed it was a numerical explosion.
 P_BLOWUP = 10.0
+LARGE_N = 20000  # from this N, pack says what it does before its first convergence check
+N_MIN = 8  # fewest discs (config n_discs's minimum): a smaller box is under twice the contact range
 # Restarts at half the time step after a blow-up (damped runs only); 1: 0.5 -> 0.25 tau_c.
 MAX_DT_HALVINGS = 1
 UNSTABLE = ("blow-up", "non-finite force")  # stop reasons that a smaller time step can cure
@@ -151,6 +153,26 @@ def remove_overlaps(x, y, R, L, target, max_sweeps):
     return max_sweeps + 1
 
 
+PARTICLE_STEPS_PER_CALL = 5e6  # one kernel call at most (about 0.15 s at 0.03 us per particle-step)
+OVERLAP_PAIRS_PER_CALL = 2e6  # disc-sweeps of the overlap removal per call (about 0.1 s)
+
+
+def remove_overlaps_chunked(x, y, R, L, target, max_sweeps):
+    """:func:`remove_overlaps` in calls of at most OVERLAP_PAIRS_PER_CALL disc-sweeps, so a large
+    box (N = 1e6: 25 s of sweeps) answers a signal within a fraction of a second; the same
+    sweeps to the bit (each sweep visits the touching pairs in (i, j) order, whichever Verlet
+    list holds them). Returns the sweeps used, or max_sweeps + 1."""
+    chunk = max(1, int(OVERLAP_PAIRS_PER_CALL // x.shape[0]))
+    done = 0
+    while done < max_sweeps:
+        k = min(chunk, max_sweeps - done)
+        used = remove_overlaps(x, y, R, L, target, k)
+        if used < k:  # finished at sweep `used` of this call
+            return done + used
+        done += k
+    return max_sweeps + 1
+
+
 def dashpot_dt(gamma_n: float, gamma_t: float) -> float:
     """Largest time step at which the explicit contact dashpots (gamma_n, gamma_t in force per
     velocity) are stable with margin 2 (module constants Z_MAX, DASHPOT_LAMBDA_DT)."""
@@ -234,7 +256,7 @@ class Preparation:
         m = math.pi * self.R**2
         self.inv_m, self.inv_I = 1.0 / m, 1.0 / (0.5 * m * self.R**2)
         self.m, self.I = m, 0.5 * m * self.R**2
-        sweeps = remove_overlaps(self.x, self.y, self.R, L, 0.1 * su.delta_p, 100000)
+        sweeps = remove_overlaps_chunked(self.x, self.y, self.R, L, 0.1 * su.delta_p, 100000)
         if sweeps > 100000:
             raise RuntimeError("initial overlaps could not be removed; lower phi_init")
         z = np.zeros(n)
@@ -260,7 +282,17 @@ class Preparation:
                          self.tau, self.R, self.inv_m, self.inv_I)
 
     def advance(self, nsteps: int) -> bool:
-        """Run nsteps steps; False if a non-finite force appeared."""
+        """Run nsteps steps; False if a non-finite force appeared. A large box runs them in calls
+        of at most PARTICLE_STEPS_PER_CALL particle-steps (the same steps to the bit), so that
+        Python sees a signal (Ctrl-C) within a fraction of a second at any N."""
+        per_call = max(1, int(PARTICLE_STEPS_PER_CALL // self.x.shape[0]))
+        while nsteps > per_call:
+            if not self._advance(per_call):
+                return False
+            nsteps -= per_call
+        return self._advance(nsteps)
+
+    def _advance(self, nsteps: int) -> bool:
         su = self.setup
         args = (nsteps, self.particles(), self.box, (self.pi, self.pj), self.ft, self.ref,
                 su.consts)
@@ -372,6 +404,9 @@ def prepare(n: int, seed: int, contact: ContactParams, p: float,
     validate_request(n, seed, p)
     use_threads(threads)
     t0 = time.perf_counter()
+    if progress is not None and n >= LARGE_N:  # seconds before the first check: say what happens
+        print(f"fricjam pack: N = {n}: placing the discs and removing their initial overlaps, then "
+              f"relaxing, a convergence check every {protocol.check_every} steps ...", file=progress, flush=True)
     run, restarts, discarded = protocol, [], 0
     while True:
         st = Preparation(n, seed, contact, p, run, threads)
@@ -489,8 +524,9 @@ def use_threads(threads: int) -> None:
 
 def validate_request(n: int, seed: int, p: float) -> None:
     """Reject bad (N, seed, p) with a message naming the parameter."""
-    if not (isinstance(n, (int, np.integer)) and n >= 4):
-        raise ValueError(f"parameter 'n' = {n!r} must be an integer >= 4")
+    if not (isinstance(n, (int, np.integer)) and n >= N_MIN):
+        raise ValueError(f"parameter 'n' = {n!r} must be an integer >= {N_MIN} (the config's minimum: a smaller "
+                         "box is less than twice the contact range across, where the minimum image fails)")
     if not (isinstance(seed, (int, np.integer)) and seed >= 0):
         raise ValueError(f"parameter 'seed' = {seed!r} must be an integer >= 0")
     if not (math.isfinite(p) and p > 0):

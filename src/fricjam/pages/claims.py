@@ -121,11 +121,46 @@ def render_page(ledger: Ledger, out: str = PAGE) -> str:
               "fail and one that must make it hold. Equivalence claims use margins fixed in the code before "
               "the numbers; too little data reads \"not tested here\", with its reason."]
     for k in cl:
-        lines += ["", f"## {k.number}. {k.title}", "", f"> \"{k.quote}\" ({k.section})", "",
-                  f"**Test.** {k.test}.", "", f"**Verdict: {k.verdict}** ({k.reason}).", ""] + k.lines
-        lines += ["", f"**Made by** `{k.command}`, then `python -m fricjam report claims`; from "
-                  + "; ".join(k.sources) + "." if k.sources else ""]
+        lines += claim_section(k)
     return "\n".join(lines) + "\n"
+
+
+def claim_section(k: Claim, note: str = "") -> list[str]:
+    """One claim's section of the page (its lines, from the blank line before its heading)."""
+    lines = ["", f"## {k.number}. {k.title}", "", f"> \"{k.quote}\" ({k.section})", "",
+             f"**Test.** {k.test}.", "", f"**Verdict: {k.verdict}** ({k.reason}).", ""] + ([note, ""] if note else []) + k.lines
+    return lines + ["", f"**Made by** `{k.command}`, then `python -m fricjam report claims`; from "
+                    + "; ".join(k.sources) + "." if k.sources else ""]
+
+
+CHANGED = "\n## Verdicts changed since the previous page"
+
+
+def with_claim(text: str, k: Claim, note: str) -> str:
+    """A claims page (text) with one claim's section and ledger row replaced by k's (recomputed
+    alone: `fricjam claim`), the note said under its verdict; ValueError if the page lacks it."""
+    head = f"\n## {k.number}. "
+    if head not in text:
+        raise ValueError(f"the page has no section '## {k.number}. '")
+    before, rest = text.split(head, 1)
+    nxt = rest.find(f"\n## {k.number + 1}. ")
+    section = before.rstrip("\n") + "\n" + "\n".join(claim_section(k, note))
+    text = section + ("\n\n" + rest[nxt:].lstrip("\n") if nxt >= 0 else "\n")
+    row = next(l for l in ledger_lines([k]) if l.startswith(f"| {k.number} |"))
+    lines = text.split("\n")
+    at = [i for i, l in enumerate(lines) if l.startswith(f"| {k.number} | ")]
+    if not at:
+        raise ValueError(f"the page's ledger has no row for claim {k.number}")
+    lines[at[0]] = row
+    return "\n".join(lines)
+
+
+def without_changes(text: str) -> str:
+    """A claims page without its 'Verdicts changed since the previous page' section."""
+    if CHANGED not in text:
+        return text
+    head, rest = text.split(CHANGED, 1)
+    return head.rstrip("\n") + "\n" + rest[rest.index("\n## "):]
 
 
 def _sources_lines(src) -> list[str]:
@@ -144,5 +179,5 @@ def _sources_lines(src) -> list[str]:
     return ["".join(out)]
 
 
-__all__ = ["PAGE", "claims_page", "render_page", "ledger_lines", "with_ledger", "ledger_of_page", "with_changes",
+__all__ = ["PAGE", "claims_page", "render_page", "claim_section", "with_claim", "without_changes", "ledger_lines", "with_ledger", "ledger_of_page", "with_changes",
            "with_comparison", "LEDGER_BEGIN", "LEDGER_END"]

@@ -234,7 +234,8 @@ def fig_dos(modes, outs):
     normalised to unit area over the non-zero modes, the unit-area histogram of the counts on
     bins of width 2 h beside it, and w* (D_s(w*) = 0.2 D_s(1), fricjam.spectrum.dos) marked; the zero
     modes, which the DOS leaves out, are counted in the title. Returns the curve and w*."""
-    from fricjam.spectrum.dos import omega_star_counts, smoothed_dos_counts
+    from fricjam.law import of_attrs
+    from fricjam.spectrum.dos import lowest_w, packing_w_star, smoothed_dos_counts
 
     a = modes.attrs
     h = float(a["bandwidth"])
@@ -243,15 +244,20 @@ def fig_dos(modes, outs):
     grid = np.linspace(0.0, top, 601)
     n_modes = c[-1] - c[0]
     ds = smoothed_dos_counts(wg, c, h, grid) / max(n_modes, 1.0)
-    w_star = omega_star_counts(wg, c, h)
+    # w* as `fricjam dos` and the dataset read it: resolved only above max(h, lowest w)
+    lowest = lowest_w(np.asarray(modes.lowest_omega2, float), float(a["p_target"]), of_attrs(a))
+    w_star, res, _, flag = packing_w_star(wg, c, lowest, h, seed=int(a.get("seed", 0)))
     fig, ax = plt.subplots(figsize=(4.2, 3.2))
     k = max(1, int(round(2 * h / max(np.min(np.diff(wg)), 1e-12))))  # bins of about 2 h on the grid
     edges = wg[wg <= top][::k]
     n = np.diff(np.interp(edges, wg, c))
     ax.stairs(n / (max(n_modes, 1.0) * np.diff(edges)), edges, color="0.75", fill=True, label="counts")
     ax.plot(grid, ds, "k-", lw=1.2, label=f"$D_s$, $h = {h:g}$")
-    if np.isfinite(w_star):
-        ax.axvline(w_star, color="C3", lw=1, ls="--", label=rf"$\tilde\omega^* = {w_star:.3f}$")
+    if np.isfinite(w_star) and flag > 0:
+        ax.axvline(w_star, color="C3", lw=1, ls="--", label=rf"$\tilde\omega^* = {w_star:.3f}$ (resolved)")
+    elif np.isfinite(w_star) and flag == 0:
+        ax.axvline(w_star, color="C3", lw=1, ls=":", label=rf"$\tilde\omega^* \leq {w_star:.3f}$: an upper limit "
+                                                         rf"(resolution {res:.3f})")
     ax.set_xlabel(r"$\tilde\omega = \omega / p^{1/6}$")
     ax.set_ylabel(r"$D(\tilde\omega)$")
     what = ", ".join(f"{k} = {a[k]}" for k in ("treatment", "n_particles", "mu", "p_target") if k in a)
@@ -259,7 +265,7 @@ def fig_dos(modes, outs):
                  f"left out", fontsize=7, loc="left")
     ax.legend(fontsize=6)
     _save(fig, outs)
-    return dict(w=grid, dos=ds, w_star=w_star)
+    return dict(w=grid, dos=ds, w_star=w_star, resolved=int(flag), resolution=res)
 
 
 def fig3a(ds, outs):
@@ -818,3 +824,72 @@ def fig_laws(cmp, outs):
     for o in outs:
         fig.savefig(o, dpi=150)
     plt.close(fig)
+
+
+# --- the gentleness ladder (fricjam.studies.gentle; results/gentle/gentle_fits.nc)
+def fig_gentle(ds, outs):
+    """One panel per mu of the ladder (the controls mu = 0 and mu = 1000 among them): the mean
+    approach quantity q (dz; z - 4 at mu = 0) against p per rung with its standard error, the fit
+    q = q0 + A p^alpha over the fit region (solid) and q0's interval at the left edge."""
+    mus = ds["mu"].values
+    n_i = 0  # the smallest N of the ladder: the one every rung ran
+    fig, axes = plt.subplots(1, len(mus), figsize=(2.3 * len(mus), 2.8), sharey=False, squeeze=False)
+    p = ds["p"].values
+    for k, (ax, mu) in enumerate(zip(axes[0], mus)):
+        for r, rung in enumerate(ds["protocol"].values):
+            c = f"C{r % 10}"
+            m, e = ds["q_mean"].values[r, n_i, k], ds["q_se"].values[r, n_i, k]
+            if not np.isfinite(m).any():
+                continue
+            ax.errorbar(p * (1 + 0.04 * r), m, yerr=e, fmt=MARKERS[r % len(MARKERS)], color=c, ms=3, capsize=1.5,
+                        lw=0.7, label=str(rung).replace("=", " = ") if k == 0 else None)
+            q0, a, al, pm = (float(ds[x].values[r, n_i, k]) for x in ("limit", "limit_amp", "limit_alpha", "p_fit_max"))
+            if np.isfinite(q0):
+                pp = np.geomspace(p.min(), pm, 30)
+                ax.plot(pp, q0 + a * pp**al, "-", color=c, lw=0.7)
+                lo, hi = float(ds["limit_low"].values[r, n_i, k]), float(ds["limit_high"].values[r, n_i, k])
+                ax.plot([p.min() * 0.5] * 2, [max(lo, 1e-4), max(hi, 1e-4)], "-", color=c, lw=2, alpha=0.6)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("$p$")
+        ax.set_title(f"$\\mu = {mu:g}$" + (" (control: $z \\to 4$)" if mu == 0 else
+                                           " (control: $dz \\to 0$)" if mu >= 1000 else ""), fontsize=7)
+    axes[0, 0].set_ylabel("$z - 4$ ($\\mu = 0$); $z - 3 - n_m$ (mean)")
+    fig.legend(fontsize=5.5, loc="lower center", ncol=min(len(ds["protocol"]), 6))
+    fig.suptitle(f"N = {int(ds['N'].values[n_i])}; bars at the left: $q_0$'s 95 % interval (0 drawn at 1e-4)",
+                 fontsize=7)
+    fig.tight_layout(rect=(0, 0.12, 1, 0.95))
+    _save(fig, outs)
+    return dict(limit=ds["limit"].values)
+
+
+def fig_threshold(ds, outs):
+    """(a) dz at the smallest p against the threshold eps_m, per mu (the base rung); (b) the
+    distribution of log10(1 - m) of the backbone contacts there (per non-rattler), so one sees
+    how many contacts sit just inside the cap."""
+    r, n_i = 0, 0  # the base rung, the smallest N
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7.6, 3.2))
+    eps = ds["eps_m"].values
+    x = ds["log_gap"].values
+    for k, mu in enumerate(ds["mu"].values):
+        if mu == 0:
+            continue  # every contact at the cap by definition: no threshold to read
+        m, e = ds["dz_eps"].values[r, n_i, k], ds["dz_eps_se"].values[r, n_i, k]
+        a.errorbar(eps, m, yerr=e, fmt=MARKERS[k % len(MARKERS)] + "-", color=f"C{k}", ms=3, lw=0.8, capsize=2,
+                   label=f"$\\mu = {mu:g}$")
+        h = ds["log_gap_hist"].values[r, n_i, k]
+        b.step(x, np.where(h > 0, h, np.nan), where="mid", color=f"C{k}", lw=0.9, label=f"$\\mu = {mu:g}$")
+    a.axvline(1e-6, color="0.5", lw=0.6, ls=":")
+    a.set_xscale("log")
+    a.set_xlabel("threshold $\\epsilon_m$ (fully mobilized: $m \\geq 1 - \\epsilon_m$)")
+    a.set_ylabel(f"dz at p = {float(ds.attrs['p_min']):.3g} (mean)")
+    a.legend(fontsize=6)
+    b.set_yscale("log")
+    b.set_xlabel("$\\log_{10}(1 - m)$ (lowest bin: $m \\geq 1$, at the cap)")
+    b.set_ylabel("backbone contacts per non-rattler, per bin")
+    b.axvline(-6, color="0.5", lw=0.6, ls=":")
+    fig.suptitle(f"rung {ds['protocol'].values[r]}, N = {int(ds['N'].values[n_i])}; dotted: the study's "
+                 "$\\epsilon_m = 10^{-6}$", fontsize=7)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    _save(fig, outs)
+    return dict(dz_eps=ds["dz_eps"].values[r, n_i])

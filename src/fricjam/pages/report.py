@@ -134,8 +134,9 @@ def _across_populations(rows) -> list[str]:
     return out
 
 
-def approach_page(ds) -> str:
-    """The approach study's page (module contract)."""
+def approach_page(ds, gentle=None) -> str:
+    """The approach study's page (module contract), with the gentleness ladder's sections where
+    its fits (results/gentle/gentle_fits.nc) exist."""
     lines = _head("approach", ds) + ["## dz = z - 3 - n_m against p", ""]
     ps = ds["p"].values
     rows = [[f"{mu:g}"] + [_pm(float(ds["dz_mean"].values[i, j]), float(ds["dz_se"].values[i, j]))
@@ -146,7 +147,130 @@ def approach_page(ds) -> str:
              f"{float(ds['dz0'].values[i]):.3f} [{float(ds['dz0_low'].values[i]):.3f}, {float(ds['dz0_high'].values[i]):.3f}]")
             for i, mu in enumerate(ds["mu"].values)]
     lines += _table(("mu", "alpha of dz = A p^alpha", "dz0 of dz = dz0 + A' p^alpha'"), rows)
+    lines += ["", "These fits span every pressure, the change of n_m included, and have no control: the "
+              "gentleness ladder below fits below the change of n_m and puts the known limits through the same fit."]
+    if gentle is None:
+        lines += ["", "## The gentleness ladder", "", "Not run under this results folder: `snakemake -j2 gentle "
+                  "--configfile configs/gentle.yaml`, then regenerate this page."]
+    else:
+        lines += [""] + gentle_sections(gentle)
     return "\n".join(lines) + "\n"
+
+
+def _rung(name: str) -> str:
+    """A rung as the page names it: `gamma_g = 0.5`, `base` (the study's protocol)."""
+    return "base (gamma_g = 0.05)" if name == "base" else name.replace("=", " = ")
+
+
+def _interval_text(g, key, r, j, k, fmt=".3f") -> str:
+    v, lo, hi = (float(g[f"{key}{x}"].values[r, j, k]) for x in ("", "_low", "_high"))
+    return f"{v:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]" if np.isfinite(v) else "-"
+
+
+def _ladder_rows(g, se_target: dict):
+    rows, cost = [], []
+    for r, name in enumerate(g["protocol"].values):
+        for j, n in enumerate(g["N"].values):
+            for k, mu in enumerate(g["mu"].values):
+                nseed = float(g["n_seeds_low_p"].values[r, j, k])
+                if not nseed:
+                    continue
+                m, e = float(g["dz_low_p"].values[r, j, k]), float(g["dz_low_p_se"].values[r, j, k])
+                form = {1.0: "offset", 0.0: "power"}.get(float(g["offset_chosen"].values[r, j, k]), "-")
+                key = "z0 - 4" if mu == 0 else "dz0"
+                steps, wall = float(g["steps_low_p"].values[r, j, k]), float(g["wall_low_p"].values[r, j, k])
+                rows.append((_rung(str(name)), int(n), f"{mu:g}", int(nseed), _pm(m, e) if mu != 0 else f"({_pm(m, e)})",
+                             f"{key} = {_interval_text(g, 'limit', r, j, k)}", form,
+                             f"{int(g['n_fit'].values[r, j, k])} (p <= {float(g['p_fit_max'].values[r, j, k]):.3g})",
+                             f"{steps / 1e6:.2f} M", f"{wall:.1f} s"))
+                want = se_target.get(int(n))
+                if mu != 0 and want and np.isfinite(e) and e > want:
+                    need = int(np.ceil(nseed * (e / want) ** 2))
+                    cost.append((_rung(str(name)), int(n), f"{mu:g}", _pm(m, e), need, f"{need * wall * len(g['p']) / 3600:.1f} h"))
+    return rows, cost
+
+
+SE_TARGET = {256: 0.01, 1000: 0.02}  # issue #50: SE(dz) at the smallest p per rung
+
+
+def gentle_sections(g) -> list[str]:
+    """The ladder's page sections: the ladder, its controls, dz0' from z and n_m apart, the
+    mobilization threshold (fricjam.studies.gentle's fits file)."""
+    from fricjam.studies.gentle import GENTLE_MU, controls_pass, gentlest
+
+    p_min = float(g.attrs["p_min"])
+    rows, cost = _ladder_rows(g, SE_TARGET)
+    best, score = gentlest(g)
+    out = ["## The gentleness ladder", "",
+           f"Generated with this page from `results/gentle/gentle_fits.nc` (`snakemake -j2 gentle --configfile "
+           f"configs/gentle.yaml`; fricjam.studies.gentle). Each rung is one protocol varied alone from the base "
+           f"(config.yaml's fixed damping); pressures {g.attrs['pressures']}. The fit q = q0 + A p^alpha (q = dz; z - 4 "
+           f"at mu = 0) runs over the fit region: {g.attrs['fit_region_rule']}. The form is the one of lower AIC "
+           f"(offset q0 + A p^alpha against the pure power A p^alpha, chi^2 on the means + 2 per parameter); q0's "
+           f"95 % interval is a bootstrap over seeds ({int(g.attrs['n_boot'])} resamples) of the offset form. Steps "
+           f"and time: median per packing at p = {p_min:.3g}, on the machine that ran the ladder (the cost of every "
+           "rung beside bench_kernel: benchmarks/RESULTS.md §46).", ""]
+    out += _table(("rung", "N", "mu", "seeds", f"dz at p = {p_min:.3g}", "limit [95 %]", "AIC form", "fit pressures",
+                   "steps", "time"), rows)
+    out += ["", f"The gentlest rung: {g.attrs['gentlest_rule']}. Mean n_m at p = {p_min:.3g} over "
+            f"{GENTLE_MU[0]:g} <= mu <= {GENTLE_MU[1]:g}: " + ", ".join(
+                f"{_rung(r)} {v:.3f}" + ("" if controls_pass(g, r) else " (a control fails)")
+                for r, v in score.items() if np.isfinite(v)) + ". Taken as the gentlest: "
+            + (f"**{_rung(best)}**." if best else "none: no rung passes its controls.")]
+    if cost:
+        out += ["", "Seeds for SE(dz) at the smallest p <= " + ", ".join(f"{v:g} at N = {n}" for n, v in SE_TARGET.items())
+                + " (from the SE measured, as 1 / sqrt(seeds)), and what they would cost at the measured time per "
+                "packing over every pressure of the rung:", ""]
+        out += _table(("rung", "N", "mu", "dz now", "seeds needed", "one core"), cost)
+    out += ["", "## Controls", "", "The known limits through the same fit: at mu = 1000 (friction infinite: n_m = 0, "
+            "z -> 3) dz0 = 0; at mu = 0 exactly (frictionless: z -> 4) z0 - 4 = 0. A control passes where q0's 95 % "
+            "interval contains its known limit (the bounded fit's lower end at its bound 0 counts); where it excludes "
+            "it, the fit is not adequate at that rung and claim 1 cannot fail there.", ""]
+    crow = []
+    for r, name in enumerate(g["protocol"].values):
+        for j, n in enumerate(g["N"].values):
+            for k, mu in enumerate(g["mu"].values):
+                known = float(g["known_limit"].values[k])
+                if not np.isfinite(known) or not float(g["n_seeds_low_p"].values[r, j, k]):
+                    continue
+                ok = float(g["control_pass"].values[r, j, k])
+                crow.append((f"{mu:g}", _rung(str(name)), int(n), "z0 - 4" if mu == 0 else "dz0", f"{known:g}",
+                             _interval_text(g, "limit", r, j, k),
+                             {1.0: "passes", 0.0: "fails"}.get(ok, "not fitted")))
+    out += _table(("mu", "rung", "N", "quantity", "known", "fit [95 %]", "control"), crow)
+    out += ["", "z and n_m extrapolated apart (z = z0 + A p^alpha, n_m = n_m0 + B p^beta over the fit region, one "
+            "bootstrap for both), dz0' = z0 - 3 - n_m0 beside dz0:", ""]
+    srow = []
+    for r, name in enumerate(g["protocol"].values):
+        for j, n in enumerate(g["N"].values):
+            for k, mu in enumerate(g["mu"].values):
+                if mu == 0 or not np.isfinite(float(g["dz0_sep"].values[r, j, k])):
+                    continue
+                srow.append((_rung(str(name)), int(n), f"{mu:g}", _interval_text(g, "z0", r, j, k),
+                             _interval_text(g, "n_m0", r, j, k), _interval_text(g, "dz0_sep", r, j, k),
+                             _interval_text(g, "limit", r, j, k)))
+    out += _table(("rung", "N", "mu", "z0", "n_m0", "dz0' = z0 - 3 - n_m0", "dz0"), srow)
+    out += ["", "## The mobilization threshold", "",
+            f"dz at p = {p_min:.3g} (rung {_rung(str(g['protocol'].values[0]))}, N = {int(g['N'].values[0])}) with n_m "
+            "recounted from every backbone contact's mobilization m at the threshold eps_m (fully mobilized: "
+            "m >= 1 - eps_m; the study's eps_m = 1e-6):", ""]
+    eps = g["eps_m"].values
+    trow = [[f"{mu:g}"] + [_pm(float(g["dz_eps"].values[0, 0, k, e]), float(g["dz_eps_se"].values[0, 0, k, e]))
+                           for e in range(len(eps))] for k, mu in enumerate(g["mu"].values) if mu != 0]
+    out += _table(["mu"] + [f"eps_m = {e:g}" for e in eps], trow)
+    out += ["", "Where the contacts sit: backbone contacts per non-rattler by 1 - m (mean over seeds; "
+            "results/gentle/figures/fig_threshold.png draws the whole histogram on a log scale):", ""]
+    x = g["log_gap"].values
+    bands = [(-np.inf, -12, "at the cap (1 - m < 1e-12)"), (-12, -8, "1e-12 to 1e-8"), (-8, -6, "1e-8 to 1e-6"),
+             (-6, -4, "1e-6 to 1e-4"), (-4, -2, "1e-4 to 1e-2"), (-2, -1, "1e-2 to 0.1"), (-1, 0.1, "0.1 to 1")]
+    hrow = []
+    for k, mu in enumerate(g["mu"].values):
+        if mu == 0:
+            continue
+        h = g["log_gap_hist"].values[0, 0, k]
+        hrow.append([f"{mu:g}"] + [f"{float(np.nansum(h[(x >= lo) & (x < hi)])):.3f}" for lo, hi, _ in bands])
+    out += _table(["mu"] + [b[2] for b in bands], hrow)
+    return out
 
 
 def _protocol_table(s, q) -> list[str]:
@@ -654,8 +778,13 @@ def page(study: str, path: str | None = None, out: str | None = None) -> str:
         return finite_size_page(finite_size_study(path or FILES[study]))
     if study == "claims":  # every study's files under the results folder (fricjam.pages.claims)
         return _claims_from(path or FILES[study], out)
+    if study == "approach":  # with the gentleness ladder's fits beside it, where they exist
+        path = path or FILES[study]
+        fits = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(path))), "gentle", "gentle_fits.nc")
+        gentle = open_dataset_checked(fits, "gentle") if os.path.exists(fits) else None
+        return approach_page(open_dataset_checked(path, "approach"), gentle)
     return PAGES[study](open_dataset_checked(path or FILES[study], KINDS[study]))
 
 
-__all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "preparation_page", "finite_size_page",
+__all__ = ["FILES", "PAGES", "page", "paper_page", "approach_page", "gentle_sections", "preparation_page", "finite_size_page",
            "creep_section", "point_text", "limit_text", "intensive_page"]

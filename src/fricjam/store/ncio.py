@@ -34,6 +34,10 @@ class FileFormatError(ValueError):
     """A fricjam input file is missing, truncated, corrupt or of the wrong kind."""
 
 
+class WriteFailed(ValueError):
+    """An output could not be written (disk full, permission); nothing partial is left."""
+
+
 class Var(NamedTuple):
     """One variable: dims (tuple of names), values (ndarray), attrs (dict)."""
 
@@ -138,7 +142,10 @@ def write_atomic(data, path: str, kind: str) -> None:
     prefix = f".{os.path.basename(path)}.tmp-"
     for stale in glob.glob(os.path.join(glob.escape(folder), prefix + "*")):
         os.remove(stale)  # left by a killed writer of this same output
-    fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=".nc", dir=folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=".nc", dir=folder)
+    except OSError as exc:
+        raise WriteFailed(f"cannot write {path!r}: {exc.strerror or exc}; nothing was written") from None
     os.close(fd)
     try:
         if isinstance(data, NcData):
@@ -149,10 +156,17 @@ def write_atomic(data, path: str, kind: str) -> None:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
+    except (OSError, RuntimeError) as exc:  # disk full, permission: netCDF says "HDF error"
+        _remove(tmp)
+        raise WriteFailed(f"cannot write {path!r} ({exc}): disk full or not writable? nothing was written") from None
     except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+        _remove(tmp)
         raise
+
+
+def _remove(tmp: str) -> None:
+    if os.path.exists(tmp):
+        os.remove(tmp)
 
 
 def _read_nc4(path: str) -> NcData:
@@ -207,6 +221,11 @@ def read_attrs(path: str, kind: str) -> dict:
     attrs = _readable(path, _read_attrs)
     _check(path, kind, attrs.get("fricjam_kind"), (), ())
     return attrs
+
+
+def global_attrs(path: str) -> dict:
+    """The global attributes of any fricjam file, whatever its kind (FileFormatError if unreadable)."""
+    return _readable(path, _read_attrs)
 
 
 def _load_dataset(path: str):

@@ -29,6 +29,7 @@ PAPER_FIGURES = ("fig1", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d", "
 PREPARATION_FIGURES = ("fig_prep_nm", "fig_prep_dz", "fig_prep_hist", "fig_prep_fig1", "fig_prep_nm_mu")
 """The preparation study's figures, results/preparation/figures/{name}.{pdf,png}."""
 INTENSIVE_FIGURES = ("fig_intensive",)
+GENTLE_FIGURES = ("fig_gentle", "fig_threshold")  # drawn by `fricjam gentle-figure` (rules/gentle.smk)
 """The intensive study's figure, results/intensive/figures/fig_intensive.{pdf,png}."""
 FIGURES = PAPER_FIGURES + ("fig5", "fig1_sizes", "fig_approach", "fig_dos") + PREPARATION_FIGURES + INTENSIVE_FIGURES
 """Every figure ``fricjam figure NAME`` draws (one function of fricjam.pages.figures each)."""
@@ -58,19 +59,20 @@ def _hashed(full: dict) -> dict:
             and not (k == "dashpot_update" and (not dashpots or full[k] == "explicit"))}
 
 
-def law_root(law: str | None = None) -> str:
-    """Where a contact law's files live: ``results`` for the default law (Hertz–Mindlin),
-    ``results/law-{law}`` for another, so two laws never share a file."""
+def law_root(law: str | None = None, root: str = "results") -> str:
+    """Where a contact law's files live under a config's results folder root (config
+    ``results_root``, ``results`` by default): root for the default law (Hertz–Mindlin),
+    ``root/law-{law}`` for another, so two laws never share a file."""
     name = get_law(law).NAME
-    return "results" if name == DEFAULT_LAW else f"results/law-{name}"
+    return root if name == DEFAULT_LAW else f"{root}/law-{name}"
 
 
 def tree_root(protocol: dict, defaults: dict, presets: dict, preset: str | None = None,
-              law: str | None = None) -> str:
+              law: str | None = None, root: str = "results") -> str:
     """The per-packing tree of a protocol (every key of defaults, resolved) under a law's
     root R (:func:`law_root`): R when it is the default protocol; ``R/protocol-{preset}``
     when it is exactly the named preset; else ``R/protocol-{12 hex digits of its values}``."""
-    root = law_root(law)
+    root = law_root(law, root)
     full = {k: protocol.get(k, v) for k, v in defaults.items()}
     if full == defaults:
         return root
@@ -96,5 +98,5 @@ def protocol_tree(protocol: dict, root: str = "results") -> str:
     return root + tree_root(full, PROTOCOL_DEFAULTS, PROTOCOL_PRESETS, preset)[len("results"):]
 
 
-__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "fnum", "point", "tree_root", "law_root",
+__all__ = ["FIGURES", "PAPER_FIGURES", "PREPARATION_FIGURES", "INTENSIVE_FIGURES", "GENTLE_FIGURES", "fnum", "point", "tree_root", "law_root",
            "protocol_tree", "variant_point"]

@@ -41,8 +41,9 @@ from fricjam.text import beyond as _beyond, pm as _pm, seed_mean_se as _mean_se,
 from fricjam.studies.verdicts import RULES, VERDICTS
 from fricjam.store.contactset import from_packing
 from fricjam.studies.counting import TARGETS, packing_rows
+from fricjam.studies.gentle import GENTLEST_RULE, controls_pass, gentlest
 from fricjam.spectrum.dos import count_grid, lowest_w, omega_star_counts, packing_w_star
-from fricjam.studies.finite_size import beyond_datasets, censored_fits, datasets, n_of, samples_at
+from fricjam.studies.finite_size import approach_by_n, beyond_datasets, censored_fits, datasets, n_of, samples_at
 from fricjam.studies.linearity import across_populations, linearity_report
 from fricjam.store.ncio import open_dataset_checked
 from fricjam.studies.preparation_findings import damping_families, damping_switch, family_slopes
@@ -89,6 +90,7 @@ class Sources:
         self.root = root
         self.default = _open(f"{root}/dataset.nc", "dataset")
         self.approach = _open(f"{root}/approach/approach.nc", "approach")
+        self.gentle = _open(f"{root}/gentle/gentle_fits.nc", "gentle")  # the ladder's fits with their controls
         self.preparation = _open(f"{root}/preparation/preparation.nc", "preparation")
         self.finite_size = datasets(root) if os.path.isdir(f"{root}/finite_size") else {}
         self.fs_beyond = beyond_datasets(root) if self.finite_size else []
@@ -321,61 +323,106 @@ def _law_numbers(fits: dict):
 
 
 def claim_approach(src: Sources) -> Claim:
-    """1. Gentle preparation: packings approach z = 3 + n_m as p -> 0."""
+    """1. Gentle preparation: packings approach z = 3 + n_m as p -> 0, decided on the gentleness
+    ladder under its controls (fricjam.studies.gentle); the default and approach studies are its
+    context (one protocol each, no control)."""
     c = Claim(1, "Packings approach the generalized isostaticity line as p -> 0",
               "for sufficiently gentle preparation methods, packings approach the generalized "
               "isostaticity line in the limit p -> 0", "Simulation method",
-              f"per mu, over the pressures p <= {APPROACH_P_MAX:g} (below the change of n_m) of the default "
-              "study: dz at the smallest p and the power law dz = A p^alpha (fricjam.studies.approach, 95 % "
-              "bootstrap over seeds); the limit dz0 of dz = dz0 + A p^alpha from the approach study "
-              "(configs/approach.yaml, more and smaller pressures). Rule: " + RULES["approach"])
+              "per rung of the gentleness ladder (configs/gentle.yaml) and mu, dz = dz0 + A p^alpha fitted below "
+              "the change of n_m (fricjam.studies.gentle, 95 % bootstrap over seeds), with the known limits through "
+              "the same fit as controls (mu = 1000: dz0 = 0; mu = 0: z0 - 4 = 0); the default study's power law "
+              f"over p <= {APPROACH_P_MAX:g}, the approach study's dz0 and the finite-size study's dz0 per N beside "
+              "it. Rule: " + RULES["approach"])
     if src.default is None:
         return _missing(c, DEFAULT_CMD)
     ds = src.default
     mus, ps = _grid(src)
     ap = _approach_fit(src)
-    if ap is None:
-        return _missing(c, "snakemake -j2 claims", f"3 pressures <= {APPROACH_P_MAX:g}",
-                        f"the default grid has fewer than 3 pressures <= {APPROACH_P_MAX:g} (config pressures)")
-    rows, alpha_low = [], []
-    for i, mu in enumerate(mus):
-        a = ap.sel(mu=mu)
-        al = [float(a[k]) for k in ("alpha", "alpha_low", "alpha_high")]
-        alpha_low.append(al[1])
-        rows.append((f"{mu:g}", _pm(*_mean_se(_seeds_of(ds, "dz", i, 0))), f"{al[0]:.3f} [{al[1]:.3f}, {al[2]:.3f}]"))
-    c.lines = _table(("mu", f"dz at p = {ps[0]:.3g}", f"alpha (p <= {APPROACH_P_MAX:g}) [95 %]"), rows)
-    c.lines += ["", f"Source: the default study ({src.root}/dataset.nc, {len(src.seeds)} seeds, N = {src.n}); "
-                "the fit over its classes files (fricjam.studies.approach.build_approach)."]
-    reach, dz0 = None, []
+    dz = [float(np.nanmean(_seeds_of(ds, "dz", i, 0))) for i in range(len(mus))]
+    if ap is not None:
+        rows = []
+        for i, mu in enumerate(mus):
+            al = [float(ap.sel(mu=mu)[k]) for k in ("alpha", "alpha_low", "alpha_high")]
+            rows.append((f"{mu:g}", _pm(*_mean_se(_seeds_of(ds, "dz", i, 0))), f"{al[0]:.3f} [{al[1]:.3f}, {al[2]:.3f}]"))
+        c.lines = _table(("mu", f"dz at p = {ps[0]:.3g}", f"alpha (p <= {APPROACH_P_MAX:g}) [95 %]"), rows)
+        c.lines += ["", f"Context, no control: the default study ({src.root}/dataset.nc, {len(src.seeds)} seeds, "
+                    f"N = {src.n}; the fit over its classes files, fricjam.studies.approach.build_approach)."]
     if src.approach is not None:
         a = src.approach
-        dz0 = [(float(lo), float(hi)) for lo, hi in zip(a["dz0_low"].values, a["dz0_high"].values)]
-        reach = [bool(np.isfinite(lo) and lo <= 1e-9) for lo, _ in dz0]
-        c.lines += ["", f"The approach study ({src.root}/approach/approach.nc, N = {a.attrs.get('n_discs', '?')}, "
-                    "its own pressures and protocol, configs/approach.yaml):", ""]
-        c.lines += _table(("mu", "smallest p", "dz there", "dz0 [95 %]", "width"),
+        c.lines += ["", f"Context, no control: the approach study ({src.root}/approach/approach.nc, N = "
+                    f"{a.attrs.get('n_discs', '?')}, one protocol, configs/approach.yaml; its fit spans the change of n_m):", ""]
+        c.lines += _table(("mu", "smallest p", "dz there", "dz0 [95 %]"),
                           [(f"{float(m):g}", f"{float(a['p'].values[0]):.3g}",
                             _pm(float(a["dz_mean"].values[i, 0]), float(a["dz_se"].values[i, 0])),
-                            f"{float(a['dz0'].values[i]):.3f} [{dz0[i][0]:.3f}, {dz0[i][1]:.3f}]",
-                            f"{dz0[i][1] - dz0[i][0]:.3f}") for i, m in enumerate(a["mu"].values)])
-        c.command = "snakemake -j2 claims; snakemake -j2 --configfile configs/approach.yaml"
-        wide = [(float(m), hi - lo) for m, (lo, hi) in zip(a["mu"].values, dz0) if hi - lo > V.DZ0_WIDTH]
-        seeds = a.sizes.get("seed", 0)
-        if wide:
-            c.lines += ["", f"dz0's interval is wider than {V.DZ0_WIDTH} at " + ", ".join(
-                f"mu = {m:g} ({w:.3f}: about {int(np.ceil(seeds * (w / V.DZ0_WIDTH) ** 2))} seeds would narrow it "
-                f"to {V.DZ0_WIDTH}, as 1 / sqrt(seeds))" for m, w in wide) + f"; the study ran {seeds} seeds a point."]
+                            f"{float(a['dz0'].values[i]):.3f} [{float(a['dz0_low'].values[i]):.3f}, "
+                            f"{float(a['dz0_high'].values[i]):.3f}]") for i, m in enumerate(a["mu"].values)])
+    fs_dz0 = _fs_dz0(src)
+    controls, gentle, dz0 = {}, None, {}
+    if src.gentle is not None:
+        controls, gentle, dz0 = _ladder_lines(c, src)
     else:
-        c.lines += ["", "The limit dz0 is not tested here: the approach study (more and smaller pressures, "
-                    "`snakemake -j2 --configfile configs/approach.yaml`) has not run."]
-    _decide(c, V.rule_approach(alpha_low, dz0))
-    falls = [np.isfinite(x) and x > 0 for x in alpha_low]
-    dz = [float(np.nanmean(_seeds_of(ds, "dz", i, 0))) for i in range(len(mus))]
-    c.key = (f"dz at p = {ps[0]:.3g}: {min(dz):.3f} to {max(dz):.3f}; alpha > 0 at {sum(falls)} of {len(mus)} mu"
-             + ("" if reach is None else f"; dz0's interval reaches 0 at {sum(reach)} of {len(reach)} mu"))
+        c.lines += ["", "The gentleness ladder (the fit's controls) has not run: `snakemake -j2 gentle --configfile "
+                    "configs/gentle.yaml`."]
+    if fs_dz0:
+        c.lines += ["", f"The finite-size study's dz0 per N ({src.root}/finite_size, fricjam.studies.finite_size."
+                    "approach_by_n, the default protocol): " + "; ".join(
+                        f"mu = {m:g}: " + ", ".join(f"[{lo:.3f}, {hi:.3f}]" for lo, hi in v) for m, v in sorted(fs_dz0.items()))]
+    _decide(c, V.rule_approach(controls, gentle, dz0, fs_dz0))
+    c.command = "snakemake -j2 claims; snakemake -j2 gentle --configfile configs/gentle.yaml"
+    passing = sum(1 for ok in controls.values() if ok)
+    c.key = (f"dz at p = {ps[0]:.3g}: {min(dz):.3f} to {max(dz):.3f}; controls pass at {passing} of "
+             f"{len(controls)} rungs" + (f"; gentlest {gentle}" if gentle else ""))
     c.sources = [f"{src.root}/dataset.nc", "classes files of the default study"] + (
-        [f"{src.root}/approach/approach.nc"] if src.approach is not None else [])
+        [f"{src.root}/approach/approach.nc"] if src.approach is not None else []) + (
+        [f"{src.root}/gentle/gentle_fits.nc"] if src.gentle is not None else [])
     return _as_n_grows(c, src, _approach_numbers)
+
+
+def _fs_dz0(src) -> dict:
+    """{mu: [(dz0_low, dz0_high) per N]} of the finite-size study's approach fits ({} if not run)."""
+    if not src.finite_size:
+        return {}
+    out = {}
+    for row in approach_by_n(src.finite_size, src.root, n_boot=400):
+        for mu, lo, hi in zip(row["mu"], row["dz0_low"], row["dz0_high"]):
+            if np.isfinite(lo) and np.isfinite(hi):
+                out.setdefault(float(mu), []).append((float(lo), float(hi)))
+    return out
+
+
+def _ladder_lines(c: Claim, src: Sources):
+    """The ladder's controls and the gentlest rung's dz0 on the claim's page; returns what the rule reads."""
+    g = src.gentle
+    rungs, ns, mus = [str(r) for r in g["protocol"].values], [int(n) for n in g["N"].values], g["mu"].values
+    controls = {r: controls_pass(g, r) for r in rungs}
+    best, score = gentlest(g)
+    rows = []
+    for r in rungs:
+        for j, n in enumerate(ns):
+            for k, mu in enumerate(mus):
+                ok = float(g["control_pass"].sel(protocol=r).values[j, k])
+                if np.isfinite(float(g["known_limit"].values[k])) and np.isfinite(float(g["limit"].sel(protocol=r).values[j, k])):
+                    lo, hi = (float(g[x].sel(protocol=r).values[j, k]) for x in ("limit_low", "limit_high"))
+                    rows.append((r.replace("=", " = "), n, f"{float(mu):g}", "z0 - 4" if mu == 0 else "dz0",
+                                 f"{float(g['limit'].sel(protocol=r).values[j, k]):.3f} [{lo:.3f}, {hi:.3f}]",
+                                 "passes" if ok == 1 else "fails"))
+    c.lines += ["", f"The gentleness ladder's controls ({src.root}/gentle/gentle_fits.nc; the known limit 0 through "
+                "the same fit):", ""]
+    c.lines += _table(("rung", "N", "mu", "limit", "fit [95 %]", "control"), rows) if rows else ["No control fitted."]
+    c.lines += ["", f"The gentlest rung: {GENTLEST_RULE}. Mean n_m at the smallest p over that range: " + ", ".join(
+        f"{r.replace('=', ' = ')} {v:.3f}" for r, v in score.items() if np.isfinite(v))
+        + f"; read: {best.replace('=', ' = ') if best else 'none (no rung passes its controls)'}."]
+    dz0 = {}
+    if best is not None:
+        for k, mu in enumerate(mus):
+            if mu == 0 or mu >= 1000:
+                continue
+            dz0[float(mu)] = {n: (float(g["limit_low"].sel(protocol=best).values[j, k]),
+                                  float(g["limit_high"].sel(protocol=best).values[j, k])) for j, n in enumerate(ns)}
+        c.lines += ["", f"dz0 at the rung {best.replace('=', ' = ')}: " + "; ".join(
+            f"mu = {m:g}: " + ", ".join(f"N = {n} [{lo:.3f}, {hi:.3f}]" for n, (lo, hi) in v.items()) for m, v in dz0.items())]
+    return controls, best, dz0
 
 
 def n_m_modes(ds) -> dict:
@@ -1338,10 +1385,17 @@ class Ledger:
     claims: list
 
 
-def study(root: str = "results", n_boot: int = 200) -> Ledger:
-    """Every claim of the paper tested on the result files under root (module contract)."""
+def study(root: str = "results", n_boot: int = 200, only: tuple = ()) -> Ledger:
+    """Every claim of the paper tested on the result files under root (module contract); only:
+    the numbers of the claims to test (every claim when empty)."""
     src = Sources(root)
-    return Ledger(src, all_claims(src, n_boot))
+    if not only:
+        return Ledger(src, all_claims(src, n_boot))
+    for k in only:
+        if not 1 <= k <= len(CLAIMS):
+            raise ValueError(f"claim {k}: the ledger has claims 1 to {len(CLAIMS)}")
+    return Ledger(src, [CLAIMS[k - 1](src, n_boot) if CLAIMS[k - 1] is claim_law else CLAIMS[k - 1](src)
+                        for k in only])
 
 
 __all__ = ["Claim", "Ledger", "Sources", "VERDICTS", "CLAIMS", "study", "all_claims", "n_m_modes", "doctored",

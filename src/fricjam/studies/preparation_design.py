@@ -89,7 +89,7 @@ def study_points(s: dict) -> list[tuple]:
     """(protocol, N, mu, p, seed) of every packing of a preparation study, from its settings
     (the Snakefile's and the table's one list): s has protocols, n_discs, mu, pressures, seeds,
     and optionally pressures_of {protocol: pressures} (a protocol run at fewer pressures),
-    large {n_discs, seeds, protocols} (some protocols again at a larger N, each at its
+    seeds_of {protocol: seeds} (a costly protocol run with fewer seeds at n_discs), large {n_discs, seeds, protocols} (some protocols again at a larger N, each at its
     pressures) and sizes, a list
     of {n_discs, seeds[, protocols]} (every protocol, or those listed, again at each N: the
     intensive study), each at the protocol's pressures."""
@@ -97,8 +97,9 @@ def study_points(s: dict) -> list[tuple]:
     out = []
     for name in protocols:
         ps = s.get("pressures_of", {}).get(name, s["pressures"])
+        seeds = int(s.get("seeds_of", {}).get(name, s["seeds"]))
         out += [(name, int(s["n_discs"]), float(mu), float(p), k) for mu in s["mu"] for p in ps
-                for k in range(int(s["seeds"]))]
+                for k in range(seeds)]
     big = s.get("large")
     for name in (big or {}).get("protocols", []):
         if name not in protocols:
@@ -115,10 +116,11 @@ def study_points(s: dict) -> list[tuple]:
             ps = s.get("pressures_of", {}).get(name, s["pressures"])
             out += [(name, int(size["n_discs"]), float(mu), float(p), k) for mu in s["mu"] for p in ps
                     for k in range(int(size["seeds"]))]
-    for name in s.get("pressures_of", {}):
-        if name not in protocols:
-            raise ValueError(f"config preparation.pressures_of: {name!r} is not a protocol of "
-                             f"the study (one of {', '.join(protocols)})")
+    for key in ("pressures_of", "seeds_of"):
+        for name in s.get(key, {}):
+            if name not in protocols:
+                raise ValueError(f"config preparation.{key}: {name!r} is not a protocol of "
+                                 f"the study (one of {', '.join(protocols)})")
     return out
 
 

@@ -22,8 +22,11 @@ import math
 
 from fricjam.text import beyond
 
-VERDICTS = ("holds", "holds with a caveat", "fails", "not tested here")
-HOLDS, CAVEAT, FAILS, UNTESTED = VERDICTS
+VERDICTS = ("holds", "holds with a caveat", "fails", "not tested here", "not decided")
+# "not decided": the claim was measured, but the measurement's control (the known answer put
+# through the same pipeline) does not support a verdict, or the data that could make it fail
+# (a second N) is missing; a "fails" is a finding only when its controls pass
+HOLDS, CAVEAT, FAILS, UNTESTED, UNDECIDED = VERDICTS
 
 DZ0_WIDTH = 0.05  # claim 1: a limit dz0 counts as measured when its 95 % interval is this narrow
 N_M_MARGIN = 0.1  # claim 4: n_m(mu -> 0) equals 1 within this margin
@@ -34,12 +37,14 @@ SCALING_MARGIN = 0.05  # claim 17: two DOS agree when at most this share of all 
 LEFT_TOL = 1e-3  # claim 15: dz >= -LEFT_TOL (the classification's convergence tolerance)
 
 RULES = {
-    "approach": "fails if at some mu dz does not fall as p -> 0 (the 95 % interval of alpha in "
-                "dz = A p^alpha reaches 0) or the limit dz0 of dz = dz0 + A p^alpha lies above 0 "
-                f"(its 95 % interval excludes 0); holds if dz falls at every mu and at every mu of the "
-                f"approach study dz0's interval, no wider than {DZ0_WIDTH}, contains 0; holds with a "
-                "caveat where dz falls but dz0 is not measured to that width; not tested with fewer "
-                "than 3 pressures",
+    "approach": "read on the gentleness ladder (configs/gentle.yaml), whose fits carry two controls, "
+                "the known limits put through the same fit (dz0 -> 0 at mu = 1000, z0 - 4 -> 0 at mu = 0): "
+                "the gentlest rung whose controls pass is the one read (fricjam.studies.gentle.GENTLEST_RULE); "
+                "fails where at that rung dz0's 95 % interval excludes 0 at N = 256 and at N = 1000, and the "
+                "finite-size study's dz0 interval excludes 0 at every N it has; holds if at every mu the "
+                f"interval contains 0 and is no wider than {DZ0_WIDTH} (at every N the rung ran); holds with a "
+                "caveat if it contains 0 everywhere but is wider somewhere; not decided if no rung's controls "
+                "pass, the ladder has not run, or an interval excludes 0 at one N only",
     "pressure": "two modes of n_m at a point: its largest gap splits the seeds into two groups of at "
                 "least 2, wider than the range of either group and than 1/N', with dBIC > 0 and "
                 "p < 0.05; fails if z falls with p by 2 SE at some mu or no point has two modes; "
@@ -152,24 +157,43 @@ def _outside(lo, hi, a, b) -> bool:
     return hi < a or lo > b
 
 
-def rule_approach(alpha_low: list, dz0: list) -> tuple[str, str]:
-    """alpha_low: per mu the lower end of alpha's 95 % interval (NaN: fewer than 3 pressures);
-    dz0: per mu of the approach study (dz0_low, dz0_high), [] where it has not run."""
-    known = [a for a in alpha_low if _finite(a)]
-    if not known:
-        return UNTESTED, "fewer than 3 pressures at every mu: alpha is not measured"
-    if any(a <= 0 for a in known):
-        return FAILS, f"dz does not fall as p -> 0 at {sum(a <= 0 for a in known)} of {len(known)} mu"
-    measured = [(lo, hi) for lo, hi in dz0 if _finite(lo, hi)]
-    above = [(lo, hi) for lo, hi in measured if lo > 1e-9]
-    if above:
-        return FAILS, (f"dz falls at every mu, but the limit dz0 lies above 0 at {len(above)} mu "
-                       f"(interval from {min(lo for lo, _ in above):.3f})")
-    narrow = [(lo, hi) for lo, hi in measured if hi - lo <= DZ0_WIDTH]
-    if dz0 and len(narrow) == len(dz0):
-        return HOLDS, f"dz falls at every mu and dz0's interval contains 0 at all {len(dz0)} mu of the approach study"
-    return CAVEAT, (f"dz falls at every mu; the limit dz0 is measured to {DZ0_WIDTH} at {len(narrow)} of "
-                    f"{len(dz0)} mu" if dz0 else "dz falls at every mu; the limit dz0 is not measured here")
+def rule_approach(controls: dict, gentlest, dz0: dict, fs_dz0: dict | None = None) -> tuple[str, str]:
+    """controls: {rung: True (every control holds its known limit), False (one excludes it) or
+    None (no control fitted)}, {} where the ladder has not run; gentlest: the rung read (None if
+    no rung's controls pass); dz0: {mu: {N: (lo, hi)}} at that rung; fs_dz0: {mu: [(lo, hi) per
+    N]} of the finite-size study ({} where it has not run)."""
+    if not controls:
+        return UNDECIDED, ("the fit has no control: the gentleness ladder (configs/gentle.yaml, the known limits "
+                           "through the same fit) has not run")
+    if gentlest is None:
+        bad = [r for r, ok in controls.items() if ok is False]
+        return UNDECIDED, (f"no rung's controls pass ({len(bad)} of {len(controls)} rungs have a control whose "
+                           "interval excludes its known limit, the others none fitted): the fit cannot decide")
+    excl = lambda i: i is not None and _finite(*i) and i[0] > 1e-9  # noqa: E731
+    fs = fs_dz0 or {}
+    failing, one_n, wide, fitted = [], [], [], 0
+    for mu, by_n in dz0.items():
+        got = {n: i for n, i in by_n.items() if i is not None and _finite(*i)}
+        fitted += bool(got)
+        if any(excl(i) for i in got.values()):
+            fs_reach = any(_finite(lo, hi) and lo <= 1e-9 for lo, hi in fs.get(mu, []))
+            (failing if excl(got.get(256)) and excl(got.get(1000)) and not fs_reach else one_n).append(mu)
+        elif any(hi - lo > DZ0_WIDTH for lo, hi in got.values()):
+            wide.append(mu)
+    if not fitted:
+        return UNDECIDED, f"rung {gentlest}: no mu has a fitted dz0"
+    if failing:
+        return FAILS, (f"rung {gentlest} (its controls pass): dz0's interval excludes 0 at N = 256 and 1000 at mu = "
+                       + ", ".join(f"{m:g}" for m in failing))
+    if one_n:
+        return UNDECIDED, (f"rung {gentlest} (its controls pass): dz0's interval excludes 0 at mu = "
+                           + ", ".join(f"{m:g}" for m in one_n)
+                           + " but not at both N = 256 and 1000 (or the finite-size study's reaches 0)")
+    if wide:
+        return CAVEAT, (f"rung {gentlest} (its controls pass): dz0's interval contains 0 at every mu, wider than "
+                        f"{DZ0_WIDTH} at mu = " + ", ".join(f"{m:g}" for m in wide))
+    return HOLDS, (f"rung {gentlest} (its controls pass): dz0's interval contains 0 and is no wider than "
+                   f"{DZ0_WIDTH} at every mu")
 
 
 def two_modes(x, floor: float) -> tuple[bool, int, int]:
