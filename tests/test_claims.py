@@ -84,7 +84,7 @@ FIT_OK = dict(slope=0.2, slope_low=0.18, slope_high=0.22, **{f"{k}_{e}": v for k
               ("intercept", "quadratic", "mu_slope", "p_slope") for e, v in (("low", -0.01), ("high", 0.01))})
 CASES = {
     "approach": (dict(controls={"base": True}, gentlest="base",
-                      dz0={0.01: {256: (0.0, 0.03), 1000: (0.0, 0.02)}, 0.3: {256: (0.0, 0.04)}}),
+                      dz0={0.01: {256: (0.0, 0.03), 1000: (0.0, 0.02)}, 0.3: {256: (0.0, 0.04), 1000: (0.0, 0.01)}}),
                  dict(controls={"base": True}, gentlest="base",
                       dz0={0.01: {256: (0.05, 0.08), 1000: (0.04, 0.07)}, 0.3: {256: (0.0, 0.04)}}),
                  dict(controls={}, gentlest=None, dz0={})),
@@ -236,7 +236,7 @@ def test_readme_ledger_is_the_page_ledger():
 
 
 CAVEATS = {
-    "approach": dict(controls={"base": True}, gentlest="base", dz0={0.1: {256: (0.0, 0.12)}}),
+    "approach": dict(controls={"base": True}, gentlest="base", dz0={0.1: {256: (0.0, 0.04)}}),  # N = 1000 not run
     "pressure": dict(z_rise=[(0.4, 0.02)], modes={0.001: [True, False]}),
     "damping": dict(slopes=[(0.5, 0.1), (-0.5, 0.1)]),
     "limits": dict(n0_interval=(0.85, 1.0), alpha_interval=(0.2, 0.3)),
@@ -372,6 +372,8 @@ def test_claim_1_fails_only_where_its_controls_pass():
     assert V.rule_approach({"base": True, "gamma_g=0.5": True}, "gamma_g=0.5", above)[0] == "fails"
     at_zero = {0.1: {256: (0.0, 0.03), 1000: (0.0, 0.02)}}
     assert V.rule_approach({"base": True}, "base", at_zero)[0] == "holds"
+    verdict, reason = V.rule_approach({"base": True}, "base", {0.1: {256: (0.0, 0.2)}})
+    assert verdict == "not decided" and "too wide" in reason  # [0, 0.2] tells 0 from 0.13 no better than a coin
     verdict, reason = V.rule_approach({"base": False, "gamma_g=0.5": False}, None, above)
     assert verdict == "not decided" and "2 of 2 rungs" in reason
     assert V.rule_approach({"base": True}, "base", {0.1: {256: (0.05, 0.09)}})[0] == "not decided"

@@ -67,7 +67,7 @@ def test_the_tiny_study_leaves_the_default_tree_alone(study):
     for f, data in EARLIER_DEFAULT.items():
         assert (study / f).read_bytes() == data, f
     outside = {str(p.relative_to(study)) for p in (study / "results").rglob("*") if p.is_file()
-               and TINY not in p.parents and p.name != "report.html"}
+               and (study / TINY) not in p.parents and p.name != "report.html"}
     assert outside == set(EARLIER_DEFAULT), sorted(outside - set(EARLIER_DEFAULT))[:5]
     assert (study / TINY / "dataset.nc").exists()
 

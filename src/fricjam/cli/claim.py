@@ -16,10 +16,11 @@ import sys
 
 def run_claim(a):
     from fricjam.cli import write_text
-    from fricjam.pages.claims import ledger_of_page, with_changes, with_claim, with_ledger, without_changes
+    from fricjam.pages.claims import (BESIDE, ledger_of_page, with_changes, with_claim, with_comparison, with_ledger,
+                                      without_changes)
     from fricjam.studies.ledger import study
 
-    for name, path in (("page", a.page), ("readme", a.readme)):
+    for name, path in (("page", a.page), ("readme", a.readme), ("beside", a.beside)):
         if path and not os.path.isfile(path):
             raise ValueError(f"parameter '{name}' = {path!r}: no such file")
     if not os.path.isfile(os.path.join(a.file, "dataset.nc")):
@@ -28,7 +29,10 @@ def run_claim(a):
     (k,) = study(a.file, a.n_boot, only=(a.number,)).claims
     note = (f"*Recomputed alone* (`python -m fricjam claim {a.number} --file {a.file} --page {a.page}`) from the "
             f"results under `{a.file}`; the other sections are from this page's last full regeneration.")
-    text = with_changes(with_claim(without_changes(old), k, note), old, f"the {a.page} this command replaced")
+    text = with_claim(without_changes(without_changes(old), BESIDE), k, note)
+    if a.beside:  # the comparison with the other ledger page, rewritten for this change
+        text = with_comparison(text, open(a.beside).read(), f"`{a.beside}`")
+    text = with_changes(text, old, f"the {a.page} this command replaced")
     write_text(a.page, text)
     if a.readme:
         write_text(a.readme, with_ledger(open(a.readme).read(), ledger_of_page(text)))
@@ -42,5 +46,6 @@ def add_commands(sub):
     p.add_argument("--file", default="results", help="the results folder (default results)")
     p.add_argument("--page", required=True, help="the ledger page to update (docs/results/claims.md)")
     p.add_argument("--readme", default=None, help="also write the page's ledger into this README")
+    p.add_argument("--beside", default=None, help="the other ledger page to set this one beside (its section rewritten)")
     p.add_argument("--n-boot", dest="n_boot", type=int, default=200, help="bootstrap resamples (default 200)")
     p.set_defaults(run=run_claim)

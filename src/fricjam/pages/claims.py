@@ -14,6 +14,8 @@ page, or beside another ledger page. Text only: no number is computed here.
 """
 from __future__ import annotations
 
+import re
+
 from fricjam import __version__
 from fricjam.studies.ledger import Claim, Ledger, VERDICTS, study
 from fricjam.text import table as _table
@@ -134,6 +136,7 @@ def claim_section(k: Claim, note: str = "") -> list[str]:
 
 
 CHANGED = "\n## Verdicts changed since the previous page"
+BESIDE = "\n## Verdicts beside "
 
 
 def with_claim(text: str, k: Claim, note: str) -> str:
@@ -152,14 +155,17 @@ def with_claim(text: str, k: Claim, note: str) -> str:
     if not at:
         raise ValueError(f"the page's ledger has no row for claim {k.number}")
     lines[at[0]] = row
+    head = "Verdicts: " + ", ".join(VERDICTS) + "."  # the header's list, as render_page writes it today
+    lines[:6] = [re.sub(r"Verdicts: [^.]*\.", head, line) for line in lines[:6]]
     return "\n".join(lines)
 
 
-def without_changes(text: str) -> str:
-    """A claims page without its 'Verdicts changed since the previous page' section."""
-    if CHANGED not in text:
+def without_changes(text: str, heading: str = CHANGED) -> str:
+    """A claims page without its 'Verdicts changed since the previous page' section (or the
+    section of another heading: BESIDE)."""
+    if heading not in text:
         return text
-    head, rest = text.split(CHANGED, 1)
+    head, rest = text.split(heading, 1)
     return head.rstrip("\n") + "\n" + rest[rest.index("\n## "):]
 
 

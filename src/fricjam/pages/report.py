@@ -181,13 +181,18 @@ def _ladder_rows(g, se_target: dict):
                 steps, wall = float(g["steps_low_p"].values[r, j, k]), float(g["wall_low_p"].values[r, j, k])
                 rows.append((_rung(str(name)), int(n), f"{mu:g}", int(nseed), _pm(m, e) if mu != 0 else f"({_pm(m, e)})",
                              f"{key} = {_interval_text(g, 'limit', r, j, k)}", form,
-                             f"{int(g['n_fit'].values[r, j, k])} (p <= {float(g['p_fit_max'].values[r, j, k]):.3g})",
+                             _fit_pressures(g, r, j, k),
                              f"{steps / 1e6:.2f} M", f"{wall:.1f} s"))
                 want = se_target.get(int(n))
                 if mu != 0 and want and np.isfinite(e) and e > want:
                     need = int(np.ceil(nseed * (e / want) ** 2))
                     cost.append((_rung(str(name)), int(n), f"{mu:g}", _pm(m, e), need, f"{need * wall * len(g['p']) / 3600:.1f} h"))
     return rows, cost
+
+
+def _fit_pressures(g, r, j, k) -> str:
+    n = float(g["n_fit"].values[r, j, k])
+    return f"{int(n)} (p <= {float(g['p_fit_max'].values[r, j, k]):.3g})" if np.isfinite(n) else "not fitted"
 
 
 SE_TARGET = {256: 0.01, 1000: 0.02}  # issue #50: SE(dz) at the smallest p per rung

@@ -47,6 +47,8 @@ EPS_GRID = (1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 1e-1)  # the threshold eps_m of 
 LOG_GAP_EDGES = np.linspace(-16.0, 0.0, 33)  # bins of log10(1 - m); m >= 1 goes into the lowest
 GENTLE_MU = (0.01, 0.3)  # the friction range whose n_m ranks the rungs' gentleness
 MIN_FIT = 4  # pressures the offset fit needs (3 parameters)
+N_M_MAX = 2.0  # n_m0 <= z0 / 2 <= 2: every contact of an isostatic frictionless packing mobilized
+BETA_MIN = 0.1  # n_m = n_m0 + B p^beta: below this p^beta is flat over the ladder's decades and n_m0, B degenerate
 
 
 # ------------------------------------------------------------------------------ fits
@@ -80,7 +82,8 @@ def aic_pair(ps, mean, se) -> tuple[float, float]:
 
 
 def signed_offset_fit(ps, mean, se) -> float:
-    """n0 of n = n0 + B p^beta with B of either sign (n_m may rise or fall as p -> 0), n0 >= 0;
+    """n0 of n = n0 + B p^beta with B of either sign (n_m may rise or fall as p -> 0), 0 <= n0 <=
+    N_M_MAX and beta >= BETA_MIN (a flatter power is an offset over 2.5 decades of p);
     the mean itself where every seed agrees (se = 0: n_m = 0 at mu = 1000)."""
     from scipy.optimize import curve_fit
 
@@ -93,7 +96,7 @@ def signed_offset_fit(ps, mean, se) -> float:
     try:
         (n0, _, _), _ = curve_fit(lambda x, n, b, be: n + b * x**be, ps[ok], mean[ok],
                                   p0=(float(mean[ok][0]), 0.0, 0.3), sigma=se[ok], absolute_sigma=True,
-                                  bounds=([0.0, -np.inf, 1e-3], [np.inf, np.inf, 2.0]), max_nfev=20000)
+                                  bounds=([0.0, -np.inf, BETA_MIN], [N_M_MAX, np.inf, 2.0]), max_nfev=20000)
     except (RuntimeError, ValueError):
         return np.nan
     return float(n0)

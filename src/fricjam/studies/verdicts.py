@@ -42,9 +42,10 @@ RULES = {
                 "the gentlest rung whose controls pass is the one read (fricjam.studies.gentle.GENTLEST_RULE); "
                 "fails where at that rung dz0's 95 % interval excludes 0 at N = 256 and at N = 1000, and the "
                 "finite-size study's dz0 interval excludes 0 at every N it has; holds if at every mu the "
-                f"interval contains 0 and is no wider than {DZ0_WIDTH} (at every N the rung ran); holds with a "
-                "caveat if it contains 0 everywhere but is wider somewhere; not decided if no rung's controls "
-                "pass, the ladder has not run, or an interval excludes 0 at one N only",
+                f"interval contains 0 and is no wider than {DZ0_WIDTH} at N = 256 and at N = 1000; holds with a "
+                "caveat if so at N = 256 and N = 1000 has not run; not decided if no rung's controls pass, the "
+                f"ladder has not run, an interval excludes 0 at one N only, or one is wider than {DZ0_WIDTH} "
+                "(too wide to tell 0 from the approach study's dz0)",
     "pressure": "two modes of n_m at a point: its largest gap splits the seeds into two groups of at "
                 "least 2, wider than the range of either group and than 1/N', with dBIC > 0 and "
                 "p < 0.05; fails if z falls with p by 2 SE at some mu or no point has two modes; "
@@ -179,21 +180,24 @@ def rule_approach(controls: dict, gentlest, dz0: dict, fs_dz0: dict | None = Non
             fs_reach = any(_finite(lo, hi) and lo <= 1e-9 for lo, hi in fs.get(mu, []))
             (failing if excl(got.get(256)) and excl(got.get(1000)) and not fs_reach else one_n).append(mu)
         elif any(hi - lo > DZ0_WIDTH for lo, hi in got.values()):
-            wide.append(mu)
+            wide.append((mu, max(hi - lo for lo, hi in got.values())))
     if not fitted:
         return UNDECIDED, f"rung {gentlest}: no mu has a fitted dz0"
+    ns = sorted({n for by_n in dz0.values() for n, i in by_n.items() if i is not None and _finite(*i)})
+    at = f"rung {gentlest} at N = {', '.join(map(str, ns))} (its controls pass)"
+    mus = lambda ms: ", ".join(f"{m:g}" for m in ms)  # noqa: E731
     if failing:
-        return FAILS, (f"rung {gentlest} (its controls pass): dz0's interval excludes 0 at N = 256 and 1000 at mu = "
-                       + ", ".join(f"{m:g}" for m in failing))
+        return FAILS, f"{at}: dz0's interval excludes 0 at N = 256 and 1000 at mu = {mus(failing)}"
     if one_n:
-        return UNDECIDED, (f"rung {gentlest} (its controls pass): dz0's interval excludes 0 at mu = "
-                           + ", ".join(f"{m:g}" for m in one_n)
-                           + " but not at both N = 256 and 1000 (or the finite-size study's reaches 0)")
+        return UNDECIDED, (f"{at}: dz0's interval excludes 0 at mu = {mus(one_n)} but not at both N = 256 and 1000 "
+                           "(or the finite-size study's reaches 0)")
     if wide:
-        return CAVEAT, (f"rung {gentlest} (its controls pass): dz0's interval contains 0 at every mu, wider than "
-                        f"{DZ0_WIDTH} at mu = " + ", ".join(f"{m:g}" for m in wide))
-    return HOLDS, (f"rung {gentlest} (its controls pass): dz0's interval contains 0 and is no wider than "
-                   f"{DZ0_WIDTH} at every mu")
+        return UNDECIDED, (f"{at}: dz0's interval contains 0 at every mu but is too wide to decide at mu = "
+                           + ", ".join(f"{m:g} ({w:.3f})" for m, w in wide) + f", wider than {DZ0_WIDTH}")
+    if 1000 not in ns:
+        return CAVEAT, (f"{at}: dz0's interval contains 0 and is no wider than {DZ0_WIDTH} at every mu; "
+                        "N = 1000 has not run")
+    return HOLDS, f"{at}: dz0's interval contains 0 and is no wider than {DZ0_WIDTH} at every mu"
 
 
 def two_modes(x, floor: float) -> tuple[bool, int, int]:
