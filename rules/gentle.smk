@@ -16,6 +16,7 @@ rule gentle_fits:
         settings=json.dumps(PREP_SETTINGS),
         root=lambda wc, output: os.path.dirname(output[0]),  # results/gentle
         version=STAGES["gentle"],
+        n_boot=config["dos"]["bootstrap"],  # the study's bootstrap resamples (200 by default)
     threads: 1
     resources:
         mem_mb=2000,
@@ -24,7 +25,7 @@ rule gentle_fits:
         "../envs/fricjam.yaml"
     shell:
         "python -m fricjam gentle --table {input.table} --settings '{params.settings}' "
-        "--root {params.root} --out {output} 2> {log}"
+        "--root {params.root} --n-boot {params.n_boot} --out {output} 2> {log}"
 
 
 rule gentle_figure:

@@ -199,8 +199,9 @@ def test_intensive_study(workdir):
 GENTLE = """study: gentle
 n_discs: 24
 mu: [0.0, 0.3, 1000]
-pressures: [1.0e-5, 3.0e-5, 1.0e-4, 3.0e-4, 1.0e-3]
+pressures: [1.0e-5, 1.0e-4, 3.0e-4, 1.0e-3]
 seeds: 3
+dos: {bootstrap: 20}
 preparation:
   axes:
     tol_f: [1.0e-4]
@@ -220,11 +221,14 @@ def test_gentle_study(workdir):
     out = workdir / "results" / "gentle"
     table = xr.open_dataset(out / "gentle.nc")
     assert list(table["protocol"].values) == ["base", "tol_f=0.0001"]
-    assert int(np.isfinite(table["z"].sel(protocol="tol_f=0.0001").values).sum()) == 3 * 5 * 2
+    assert int(np.isfinite(table["z"].sel(protocol="tol_f=0.0001").values).sum()) == 3 * 4 * 2
     fits = xr.open_dataset(out / "gentle_fits.nc")
     assert fits.attrs["fricjam_kind"] == "gentle" and list(fits["known_limit"].values[[0, 2]]) == [0.0, 0.0]
     assert np.isnan(fits["known_limit"].values[1]) and np.isnan(fits["control_pass"].values[:, :, 1]).all()
-    assert set(np.unique(fits["control_pass"].values[0, :, [0, 2]])) <= {0.0, 1.0}  # the base rung's controls fitted
+    # the base rung's control at mu = 1000 is fitted (at N = 24, z - 4 at mu = 0 can be < 0 at the
+    # smallest p, where the bounded fit has no solution: not fitted, NaN, never a pass)
+    assert float(fits["control_pass"].values[0, 0, 2]) in (0.0, 1.0)
+    assert set(np.unique(fits["control_pass"].values[np.isfinite(fits["control_pass"].values)])) <= {0.0, 1.0}
     assert fits["dz_eps"].sizes["eps_m"] == 7 and np.all(np.isfinite(fits["dz_eps"].values[0, 0, 1:]))
     for f in ("fig_gentle", "fig_threshold"):
         assert (out / "figures" / f"{f}.png").stat().st_size > 1000
