@@ -80,8 +80,9 @@ def rattlers_by_rule(n_particles: int, ci, cj, mu: float, mobilized, rule: str) 
     raise ValueError(f"parameter 'rattler_rule' = {rule!r} is not one of {RATTLER_RULES}")
 
 
-def _counts(backbone, m, eps_m, n_prime):
-    """(z, n_m, dz) of a backbone; NaN when N' = 0."""
+def backbone_counts(backbone, m, eps_m, n_prime):
+    """(z, n_m, dz) of a backbone (boolean over the contacts, m their mobilization) at the
+    threshold eps_m; NaN when N' = 0."""
     if n_prime == 0:
         return np.nan, np.nan, np.nan
     z = 2.0 * backbone.sum() / n_prime
@@ -106,13 +107,13 @@ def classify(contacts: ContactSet, n_particles: int, mu: float, eps_m: float = 1
                                mobilized[kept], rattler_rule)
     backbone = kept & ~(rattler[contacts.i] | rattler[contacts.j])
     n_prime = int((~rattler).sum())
-    z, n_m, dz = _counts(backbone, m, eps_m, n_prime)
+    z, n_m, dz = backbone_counts(backbone, m, eps_m, n_prime)
     return dict(carries_force=kept, rattler=rattler, backbone=backbone, mobilization=m,
                 fully_mobilized=mobilized, n_nonrattlers=n_prime,
                 n_contacts_backbone=int(backbone.sum()), n_dropped=int((~kept).sum()),
                 f_n_mean=float(contacts.f_n.mean()) if contacts.size else float("nan"),
                 z=z, n_m=n_m, dz=dz, flag="" if n_prime else "all_rattlers",
-                n_m_eps={e: _counts(backbone, m, e, n_prime)[1] for e in eps_list})
+                n_m_eps={e: backbone_counts(backbone, m, e, n_prime)[1] for e in eps_list})
 
 
 def scan(contacts: ContactSet, n_particles: int, mu: float, eps_m: float = 1e-6,

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from fricjam.spectrum.classify import backbone_counts
 from fricjam.stats import mean_se
 from fricjam.studies.approach import offset_fit, power_fit
 
@@ -140,12 +141,11 @@ def point_fit(ps, z, nm, dz, mu: float, n_boot: int, rng) -> dict:
         idx = [_resample_index(row, rng) for row in q]
         boots.append(_limits(ps, _take(q, idx), _take(z, idx), _take(nm, idx), mu))
     b = np.array(boots, float).reshape(-1, 3)
-    sep = b[:, 1] - 3.0 - b[:, 2]
-    return {**out, "limit": q0, "limit_amp": amp, "limit_alpha": alpha, "limit_low": _interval(b[:, 0])[0], "limit_high": _interval(b[:, 0])[1],
-            "aic_offset": off, "aic_power": pw, "z0": z0, "z0_low": _interval(b[:, 1])[0],
-            "z0_high": _interval(b[:, 1])[1], "n_m0": n0, "n_m0_low": _interval(b[:, 2])[0],
-            "n_m0_high": _interval(b[:, 2])[1], "dz0_sep": z0 - 3.0 - n0,
-            "dz0_sep_low": _interval(sep)[0], "dz0_sep_high": _interval(sep)[1]}
+    bounds = {}
+    for key, col in (("limit", b[:, 0]), ("z0", b[:, 1]), ("n_m0", b[:, 2]), ("dz0_sep", b[:, 1] - 3.0 - b[:, 2])):
+        bounds[f"{key}_low"], bounds[f"{key}_high"] = _interval(col)
+    return {**out, **bounds, "limit": q0, "limit_amp": amp, "limit_alpha": alpha, "aic_offset": off, "aic_power": pw,
+            "z0": z0, "n_m0": n0, "dz0_sep": z0 - 3.0 - n0}
 
 
 def _resample_index(row, rng):
@@ -172,11 +172,9 @@ def threshold_rows(classes) -> tuple[np.ndarray, np.ndarray]:
         n_prime = int(cl.attrs["n_nonrattlers"])
         if n_prime == 0:
             continue
-        back = np.asarray(cl.backbone, bool)
-        m = np.asarray(cl.mobilization, float)[back]
-        z = 2.0 * back.sum() / n_prime
-        dz[i] = [z - 3.0 - np.sum(m >= 1.0 - e) / n_prime for e in EPS_GRID]
-        gap = np.log10(np.clip(1.0 - m, 10.0 ** LOG_GAP_EDGES[0], None))
+        back, m = np.asarray(cl.backbone, bool), np.asarray(cl.mobilization, float)
+        dz[i] = [backbone_counts(back, m, e, n_prime)[2] for e in EPS_GRID]  # the classification's own count
+        gap = np.log10(np.clip(1.0 - m[back], 10.0 ** LOG_GAP_EDGES[0], None))
         hist[i] = np.histogram(np.clip(gap, LOG_GAP_EDGES[0], LOG_GAP_EDGES[-1] - 1e-12), LOG_GAP_EDGES)[0] / n_prime
     return dz, hist
 
